@@ -1,0 +1,1 @@
+# The render part is built here once it exists (see the open issues).

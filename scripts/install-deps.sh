@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that building, running and testing subfdc needs.
+# Idempotent: packages already present are left as they are. Needs root (or sudo).
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake pkg-config git clang-format curl ca-certificates
+  # sim/: linear algebra, ODE integration, Riccati equations
+  libeigen3-dev libsundials-dev libslicot-dev
+  # detect/: F-distribution quantiles
+  libboost-dev
+  # render/: offscreen OpenGL, text, PNG
+  libosmesa6-dev libfreetype-dev fonts-dejavu-core libpng-dev
+  # api/ and server/: HTTP, JSON, metrics, durable jobs
+  libcpp-httplib-dev nlohmann-json3-dev prometheus-cpp-dev libsqlite3-dev
+  # tests and benchmarks
+  googletest libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-numpy python3-scipy
+)
+# Node.js (with npm) runs the API contract tests. Debian's nodejs and npm packages are used when no
+# Node.js is installed; a machine that already has one (e.g. with npm bundled) keeps it.
+if ! command -v node >/dev/null 2>&1; then packages+=(nodejs); fi
+if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install-deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

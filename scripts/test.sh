@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Installs the dependencies, builds subfdc with warnings as errors, and runs every test.
+# Usage: scripts/test.sh            (from the repository root; build output goes to build/)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+jobs="${SUBFDC_JOBS:-2}"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSUBFDC_WERROR=ON
+cmake --build build -j"$jobs"
+ctest --test-dir build --output-on-failure -j"$jobs"

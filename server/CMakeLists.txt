@@ -1,0 +1,1 @@
+# The server part is built here once it exists (see the open issues).
