@@ -2,6 +2,7 @@
 # Knows nothing of HTTP or JSON. Sources are every .cpp in this folder.
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(subfdc_sim STATIC ${SIM_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/environment.h)
+set_target_properties(subfdc_sim PROPERTIES LINKER_LANGUAGE CXX)
 target_include_directories(subfdc_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(subfdc_sim
   PUBLIC Eigen3::Eigen

@@ -1,0 +1,10 @@
+# subfdc: the command-line tool over sim, detect and render (offline runs, campaigns, monitoring).
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(CLI_SOURCES)
+  add_executable(subfdc ${CLI_SOURCES})
+  target_link_libraries(subfdc PRIVATE subfdc_sim subfdc_warnings)
+  if(TARGET subfdc_detect)
+    target_link_libraries(subfdc PRIVATE subfdc_detect)
+  endif()
+  install(TARGETS subfdc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
