@@ -33,6 +33,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6.4 REQUIRED CONFIG)
 find_package(Boost 1.74 REQUIRED)
 find_library(SLICOT_LIBRARY slicot REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 
