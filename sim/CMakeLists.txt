@@ -1,8 +1,13 @@
 # sim: the NPS AUV II vehicle, its autopilot, the reference maneuver, faults and noise.
-# Knows nothing of HTTP or JSON. Sources are every .cpp in this folder.
+# Knows nothing of HTTP or JSON. Sources are every .cpp in this folder, plus the vehicle
+# definition data file compiled in as text.
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(subfdc_sim STATIC ${SIM_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/environment.h)
-set_target_properties(subfdc_sim PROPERTIES LINKER_LANGUAGE CXX)
+set(SUBFDC_VEHICLE_FILE ${CMAKE_CURRENT_SOURCE_DIR}/data/npsauv2.vehicle)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SUBFDC_VEHICLE_FILE})
+file(READ ${SUBFDC_VEHICLE_FILE} SUBFDC_VEHICLE_TEXT)
+configure_file(npsauv2_vehicle_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/npsauv2_vehicle_text.cpp @ONLY)
+
+add_library(subfdc_sim STATIC ${SIM_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/npsauv2_vehicle_text.cpp)
 target_include_directories(subfdc_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(subfdc_sim
   PUBLIC Eigen3::Eigen

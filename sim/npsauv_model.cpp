@@ -1,0 +1,210 @@
+#include "sim/npsauv_model.h"
+
+#include <cmath>
+
+namespace subfdc::sim {
+
+namespace {
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& a) {
+  Eigen::Matrix3d s;
+  s << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
+  return s;
+}
+
+double Sign(double x) { return (x > 0.0) - (x < 0.0); }
+
+}  // namespace
+
+NpsAuvModel::NpsAuvModel(const VehicleDefinition& vehicle, double water_density_kg_m3,
+                         double gravity_m_s2)
+    : vehicle_(vehicle), rho_(water_density_kg_m3), gravity_(gravity_m_s2) {
+  vehicle_.Validate();
+  const double L = vehicle_.length_m;
+  mass_kg_ = vehicle_.weight_n / gravity_;
+  r2_ = 0.5 * rho_ * L * L;
+  r3_ = r2_ * L;
+  r4_ = r3_ * L;
+  r5_ = r4_ * L;
+
+  const auto& v = vehicle_;
+  const Eigen::Vector3d r_g(v.x_g_m, v.y_g_m, v.z_g_m);
+  Eigen::Matrix3d inertia;
+  inertia << v.i_x_kgm2, -v.i_xy_kgm2, -v.i_xz_kgm2,  //
+      -v.i_xy_kgm2, v.i_y_kgm2, -v.i_yz_kgm2,          //
+      -v.i_xz_kgm2, -v.i_yz_kgm2, v.i_z_kgm2;
+  Matrix6 rigid_body;
+  rigid_body << mass_kg_ * Eigen::Matrix3d::Identity(), -mass_kg_ * Skew(r_g),
+      mass_kg_ * Skew(r_g), inertia;
+
+  const auto& h = v.hydro;
+  Matrix6 added;  // Non-dimensional, then scaled by rho/2 L^3 T M T with T = diag(1,1,1,L,L,L).
+  added << h.Xudot, 0, 0, 0, 0, 0,       //
+      0, h.Yvdot, 0, h.Ypdot, 0, h.Yrdot,  //
+      0, 0, h.Zwdot, 0, h.Zqdot, 0,        //
+      0, h.Kvdot, 0, h.Kpdot, 0, h.Krdot,  //
+      0, 0, h.Mwdot, 0, h.Mqdot, 0,        //
+      0, h.Nvdot, 0, h.Npdot, 0, h.Nrdot;
+  const Eigen::DiagonalMatrix<double, 6> t(1.0, 1.0, 1.0, L, L, L);
+  mass_matrix_ = rigid_body - r3_ * (t * added * t);
+  mass_lu_.compute(mass_matrix_);
+}
+
+Vector6 NpsAuvModel::RigidBodyCoriolis(const Vector6& nu) const {
+  const double u = nu(0), v = nu(1), w = nu(2), p = nu(3), q = nu(4), r = nu(5);
+  const auto& b = vehicle_;
+  const double m = mass_kg_, xg = b.x_g_m, yg = b.y_g_m, zg = b.z_g_m;
+  Vector6 tau;
+  tau(0) = m * (v * r - w * q + xg * (q * q + r * r) - yg * p * q - zg * p * r);
+  tau(1) = -m * (u * r - w * p + xg * p * q - yg * (p * p + r * r) + zg * q * r);
+  tau(2) = m * (v * p - u * q + xg * p * r + yg * q * r - zg * (p * p + q * q));
+  tau(3) = (b.i_y_kgm2 - b.i_z_kgm2) * q * r - b.i_xy_kgm2 * p * r - (r * r - q * q) * b.i_yz_kgm2 +
+           b.i_xz_kgm2 * p * q - m * (yg * (v * p - u * q) - zg * (u * r - w * p));
+  tau(4) = -(b.i_z_kgm2 - b.i_x_kgm2) * p * r + b.i_xy_kgm2 * q * r - b.i_yz_kgm2 * p * q -
+           (p * p - r * r) * b.i_xz_kgm2 + m * (xg * (v * p - u * q) - zg * (w * q - v * r));
+  tau(5) = (b.i_x_kgm2 - b.i_y_kgm2) * p * q + (p * p - q * q) * b.i_xy_kgm2 + b.i_yz_kgm2 * p * r -
+           b.i_xz_kgm2 * q * r - m * (xg * (u * r - w * p) - yg * (w * q - v * r));
+  return tau;
+}
+
+Vector6 NpsAuvModel::HydrodynamicForces(const Vector6& nu) const {
+  const double u = nu(0), v = nu(1), w = nu(2), p = nu(3), q = nu(4), r = nu(5);
+  const auto& h = vehicle_.hydro;
+  Vector6 tau;
+  tau(0) = r2_ * (h.Xvv * v * v + h.Xww * w * w) + r3_ * (h.Xvr * v * r + h.Xwq * w * q + h.Xvp * v * p) +
+           r4_ * (h.Xqq * q * q + h.Xrr * r * r + h.Xpr * p * r + h.Xpp * p * p);
+  tau(1) = r2_ * (h.Yv * u * v + h.Yvw * v * w) +
+           r3_ * (h.Yp * u * p + h.Yr * u * r + h.Yvq * v * q + h.Ywp * w * p + h.Ywr * w * r) +
+           r4_ * (h.Ypq * p * q + h.Yqr * q * r);
+  tau(2) = r2_ * (h.Zw * w * u + h.Zvv * v * v) + r3_ * (h.Zq * u * q + h.Zvp * v * p + h.Zvr * v * r) +
+           r4_ * (h.Zpp * p * p + h.Zpr * p * r + h.Zrr * r * r);
+  tau(3) = r3_ * (h.Kv * u * v + h.Kvw * v * w) +
+           r4_ * (h.Kp * u * p + h.Kr * u * r + h.Kvq * v * q + h.Kwp * w * p + h.Kwr * w * r) +
+           r5_ * (h.Kpq * p * q + h.Kqr * q * r);
+  tau(4) = r3_ * (h.Muw * u * w + h.Mvv * v * v) + r4_ * (h.Muq * u * q + h.Mvp * v * p + h.Mvr * v * r) +
+           r5_ * (h.Mpp * p * p + h.Mpr * p * r + h.Mrr * r * r);
+  tau(5) = r3_ * (h.Nv * u * v + h.Nvw * v * w) +
+           r4_ * (h.Np * u * p + h.Nr * u * r + h.Nvq * v * q + h.Nwp * w * p + h.Nwr * w * r) +
+           r5_ * (h.Npq * p * q + h.Nqr * q * r);
+  return tau;
+}
+
+Vector6 NpsAuvModel::SurfaceForces(const Vector6& nu, const SurfaceDeflections& d) const {
+  const double u = nu(0), v = nu(1), w = nu(2), q = nu(4), r = nu(5);
+  const auto& h = vehicle_.hydro;
+  const double dr = d.rudder_rad, ds = d.stern_plane_rad;
+  const double db = d.bow_plane_port_rad + d.bow_plane_starboard_rad;
+  const double uu = u * u;
+  Vector6 tau;
+  tau(0) = r3_ * (h.Xrdr * u * r * dr + (h.Xqds * ds + h.Xqdb2 * db) * u * q) +
+           r2_ * (h.Xvdr * u * v * dr + (h.Xwds * ds + h.Xwdb2 * db) * u * w +
+                  (h.Xdsds * ds * ds + h.Xdrdr * dr * dr) * uu);
+  tau(1) = r2_ * h.Ydr * uu * dr;
+  tau(2) = r2_ * uu * (h.Zds * ds + h.Zdb2 * db);
+  tau(3) = r3_ * uu * h.Kdb2 * db;
+  tau(4) = r3_ * uu * (h.Mds * ds + h.Mdb2 * db);
+  tau(5) = r3_ * uu * h.Ndr * dr;
+  return tau;
+}
+
+PropellerState NpsAuvModel::Propeller(double u, double n_rad_s) const {
+  // The small offsets keep the reference's formulas finite at u = 0; they match npsauv.m.
+  constexpr double kSpeedOffset = 1e-10;
+  const auto& b = vehicle_;
+  const double L = b.length_m;
+  const double eta = b.prop_advance_coefficient * n_rad_s / (u + kSpeedOffset);
+  const double ct = b.prop_thrust_coefficient * L * L * std::abs(eta) * eta / 2.0;
+  const double ct_design = b.prop_thrust_coefficient * L * L / 2.0;
+  PropellerState state;
+  state.surge_coefficient = b.cd0 * (std::abs(eta) * eta - 1.0);
+  state.epsilon = -1.0 + Sign(n_rad_s) / Sign(u + kSpeedOffset) * (std::sqrt(ct + 1.0) - 1.0) /
+                             (std::sqrt(ct_design + 1.0) - 1.0 + kSpeedOffset);
+  return state;
+}
+
+Vector6 NpsAuvModel::PropulsionForces(const Vector6& nu, const SurfaceDeflections& d,
+                                      const PropellerState& propeller) const {
+  const double u = nu(0), w = nu(2), p = nu(3), q = nu(4);
+  const auto& h = vehicle_.hydro;
+  const double ds = d.stern_plane_rad, uu = u * u, eps = propeller.epsilon;
+  Vector6 tau;
+  tau(0) = r3_ * h.Xqdsn * u * q * ds * eps + r2_ * (h.Xwdsn * u * w * ds + h.Xdsdsn * uu * ds * ds) * eps +
+           r2_ * uu * propeller.surge_coefficient;
+  tau(1) = 0.0;
+  tau(2) = r3_ * h.Zqn * u * q * eps + r2_ * (h.Zwn * u * w + h.Zdsn * uu * ds) * eps;
+  tau(3) = r4_ * h.Kpn * u * p * eps + r3_ * uu * u * h.Kprop;
+  tau(4) = r4_ * h.Mqn * u * q * eps + r3_ * (h.Mwn * w * u + h.Mdsn * uu * ds) * eps;
+  tau(5) = r3_ * uu * h.Nprop;
+  return tau;
+}
+
+Vector6 NpsAuvModel::CrossFlowDrag(const Vector6& nu) const {
+  // As in the reference: the integrand is summed at strip_count + 1 stations, each weighted
+  // L / strip_count, and the pitch moment takes the local heave velocity as w + x q.
+  constexpr double kFlowOffset = 1e-6;  // Keeps the direction finite in still water (npsauv.m).
+  const double v = nu(1), w = nu(2), q = nu(4), r = nu(5);
+  const auto& b = vehicle_;
+  const double L = b.length_m;
+  const double dx = L / b.strip_count;
+  double cy = 0.0, cz = 0.0, cm = 0.0, cn = 0.0;
+  for (int i = 0; i <= b.strip_count; ++i) {
+    const double x = -L / 2.0 + i * dx;
+    const double v_local = v + x * r;
+    const double w_local = w - x * q;
+    const double flow = std::sqrt(v_local * v_local + w_local * w_local) + kFlowOffset;
+    const double drag = b.cd_y * b.mean_height_m * v_local * v_local +
+                        b.cd_z * b.mean_breadth_m * w_local * w_local;
+    cy += dx * drag * v_local / flow;
+    cz += dx * drag * w_local / flow;
+    cm += dx * drag * (w + x * q) / flow * x;
+    cn += dx * drag * v_local / flow * x;
+  }
+  const double half_rho = rho_ / 2.0;
+  Vector6 tau;
+  tau << 0.0, -half_rho * cy, -half_rho * cz, 0.0, -half_rho * cm, -half_rho * cn;
+  return tau;
+}
+
+Vector6 NpsAuvModel::Restoring(double weight, double buoyancy, double phi, double theta) const {
+  const auto& b = vehicle_;
+  const double sth = std::sin(theta), cth = std::cos(theta);
+  const double sphi = std::sin(phi), cphi = std::cos(phi);
+  const double xw = b.x_g_m * weight - b.x_b_m * buoyancy;
+  const double yw = b.y_g_m * weight - b.y_b_m * buoyancy;
+  const double zw = b.z_g_m * weight - b.z_b_m * buoyancy;
+  const double net = weight - buoyancy;
+  Vector6 g;
+  g << net * sth, -net * cth * sphi, -net * cth * cphi, -yw * cth * cphi + zw * cth * sphi,
+      zw * sth + xw * cth * cphi, -xw * cth * sphi - yw * sth;
+  return -g;
+}
+
+Vector6 NpsAuvModel::TotalForce(const Vector6& nu, double roll_rad, double pitch_rad,
+                                const SurfaceDeflections& delta, const PropellerState& propeller,
+                                double weight_minus_buoyancy_n) const {
+  const double weight = vehicle_.weight_n;
+  const double buoyancy = vehicle_.buoyancy_n - weight_minus_buoyancy_n;
+  return SurfaceForces(nu, delta) + PropulsionForces(nu, delta, propeller) +
+         RigidBodyCoriolis(nu) + HydrodynamicForces(nu) + CrossFlowDrag(nu) +
+         Restoring(weight, buoyancy, roll_rad, pitch_rad);
+}
+
+Vector6 NpsAuvModel::Kinematics(const Vector6& eta, const Vector6& nu) {
+  const double phi = eta(3), theta = eta(4), psi = eta(5);
+  const double cphi = std::cos(phi), sphi = std::sin(phi);
+  const double cth = std::cos(theta), sth = std::sin(theta);
+  const double cpsi = std::cos(psi), spsi = std::sin(psi);
+  Eigen::Matrix3d rotation;
+  rotation << cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth,
+      spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi,  //
+      -sth, cth * sphi, cth * cphi;
+  Eigen::Matrix3d angular;
+  angular << 1.0, sphi * sth / cth, cphi * sth / cth,  //
+      0.0, cphi, -sphi,                                 //
+      0.0, sphi / cth, cphi / cth;
+  Vector6 eta_dot;
+  eta_dot << rotation * nu.head<3>(), angular * nu.tail<3>();
+  return eta_dot;
+}
+
+}  // namespace subfdc::sim
