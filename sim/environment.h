@@ -16,19 +16,21 @@ inline constexpr double kKnotsToMetersPerSecond = 1852.0 / 3600.0;
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kDegToRad = kPi / 180.0;
 
-/// Weight minus buoyancy [N] as a cubic in the depth change dz = z - z_neutral [m]:
-///   W - B = c1 dz + c2 dz^2 + c3 dz^3.
+/// Weight minus buoyancy as a cubic in the depth change dz = z - z_neutral [m], as a fraction of
+/// the weight W so that one set of coefficients serves a vehicle of any size:
+///   (W - B) / W = k1 dz + k2 dz^2 + k3 dz^3.
 /// Positive means heavy (the vehicle sinks). Zero at the depth of neutral buoyancy by construction,
-/// so the constant term is absent. Coefficients are in N/m, N/m^2, N/m^3.
+/// so the constant term is absent. Coefficients in 1/m, 1/m^2, 1/m^3.
 struct BuoyancyErrorModel {
   double neutral_depth_m = 0.0;
-  double c1_n_per_m = 0.0;
-  double c2_n_per_m2 = 0.0;
-  double c3_n_per_m3 = 0.0;
+  double k1_per_m = 0.0;
+  double k2_per_m2 = 0.0;
+  double k3_per_m3 = 0.0;
 
-  double WeightMinusBuoyancy(double depth_m) const {
+  /// W - B [N] at depth_m for a vehicle of weight weight_n [N].
+  double WeightMinusBuoyancy(double depth_m, double weight_n) const {
     const double dz = depth_m - neutral_depth_m;
-    return dz * (c1_n_per_m + dz * (c2_n_per_m2 + dz * c3_n_per_m3));
+    return weight_n * dz * (k1_per_m + dz * (k2_per_m2 + dz * k3_per_m3));
   }
 };
 

@@ -1,0 +1,90 @@
+#include "sim/constant_speed_vehicle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace subfdc::sim {
+
+ConstantSpeedVehicle::ConstantSpeedVehicle(const NpsAuvModel& model, double speed_m_s,
+                                           BuoyancyErrorModel buoyancy_error,
+                                           ActuatorDynamics dynamics)
+    : model_(model), speed_(speed_m_s), buoyancy_error_(buoyancy_error), dynamics_(dynamics) {
+  if (!(speed_m_s > 0.0) || !std::isfinite(speed_m_s)) {
+    throw std::invalid_argument("speed is " + std::to_string(speed_m_s) +
+                                " m/s: it must be finite and positive");
+  }
+}
+
+double ConstantSpeedVehicle::Surge(const ConstantSpeedState& x) const {
+  const double cross = x(kSway) * x(kSway) + x(kHeave) * x(kHeave);
+  const double u_squared = speed_ * speed_ - cross;
+  if (!(u_squared > 0.0)) {
+    throw std::domain_error("constant-speed constraint broken: v^2 + w^2 = " +
+                            std::to_string(cross) + " m^2/s^2 reaches U^2");
+  }
+  return std::sqrt(u_squared);
+}
+
+Vector6 ConstantSpeedVehicle::BodyVelocity(const ConstantSpeedState& x) const {
+  Vector6 nu;
+  nu << Surge(x), x.segment<5>(kSway);
+  return nu;
+}
+
+ConstantSpeedState ConstantSpeedVehicle::Derivative(const ConstantSpeedState& x,
+                                                    const ActuatorInput& input) const {
+  const Vector6 nu = BodyVelocity(x);
+  const Vector6 eta = x.segment<6>(kNorth);
+  const double bow = x(kBowPlaneState);
+  const SurfaceDeflections delta{x(kRudderState), x(kSternPlaneState), bow, bow};
+  const Vector6 tau = model_.TotalForce(nu, eta(3), eta(4), delta, PropellerState{},
+                                        buoyancy_error_.WeightMinusBuoyancy(eta(2), model_.vehicle().weight_n));
+
+  // Rows 1..5 of M nu_dot = tau with u_dot = -(v v_dot + w w_dot) / u substituted.
+  const Matrix6& m = model_.MassMatrix();
+  Eigen::Matrix<double, 5, 5> reduced = m.block<5, 5>(1, 1);
+  reduced.col(0) -= m.block<5, 1>(1, 0) * (nu(1) / nu(0));
+  reduced.col(1) -= m.block<5, 1>(1, 0) * (nu(2) / nu(0));
+  const Eigen::Matrix<double, 5, 1> accel = reduced.partialPivLu().solve(tau.tail<5>());
+
+  ConstantSpeedState x_dot;
+  x_dot.segment<5>(kSway) = accel;
+  x_dot.segment<6>(kNorth) = NpsAuvModel::Kinematics(eta, nu);
+  for (int s = 0; s < kSurfaceCount; ++s) {
+    double rate = 0.0;
+    if (!input.jammed[s] && dynamics_.time_constant_s > 0.0) {
+      rate = (input.command_rad[s] - x(kRudderState + s)) / dynamics_.time_constant_s;
+      if (dynamics_.rate_limit_rad_s > 0.0) {
+        rate = std::clamp(rate, -dynamics_.rate_limit_rad_s, dynamics_.rate_limit_rad_s);
+      }
+    }
+    x_dot(kRudderState + s) = rate;
+  }
+  return x_dot;
+}
+
+Measurement ConstantSpeedVehicle::Measure(const ConstantSpeedState& x) const {
+  const Vector6 nu = BodyVelocity(x);
+  const Vector6 eta_dot = NpsAuvModel::Kinematics(x.segment<6>(kNorth), nu);
+  Measurement y;
+  y(Index(MeasuredVariable::kDepth)) = x(kDown);
+  y(Index(MeasuredVariable::kPitch)) = x(kPitch);
+  y(Index(MeasuredVariable::kDepthRate)) = eta_dot(2);
+  y(Index(MeasuredVariable::kPitchRate)) = x(kPitchRate);
+  y(Index(MeasuredVariable::kRoll)) = x(kRoll);
+  y(Index(MeasuredVariable::kYaw)) = x(kYaw);
+  y(Index(MeasuredVariable::kRollRate)) = x(kRollRate);
+  y(Index(MeasuredVariable::kYawRate)) = x(kYawRate);
+  return y;
+}
+
+ConstantSpeedState ConstantSpeedVehicle::Level(double depth_m, double heading_rad) {
+  ConstantSpeedState x = ConstantSpeedState::Zero();
+  x(kDown) = depth_m;
+  x(kYaw) = heading_rad;
+  return x;
+}
+
+}  // namespace subfdc::sim

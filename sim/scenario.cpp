@@ -1,0 +1,104 @@
+#include "sim/scenario.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace subfdc::sim {
+
+namespace {
+
+[[noreturn]] void Reject(const std::string& field, double value, const std::string& rule) {
+  throw std::invalid_argument(field + " = " + std::to_string(value) + ": " + rule);
+}
+
+void RequireFinite(const std::string& field, double value) {
+  if (!std::isfinite(value)) Reject(field, value, "must be a finite number");
+}
+
+void RequireRange(const std::string& field, double value, double lo, double hi) {
+  RequireFinite(field, value);
+  if (value < lo || value > hi) {
+    Reject(field, value, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+}
+
+}  // namespace
+
+std::size_t Scenario::SampleCount() const {
+  return static_cast<std::size_t>(std::floor(maneuver.duration_s / sample_time_s + 1e-9)) + 1;
+}
+
+BuoyancyErrorModel Scenario::BuoyancyError() const {
+  return {maneuver.depth_m.initial, buoyancy_k1_per_m, buoyancy_k2_per_m2, buoyancy_k3_per_m3};
+}
+
+void Scenario::Validate() const {
+  RequireRange("vehicle.length_m", vehicle_length_m, kMinLengthM, kMaxLengthM);
+  static const char* kSurfaceNames[] = {"rudder", "stern_plane", "bow_plane"};
+  for (int s = 0; s < kSurfaceCount; ++s) {
+    RequireRange(std::string("vehicle.limits.") + kSurfaceNames[s], surface_limits.max_deflection_rad[s],
+                 1e-3, kPi / 2.0);
+  }
+  RequireRange("vehicle.actuator.time_constant_s", actuator_dynamics.time_constant_s, 0.0, 10.0);
+  RequireRange("vehicle.actuator.rate_limit_rad_s", actuator_dynamics.rate_limit_rad_s, 0.0, 100.0);
+  RequireRange("vehicle.buoyancy.k1_per_m", buoyancy_k1_per_m, -1e-2, 1e-2);
+  RequireRange("vehicle.buoyancy.k2_per_m2", buoyancy_k2_per_m2, -1e-4, 1e-4);
+  RequireRange("vehicle.buoyancy.k3_per_m3", buoyancy_k3_per_m3, -1e-6, 1e-6);
+  RequireRange("maneuver.duration_s", maneuver.duration_s, sample_time_s, kMaxDurationS);
+  RequireRange("maneuver.depth.initial_m", maneuver.depth_m.initial, 0.0, 1000.0);
+  RequireRange("maneuver.depth.final_m", maneuver.depth_m.initial + maneuver.depth_m.change, 0.0, 1000.0);
+  maneuver.Validate();
+  autopilot.Validate();
+  RequireRange("sample_time_s", sample_time_s, kMinSampleTimeS, kMaxSampleTimeS);
+  if (faults.size() > kMaxFaults) {
+    Reject("faults", static_cast<double>(faults.size()),
+           "at most " + std::to_string(kMaxFaults) + " faults");
+  }
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    const auto& f = faults[i];
+    const std::string at = "faults[" + std::to_string(i) + "]";
+    RequireRange(at + ".time_s", f.time_s, 0.0, maneuver.duration_s);
+    if (f.angle_rad) {
+      const double limit = surface_limits.max_deflection_rad[Index(JammedSurface(f.kind))];
+      RequireRange(at + ".angle_rad", *f.angle_rad, -limit, limit);
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (JammedSurface(faults[j].kind) == JammedSurface(f.kind)) {
+        Reject(at + ".kind", static_cast<double>(i), "the same surface is jammed twice");
+      }
+    }
+  }
+  // MeasurementNoise checks amplitudes and repeats; construct one to apply those rules here.
+  MeasurementNoise(noise, noise_seed);
+}
+
+OdeIntegrator::Options DefaultIntegratorOptions() {
+  OdeIntegrator::Options options;
+  options.method = OdeIntegrator::Method::kAdams;
+  options.relative_tolerance = 1e-7;
+  Eigen::VectorXd atol(kConstantSpeedStateSize);
+  // v w p q r | x y z phi theta psi | surfaces
+  atol << 1e-8, 1e-8, 1e-10, 1e-10, 1e-10, 1e-6, 1e-6, 1e-6, 1e-9, 1e-9, 1e-9, 1e-9, 1e-9, 1e-9;
+  options.absolute_tolerances = atol;
+  return options;
+}
+
+Scenario PaperScenario() {
+  Scenario s;
+  s.name = "paper";
+  s.vehicle_length_m = 53.0;
+  s.buoyancy_k1_per_m = 5e-6;
+  s.buoyancy_k2_per_m2 = 1e-8;
+  s.buoyancy_k3_per_m3 = 1e-10;
+  s.maneuver.speed_m_s = 12.0 * kKnotsToMetersPerSecond;
+  s.maneuver.depth_m = {200.0 * kFeetToMeters, 400.0 * kFeetToMeters, 10.0, 560.0};
+  s.maneuver.heading_rad = {0.0, 120.0 * kDegToRad, 10.0, 560.0};
+  s.maneuver.duration_s = 1000.0;
+  s.autopilot = DefaultAutopilotWeights();
+  s.sample_time_s = 0.125;
+  s.integrator = DefaultIntegratorOptions();
+  return s;
+}
+
+}  // namespace subfdc::sim

@@ -1,0 +1,58 @@
+#pragma once
+// A scenario: everything one run of the basis and the "real" vehicle needs (vehicle, maneuver,
+// autopilot weights, sampling, faults, noise, integrator). SI units inside; the JSON form with
+// units in every name is api/'s business.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/actuators.h"
+#include "sim/autopilot.h"
+#include "sim/environment.h"
+#include "sim/faults.h"
+#include "sim/measurement_noise.h"
+#include "sim/ode_integrator.h"
+#include "sim/reference_maneuver.h"
+
+namespace subfdc::sim {
+
+/// Limits on what one scenario may ask for, so a request cannot run unbounded.
+inline constexpr double kMaxDurationS = 20000.0;
+inline constexpr double kMinSampleTimeS = 0.01;
+inline constexpr double kMaxSampleTimeS = 1.0;
+inline constexpr double kMinLengthM = 1.0;
+inline constexpr double kMaxLengthM = 200.0;
+inline constexpr std::size_t kMaxFaults = 16;
+
+struct Scenario {
+  std::string name = "custom";
+  double vehicle_length_m = 0.0;
+  SurfaceLimits surface_limits;
+  ActuatorDynamics actuator_dynamics;
+  /// Cubic weight-minus-buoyancy error; its neutral depth is the maneuver's initial depth.
+  double buoyancy_k1_per_m = 0.0, buoyancy_k2_per_m2 = 0.0, buoyancy_k3_per_m3 = 0.0;
+  ReferenceManeuver maneuver;
+  AutopilotWeights autopilot;
+  double sample_time_s = 0.125;
+  std::vector<Fault> faults;        ///< Injected into the real vehicle only.
+  std::vector<NoiseSpec> noise;     ///< On the real vehicle's measurements only.
+  std::uint64_t noise_seed = 1;
+  OdeIntegrator::Options integrator;
+
+  /// Number of samples, t = 0, dt, ..., duration (the last one included).
+  std::size_t SampleCount() const;
+  BuoyancyErrorModel BuoyancyError() const;
+  /// Throws std::invalid_argument with a message naming the field, its value and the rule.
+  void Validate() const;
+};
+
+/// Integrator settings of the default scenario: Adams with relative tolerance 1e-7 and absolute
+/// tolerances scaled to each state (tests/sim checks convergence against 1e-10).
+OdeIntegrator::Options DefaultIntegratorOptions();
+
+/// The paper's 12-knot maneuver (Section 3.A) on the default vehicle (README.md, "Vehicle
+/// length"): 200 ft to 600 ft while turning 120 deg to starboard, 1000 s at 0.125 s, no fault.
+Scenario PaperScenario();
+
+}  // namespace subfdc::sim

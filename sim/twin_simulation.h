@@ -1,0 +1,76 @@
+#pragma once
+// One run of the paper's experiment: the basis vehicle (healthy model, exact measurements) and the
+// "real" vehicle (faults, measurement noise) fly the same reference commands, each with its own
+// autopilot loop and integrator. Without noise, the two are identical bit for bit until the first
+// fault, because they execute the same operations on the same numbers.
+//
+// Each sample k at t_k = k dt: measure (noise added for the real vehicle), compute the autopilot
+// command, saturate it, jam any surface whose fault time has come (at its angle at that instant, or
+// at the fault's angle), then integrate to t_{k+1} with the command held. Every sample boundary,
+// and every fault time inside a sample, is an integrator restart point.
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "sim/autopilot.h"
+#include "sim/constant_speed_vehicle.h"
+#include "sim/scenario.h"
+
+namespace subfdc::sim {
+
+/// One vehicle at one sample time.
+struct VehicleSample {
+  Measurement measured;        ///< What the sensors report (noise included) and the autopilot uses.
+  Measurement true_measured;   ///< The same variables without noise.
+  Vector6 nu;                  ///< Body velocity [u v w p q r].
+  Vector6 eta;                 ///< Position and attitude [x y z phi theta psi].
+  SurfaceAngles commanded_rad; ///< Autopilot command after saturation.
+  SurfaceAngles applied_rad;   ///< Deflection acting at t_s (a jammed surface holds its angle).
+};
+
+struct Sample {
+  std::size_t index = 0;
+  double t_s = 0.0;
+  Measurement reference;
+  VehicleSample basis;
+  VehicleSample real;
+};
+
+class VehicleLoop;
+
+class TwinSimulation {
+ public:
+  /// Validates the scenario (std::invalid_argument naming the field) and designs the autopilot.
+  explicit TwinSimulation(const Scenario& scenario);
+  ~TwinSimulation();
+  TwinSimulation(const TwinSimulation&) = delete;
+  TwinSimulation& operator=(const TwinSimulation&) = delete;
+
+  const Scenario& scenario() const { return scenario_; }
+  const AutopilotDesign& autopilot() const { return autopilot_; }
+  std::size_t sample_count() const { return sample_count_; }
+  bool done() const { return next_index_ >= sample_count_; }
+
+  /// The next sample; afterwards both vehicles have been integrated to the following sample time.
+  /// Throws std::logic_error when done, OdeIntegrationError or std::domain_error if a vehicle's
+  /// motion leaves the model's domain.
+  Sample Step();
+
+ private:
+  Scenario scenario_;
+  NpsAuvModel model_;
+  ConstantSpeedVehicle vehicle_;
+  AutopilotDesign autopilot_;
+  std::size_t sample_count_;
+  std::size_t next_index_ = 0;
+  std::unique_ptr<VehicleLoop> basis_;
+  std::unique_ptr<VehicleLoop> real_;
+};
+
+/// Runs the whole scenario. `on_sample` (optional) sees each sample as it is made and may return
+/// false to stop early; the samples so far are returned.
+std::vector<Sample> SimulateScenario(const Scenario& scenario,
+                                     const std::function<bool(const Sample&)>& on_sample = {});
+
+}  // namespace subfdc::sim
