@@ -11,7 +11,9 @@ namespace subfdc::sim {
 
 enum class Surface : int { kRudder = 0, kSternPlane = 1, kBowPlane = 2 };
 inline constexpr int kSurfaceCount = 3;
-inline constexpr int Index(Surface s) { return static_cast<int>(s); }
+inline constexpr int Index(Surface s) {
+  return static_cast<int>(s);
+}
 
 /// One value per surface, indexed by Surface [rad].
 using SurfaceAngles = std::array<double, kSurfaceCount>;
@@ -26,8 +28,8 @@ struct SurfaceLimits {
 /// it follows delta_dot = clamp((command - delta) / T, -rate, +rate) within the sample. The paper
 /// models neither, so both are off by default.
 struct ActuatorDynamics {
-  double time_constant_s = 0.0;  ///< 0: none.
-  double rate_limit_rad_s = 0.0; ///< 0: none.
+  double time_constant_s = 0.0;   ///< 0: none.
+  double rate_limit_rad_s = 0.0;  ///< 0: none.
 };
 
 }  // namespace subfdc::sim

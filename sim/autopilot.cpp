@@ -11,16 +11,18 @@ namespace subfdc::sim {
 
 namespace {
 
-double WrapAngle(double a) { return std::remainder(a, 2.0 * kPi); }
+double WrapAngle(double a) {
+  return std::remainder(a, 2.0 * kPi);
+}
 
 }  // namespace
 
 void AutopilotWeights::Validate() const {
   for (int i = 0; i < kMeasuredVariableCount; ++i) {
     if (!(max_error(i) > 0.0) || !std::isfinite(max_error(i))) {
-      throw std::invalid_argument("autopilot max error of " + std::string(kMeasuredVariableKeys[i]) +
-                                  " is " + std::to_string(max_error(i)) +
-                                  ": it must be finite and positive");
+      throw std::invalid_argument(
+          "autopilot max error of " + std::string(kMeasuredVariableKeys[i]) + " is " +
+          std::to_string(max_error(i)) + ": it must be finite and positive");
     }
   }
   for (int s = 0; s < kSurfaceCount; ++s) {
@@ -59,10 +61,10 @@ AutopilotDesign DesignAutopilot(const ConstantSpeedVehicle& vehicle, double dept
   vertical_errors << weights.max_error.head<4>();
   vertical_inputs << weights.max_deflection_rad[Index(Surface::kSternPlane)],
       weights.max_deflection_rad[Index(Surface::kBowPlane)];
-  const LqrWeights vw = BrysonWeights(vertical_errors, vertical_inputs);
-  const Eigen::MatrixXd q_state = vert.C.transpose() * vw.Q * vert.C;
+  const LqrWeights on_measurements = BrysonWeights(vertical_errors, vertical_inputs);
+  design.vertical_weights = {vert.C.transpose() * on_measurements.Q * vert.C, on_measurements.R};
   design.vertical_lqr = DesignDiscreteLqr(design.vertical_plant.A, design.vertical_plant.B,
-                                          q_state, vw.R);
+                                          design.vertical_weights.Q, design.vertical_weights.R);
   design.vertical_gain = design.vertical_lqr.K * vert.C.inverse();
 
   // Horizontal: state [v p r phi psi]; v unweighted and, unmeasured, dropped from the gain.
@@ -75,10 +77,11 @@ AutopilotDesign DesignAutopilot(const ConstantSpeedVehicle& vehicle, double dept
       weights.max_error(Index(MeasuredVariable::kRoll)),
       weights.max_error(Index(MeasuredVariable::kYaw));
   horizontal_inputs << weights.max_deflection_rad[Index(Surface::kRudder)];
-  const LqrWeights hw = BrysonWeights(horizontal_errors, horizontal_inputs);
+  design.horizontal_weights = BrysonWeights(horizontal_errors, horizontal_inputs);
   design.horizontal_lqr =
-      DesignDiscreteLqr(design.horizontal_plant.A, design.horizontal_plant.B, hw.Q, hw.R);
-  const Eigen::MatrixXd& k = design.horizontal_lqr.K;  // columns v p r phi psi
+      DesignDiscreteLqr(design.horizontal_plant.A, design.horizontal_plant.B,
+                        design.horizontal_weights.Q, design.horizontal_weights.R);
+  const Eigen::MatrixXd& k = design.horizontal_lqr.K;            // columns v p r phi psi
   design.horizontal_gain << k(0, 3), k(0, 4), k(0, 1), k(0, 2);  // phi psi p r
   Eigen::MatrixXd flown_gain = k;
   flown_gain(0, 0) = 0.0;

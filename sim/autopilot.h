@@ -22,8 +22,8 @@ namespace subfdc::sim {
 
 /// Bryson weights. Invariants: every entry finite and positive.
 struct AutopilotWeights {
-  Measurement max_error;            ///< Per measured variable, SI (m, rad, m/s, rad/s).
-  SurfaceAngles max_deflection_rad; ///< Per surface.
+  Measurement max_error;             ///< Per measured variable, SI (m, rad, m/s, rad/s).
+  SurfaceAngles max_deflection_rad;  ///< Per surface.
 
   /// Throws std::invalid_argument naming the entry that is not finite and positive.
   void Validate() const;
@@ -37,6 +37,8 @@ struct AutopilotDesign {
   Eigen::Matrix<double, 1, 4> horizontal_gain;  ///< [rudder] from [phi psi p r] errors.
   DiscreteStateSpace vertical_plant;
   DiscreteStateSpace horizontal_plant;
+  LqrWeights vertical_weights;    ///< Q on [w q z theta] (= C' Q_y C), R on [delta_s delta_b].
+  LqrWeights horizontal_weights;  ///< Q on [v p r phi psi], R on [delta_r].
   LqrGain vertical_lqr;
   LqrGain horizontal_lqr;
   /// Eigenvalues of the horizontal loop as flown (sway gain dropped); |z| < 1 when stable.

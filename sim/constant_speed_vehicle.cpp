@@ -39,8 +39,9 @@ ConstantSpeedState ConstantSpeedVehicle::Derivative(const ConstantSpeedState& x,
   const Vector6 eta = x.segment<6>(kNorth);
   const double bow = x(kBowPlaneState);
   const SurfaceDeflections delta{x(kRudderState), x(kSternPlaneState), bow, bow};
-  const Vector6 tau = model_.TotalForce(nu, eta(3), eta(4), delta, PropellerState{},
-                                        buoyancy_error_.WeightMinusBuoyancy(eta(2), model_.vehicle().weight_n));
+  const Vector6 tau =
+      model_.TotalForce(nu, eta(3), eta(4), delta, PropellerState{},
+                        buoyancy_error_.WeightMinusBuoyancy(eta(2), model_.vehicle().weight_n));
 
   // Rows 1..5 of M nu_dot = tau with u_dot = -(v v_dot + w w_dot) / u substituted.
   const Matrix6& m = model_.MassMatrix();

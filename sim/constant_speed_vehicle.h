@@ -23,22 +23,33 @@ using ConstantSpeedState = Eigen::Matrix<double, kConstantSpeedStateSize, 1>;
 
 /// Index of the first element of each part of ConstantSpeedState.
 enum ConstantSpeedIndex : int {
-  kSway = 0, kHeave, kRollRate, kPitchRate, kYawRate,
-  kNorth, kEast, kDown, kRoll, kPitch, kYaw,
-  kRudderState, kSternPlaneState, kBowPlaneState,
+  kSway = 0,
+  kHeave,
+  kRollRate,
+  kPitchRate,
+  kYawRate,
+  kNorth,
+  kEast,
+  kDown,
+  kRoll,
+  kPitch,
+  kYaw,
+  kRudderState,
+  kSternPlaneState,
+  kBowPlaneState,
 };
 
 /// What drives the actuator states within one sample.
 struct ActuatorInput {
-  SurfaceAngles command_rad{};       ///< Saturated commands.
+  SurfaceAngles command_rad{};  ///< Saturated commands.
   std::array<bool, kSurfaceCount> jammed{};
 };
 
 class ConstantSpeedVehicle {
  public:
   /// Throws std::invalid_argument unless speed is finite and positive.
-  ConstantSpeedVehicle(const NpsAuvModel& model, double speed_m_s, BuoyancyErrorModel buoyancy_error,
-                       ActuatorDynamics dynamics);
+  ConstantSpeedVehicle(const NpsAuvModel& model, double speed_m_s,
+                       BuoyancyErrorModel buoyancy_error, ActuatorDynamics dynamics);
 
   double speed_m_s() const { return speed_; }
   const NpsAuvModel& model() const { return model_; }

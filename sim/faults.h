@@ -13,18 +13,24 @@ enum class FaultKind { kSternPlaneJam, kRudderJam, kBowPlaneJam };
 
 inline constexpr std::string_view FaultKindName(FaultKind kind) {
   switch (kind) {
-    case FaultKind::kSternPlaneJam: return "stern_plane_jam";
-    case FaultKind::kRudderJam: return "rudder_jam";
-    case FaultKind::kBowPlaneJam: return "bow_plane_jam";
+    case FaultKind::kSternPlaneJam:
+      return "stern_plane_jam";
+    case FaultKind::kRudderJam:
+      return "rudder_jam";
+    case FaultKind::kBowPlaneJam:
+      return "bow_plane_jam";
   }
   return "unknown";
 }
 
 inline constexpr Surface JammedSurface(FaultKind kind) {
   switch (kind) {
-    case FaultKind::kSternPlaneJam: return Surface::kSternPlane;
-    case FaultKind::kRudderJam: return Surface::kRudder;
-    case FaultKind::kBowPlaneJam: return Surface::kBowPlane;
+    case FaultKind::kSternPlaneJam:
+      return Surface::kSternPlane;
+    case FaultKind::kRudderJam:
+      return Surface::kRudder;
+    case FaultKind::kBowPlaneJam:
+      return Surface::kBowPlane;
   }
   return Surface::kRudder;
 }

@@ -21,8 +21,8 @@ using FullSurgeInput = Eigen::Matrix<double, 5, 1>;
 /// Actuator limits (four surfaces [rad], propeller [rpm]) and the common lag time constant [s].
 /// Defaults are the reference implementation's: 20 deg on every surface, 1500 rpm, 0.1 s.
 struct FullSurgeActuators {
-  FullSurgeInput limits = (FullSurgeInput() << 20.0 * kDegToRad, 20.0 * kDegToRad,
-                           20.0 * kDegToRad, 20.0 * kDegToRad, 1500.0)
+  FullSurgeInput limits = (FullSurgeInput() << 20.0 * kDegToRad, 20.0 * kDegToRad, 20.0 * kDegToRad,
+                           20.0 * kDegToRad, 1500.0)
                               .finished();
   double time_constant_s = 0.1;
 };
@@ -30,7 +30,8 @@ struct FullSurgeActuators {
 /// dx/dt of the 17-state model. `buoyancy_error` adds a depth-dependent weight minus buoyancy
 /// (zero in the reference).
 FullSurgeState FullSurgeDerivative(const NpsAuvModel& model, const FullSurgeState& x,
-                                   const FullSurgeInput& ui, const FullSurgeActuators& actuators = {},
+                                   const FullSurgeInput& ui,
+                                   const FullSurgeActuators& actuators = {},
                                    const BuoyancyErrorModel& buoyancy_error = {});
 
 }  // namespace subfdc::sim

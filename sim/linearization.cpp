@@ -67,9 +67,15 @@ LinearizedPlanes LinearizeStraightAndLevel(const ConstantSpeedVehicle& vehicle, 
       for (int c : cols) worst = std::max(worst, std::abs(j.f(r, c)));
     return worst;
   };
-  planes.cross_coupling =
-      std::max({coupling(kVerticalStates, kHorizontalStates), coupling(kVerticalStates, kHorizontalInputs),
-                coupling(kHorizontalStates, kVerticalStates), coupling(kHorizontalStates, kVerticalInputs)});
+  const double in_plane = std::max({coupling(kVerticalStates, kVerticalStates),
+                                    coupling(kVerticalStates, kVerticalInputs),
+                                    coupling(kHorizontalStates, kHorizontalStates),
+                                    coupling(kHorizontalStates, kHorizontalInputs)});
+  planes.cross_coupling = std::max({coupling(kVerticalStates, kHorizontalStates),
+                                    coupling(kVerticalStates, kHorizontalInputs),
+                                    coupling(kHorizontalStates, kVerticalStates),
+                                    coupling(kHorizontalStates, kVerticalInputs)}) /
+                          in_plane;
   return planes;
 }
 

@@ -22,7 +22,9 @@ struct PlaneLinearization {
 struct LinearizedPlanes {
   PlaneLinearization vertical;
   PlaneLinearization horizontal;
-  /// Largest entry of the cross-plane blocks of the full Jacobian: ~0 when the planes decouple.
+  /// Largest entry of the cross-plane blocks of the full Jacobian over the largest in-plane
+  /// entry. Not zero: the products of inertia (I_xy, I_yz, I_xz of Table I) couple the planes
+  /// weakly through the mass matrix; the per-plane design neglects that coupling.
   double cross_coupling = 0.0;
 };
 

@@ -27,14 +27,16 @@ using Measurement = Eigen::Matrix<double, kMeasuredVariableCount, 1>;
 
 /// SI names (`depth_m`, `pitch_rad`, ...), in the order of MeasuredVariable.
 inline constexpr std::array<std::string_view, kMeasuredVariableCount> kMeasuredVariableNames = {
-    "depth_m", "pitch_rad", "depth_rate_m_s", "pitch_rate_rad_s",
-    "roll_rad", "yaw_rad",  "roll_rate_rad_s", "yaw_rate_rad_s"};
+    "depth_m",  "pitch_rad", "depth_rate_m_s",  "pitch_rate_rad_s",
+    "roll_rad", "yaw_rad",   "roll_rate_rad_s", "yaw_rate_rad_s"};
 
 /// Short names without units (`depth`, `pitch`, `depth_rate`, ...), in the same order.
 inline constexpr std::array<std::string_view, kMeasuredVariableCount> kMeasuredVariableKeys = {
     "depth", "pitch", "depth_rate", "pitch_rate", "roll", "yaw", "roll_rate", "yaw_rate"};
 
-inline constexpr int Index(MeasuredVariable v) { return static_cast<int>(v); }
+inline constexpr int Index(MeasuredVariable v) {
+  return static_cast<int>(v);
+}
 
 /// The variable whose short key is `key`, if any.
 inline std::optional<MeasuredVariable> MeasuredVariableFromKey(std::string_view key) {

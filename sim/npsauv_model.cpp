@@ -12,7 +12,9 @@ Eigen::Matrix3d Skew(const Eigen::Vector3d& a) {
   return s;
 }
 
-double Sign(double x) { return (x > 0.0) - (x < 0.0); }
+double Sign(double x) {
+  return (x > 0.0) - (x < 0.0);
+}
 
 }  // namespace
 
@@ -31,15 +33,15 @@ NpsAuvModel::NpsAuvModel(const VehicleDefinition& vehicle, double water_density_
   const Eigen::Vector3d r_g(v.x_g_m, v.y_g_m, v.z_g_m);
   Eigen::Matrix3d inertia;
   inertia << v.i_x_kgm2, -v.i_xy_kgm2, -v.i_xz_kgm2,  //
-      -v.i_xy_kgm2, v.i_y_kgm2, -v.i_yz_kgm2,          //
+      -v.i_xy_kgm2, v.i_y_kgm2, -v.i_yz_kgm2,         //
       -v.i_xz_kgm2, -v.i_yz_kgm2, v.i_z_kgm2;
   Matrix6 rigid_body;
-  rigid_body << mass_kg_ * Eigen::Matrix3d::Identity(), -mass_kg_ * Skew(r_g),
-      mass_kg_ * Skew(r_g), inertia;
+  rigid_body << mass_kg_ * Eigen::Matrix3d::Identity(), -mass_kg_ * Skew(r_g), mass_kg_ * Skew(r_g),
+      inertia;
 
   const auto& h = v.hydro;
   Matrix6 added;  // Non-dimensional, then scaled by rho/2 L^3 T M T with T = diag(1,1,1,L,L,L).
-  added << h.Xudot, 0, 0, 0, 0, 0,       //
+  added << h.Xudot, 0, 0, 0, 0, 0,         //
       0, h.Yvdot, 0, h.Ypdot, 0, h.Yrdot,  //
       0, 0, h.Zwdot, 0, h.Zqdot, 0,        //
       0, h.Kvdot, 0, h.Kpdot, 0, h.Krdot,  //
@@ -71,17 +73,20 @@ Vector6 NpsAuvModel::HydrodynamicForces(const Vector6& nu) const {
   const double u = nu(0), v = nu(1), w = nu(2), p = nu(3), q = nu(4), r = nu(5);
   const auto& h = vehicle_.hydro;
   Vector6 tau;
-  tau(0) = r2_ * (h.Xvv * v * v + h.Xww * w * w) + r3_ * (h.Xvr * v * r + h.Xwq * w * q + h.Xvp * v * p) +
+  tau(0) = r2_ * (h.Xvv * v * v + h.Xww * w * w) +
+           r3_ * (h.Xvr * v * r + h.Xwq * w * q + h.Xvp * v * p) +
            r4_ * (h.Xqq * q * q + h.Xrr * r * r + h.Xpr * p * r + h.Xpp * p * p);
   tau(1) = r2_ * (h.Yv * u * v + h.Yvw * v * w) +
            r3_ * (h.Yp * u * p + h.Yr * u * r + h.Yvq * v * q + h.Ywp * w * p + h.Ywr * w * r) +
            r4_ * (h.Ypq * p * q + h.Yqr * q * r);
-  tau(2) = r2_ * (h.Zw * w * u + h.Zvv * v * v) + r3_ * (h.Zq * u * q + h.Zvp * v * p + h.Zvr * v * r) +
+  tau(2) = r2_ * (h.Zw * w * u + h.Zvv * v * v) +
+           r3_ * (h.Zq * u * q + h.Zvp * v * p + h.Zvr * v * r) +
            r4_ * (h.Zpp * p * p + h.Zpr * p * r + h.Zrr * r * r);
   tau(3) = r3_ * (h.Kv * u * v + h.Kvw * v * w) +
            r4_ * (h.Kp * u * p + h.Kr * u * r + h.Kvq * v * q + h.Kwp * w * p + h.Kwr * w * r) +
            r5_ * (h.Kpq * p * q + h.Kqr * q * r);
-  tau(4) = r3_ * (h.Muw * u * w + h.Mvv * v * v) + r4_ * (h.Muq * u * q + h.Mvp * v * p + h.Mvr * v * r) +
+  tau(4) = r3_ * (h.Muw * u * w + h.Mvv * v * v) +
+           r4_ * (h.Muq * u * q + h.Mvp * v * p + h.Mvr * v * r) +
            r5_ * (h.Mpp * p * p + h.Mpr * p * r + h.Mrr * r * r);
   tau(5) = r3_ * (h.Nv * u * v + h.Nvw * v * w) +
            r4_ * (h.Np * u * p + h.Nr * u * r + h.Nvq * v * q + h.Nwp * w * p + h.Nwr * w * r) +
@@ -128,7 +133,8 @@ Vector6 NpsAuvModel::PropulsionForces(const Vector6& nu, const SurfaceDeflection
   const auto& h = vehicle_.hydro;
   const double ds = d.stern_plane_rad, uu = u * u, eps = propeller.epsilon;
   Vector6 tau;
-  tau(0) = r3_ * h.Xqdsn * u * q * ds * eps + r2_ * (h.Xwdsn * u * w * ds + h.Xdsdsn * uu * ds * ds) * eps +
+  tau(0) = r3_ * h.Xqdsn * u * q * ds * eps +
+           r2_ * (h.Xwdsn * u * w * ds + h.Xdsdsn * uu * ds * ds) * eps +
            r2_ * uu * propeller.surge_coefficient;
   tau(1) = 0.0;
   tau(2) = r3_ * h.Zqn * u * q * eps + r2_ * (h.Zwn * u * w + h.Zdsn * uu * ds) * eps;
@@ -184,8 +190,8 @@ Vector6 NpsAuvModel::TotalForce(const Vector6& nu, double roll_rad, double pitch
                                 double weight_minus_buoyancy_n) const {
   const double weight = vehicle_.weight_n;
   const double buoyancy = vehicle_.buoyancy_n - weight_minus_buoyancy_n;
-  return SurfaceForces(nu, delta) + PropulsionForces(nu, delta, propeller) +
-         RigidBodyCoriolis(nu) + HydrodynamicForces(nu) + CrossFlowDrag(nu) +
+  return SurfaceForces(nu, delta) + PropulsionForces(nu, delta, propeller) + RigidBodyCoriolis(nu) +
+         HydrodynamicForces(nu) + CrossFlowDrag(nu) +
          Restoring(weight, buoyancy, roll_rad, pitch_rad);
 }
 
@@ -200,7 +206,7 @@ Vector6 NpsAuvModel::Kinematics(const Vector6& eta, const Vector6& nu) {
       -sth, cth * sphi, cth * cphi;
   Eigen::Matrix3d angular;
   angular << 1.0, sphi * sth / cth, cphi * sth / cth,  //
-      0.0, cphi, -sphi,                                 //
+      0.0, cphi, -sphi,                                //
       0.0, sphi / cth, cphi / cth;
   Vector6 eta_dot;
   eta_dot << rotation * nu.head<3>(), angular * nu.tail<3>();

@@ -46,7 +46,8 @@ struct PropellerState {
 /// member functions are pure, so one model may serve many threads.
 class NpsAuvModel {
  public:
-  explicit NpsAuvModel(const VehicleDefinition& vehicle, double water_density_kg_m3 = kSeaWaterDensity,
+  explicit NpsAuvModel(const VehicleDefinition& vehicle,
+                       double water_density_kg_m3 = kSeaWaterDensity,
                        double gravity_m_s2 = kGravity);
 
   const VehicleDefinition& vehicle() const { return vehicle_; }

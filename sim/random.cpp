@@ -15,7 +15,9 @@ std::uint64_t SplitMix64(std::uint64_t& state) {
   return z ^ (z >> 31);
 }
 
-std::uint64_t RotateLeft(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+std::uint64_t RotateLeft(std::uint64_t x, int k) {
+  return (x << k) | (x >> (64 - k));
+}
 
 }  // namespace
 
@@ -35,7 +37,9 @@ std::uint64_t RandomStream::NextBits() {
   return result;
 }
 
-double RandomStream::NextUniform() { return static_cast<double>(NextBits() >> 11) * 0x1.0p-53; }
+double RandomStream::NextUniform() {
+  return static_cast<double>(NextBits() >> 11) * 0x1.0p-53;
+}
 
 double RandomStream::NextGaussian() {
   if (has_spare_) {

@@ -60,7 +60,8 @@ void ReferenceManeuver::Validate() const {
   const double peak_dive_rate = 2.0 * std::abs(depth_m.change) / (depth_m.end_s - depth_m.start_s);
   if (!(peak_dive_rate < 0.5 * speed_m_s)) {
     throw std::invalid_argument("depth reference: peak dive rate " +
-                                std::to_string(peak_dive_rate) + " m/s must stay below half the speed (" +
+                                std::to_string(peak_dive_rate) +
+                                " m/s must stay below half the speed (" +
                                 std::to_string(0.5 * speed_m_s) + " m/s, a 30 deg pitch)");
   }
 }
@@ -73,7 +74,8 @@ Measurement ReferenceManeuver::At(double t) const {
   ref(Index(MeasuredVariable::kDepth)) = depth_m.Value(t);
   ref(Index(MeasuredVariable::kPitch)) = -std::asin(sine);
   ref(Index(MeasuredVariable::kDepthRate)) = dive_rate;
-  ref(Index(MeasuredVariable::kPitchRate)) = -(dive_accel / speed_m_s) / std::sqrt(1.0 - sine * sine);
+  ref(Index(MeasuredVariable::kPitchRate)) =
+      -(dive_accel / speed_m_s) / std::sqrt(1.0 - sine * sine);
   ref(Index(MeasuredVariable::kYaw)) = heading_rad.Value(t);
   ref(Index(MeasuredVariable::kYawRate)) = heading_rad.Rate(t);
   return ref;

@@ -37,8 +37,8 @@ void Scenario::Validate() const {
   RequireRange("vehicle.length_m", vehicle_length_m, kMinLengthM, kMaxLengthM);
   static const char* kSurfaceNames[] = {"rudder", "stern_plane", "bow_plane"};
   for (int s = 0; s < kSurfaceCount; ++s) {
-    RequireRange(std::string("vehicle.limits.") + kSurfaceNames[s], surface_limits.max_deflection_rad[s],
-                 1e-3, kPi / 2.0);
+    RequireRange(std::string("vehicle.limits.") + kSurfaceNames[s],
+                 surface_limits.max_deflection_rad[s], 1e-3, kPi / 2.0);
   }
   RequireRange("vehicle.actuator.time_constant_s", actuator_dynamics.time_constant_s, 0.0, 10.0);
   RequireRange("vehicle.actuator.rate_limit_rad_s", actuator_dynamics.rate_limit_rad_s, 0.0, 100.0);
@@ -47,7 +47,8 @@ void Scenario::Validate() const {
   RequireRange("vehicle.buoyancy.k3_per_m3", buoyancy_k3_per_m3, -1e-6, 1e-6);
   RequireRange("maneuver.duration_s", maneuver.duration_s, sample_time_s, kMaxDurationS);
   RequireRange("maneuver.depth.initial_m", maneuver.depth_m.initial, 0.0, 1000.0);
-  RequireRange("maneuver.depth.final_m", maneuver.depth_m.initial + maneuver.depth_m.change, 0.0, 1000.0);
+  RequireRange("maneuver.depth.final_m", maneuver.depth_m.initial + maneuver.depth_m.change, 0.0,
+               1000.0);
   maneuver.Validate();
   autopilot.Validate();
   RequireRange("sample_time_s", sample_time_s, kMinSampleTimeS, kMaxSampleTimeS);

@@ -35,8 +35,8 @@ struct Scenario {
   ReferenceManeuver maneuver;
   AutopilotWeights autopilot;
   double sample_time_s = 0.125;
-  std::vector<Fault> faults;        ///< Injected into the real vehicle only.
-  std::vector<NoiseSpec> noise;     ///< On the real vehicle's measurements only.
+  std::vector<Fault> faults;     ///< Injected into the real vehicle only.
+  std::vector<NoiseSpec> noise;  ///< On the real vehicle's measurements only.
   std::uint64_t noise_seed = 1;
   OdeIntegrator::Options integrator;
 

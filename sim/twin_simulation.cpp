@@ -20,12 +20,13 @@ class VehicleLoop {
         dt_(scenario.sample_time_s),
         faults_(std::move(faults)),
         noise_(std::move(noise), scenario.noise_seed),
-        integrator_(kConstantSpeedStateSize,
-                    [this](double, const double* x, double* x_dot) {
-                      Eigen::Map<ConstantSpeedState> out(x_dot);
-                      out = vehicle_.Derivative(Eigen::Map<const ConstantSpeedState>(x), input_);
-                    },
-                    scenario.integrator),
+        integrator_(
+            kConstantSpeedStateSize,
+            [this](double, const double* x, double* x_dot) {
+              Eigen::Map<ConstantSpeedState> out(x_dot);
+              out = vehicle_.Derivative(Eigen::Map<const ConstantSpeedState>(x), input_);
+            },
+            scenario.integrator),
         state_(ConstantSpeedVehicle::Level(scenario.maneuver.depth_m.initial,
                                            scenario.maneuver.heading_rad.initial)) {
     std::sort(faults_.begin(), faults_.end(),

@@ -21,12 +21,12 @@ namespace subfdc::sim {
 
 /// One vehicle at one sample time.
 struct VehicleSample {
-  Measurement measured;        ///< What the sensors report (noise included) and the autopilot uses.
-  Measurement true_measured;   ///< The same variables without noise.
-  Vector6 nu;                  ///< Body velocity [u v w p q r].
-  Vector6 eta;                 ///< Position and attitude [x y z phi theta psi].
-  SurfaceAngles commanded_rad; ///< Autopilot command after saturation.
-  SurfaceAngles applied_rad;   ///< Deflection acting at t_s (a jammed surface holds its angle).
+  Measurement measured;       ///< What the sensors report (noise included) and the autopilot uses.
+  Measurement true_measured;  ///< The same variables without noise.
+  Vector6 nu;                 ///< Body velocity [u v w p q r].
+  Vector6 eta;                ///< Position and attitude [x y z phi theta psi].
+  SurfaceAngles commanded_rad;  ///< Autopilot command after saturation.
+  SurfaceAngles applied_rad;    ///< Deflection acting at t_s (a jammed surface holds its angle).
 };
 
 struct Sample {

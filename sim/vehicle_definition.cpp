@@ -50,31 +50,32 @@ constexpr NamedDouble kBodyFields[] = {
     {"prop_thrust_coefficient", &VehicleDefinition::prop_thrust_coefficient},
 };
 
-#define SUBFDC_HYDRO(name) {#name, &HydrodynamicDerivatives::name}
+#define SUBFDC_HYDRO(name) \
+  { #name, &HydrodynamicDerivatives::name }
 constexpr NamedHydro kHydroFields[] = {
-    SUBFDC_HYDRO(Xpp),   SUBFDC_HYDRO(Xqq),   SUBFDC_HYDRO(Xrr),   SUBFDC_HYDRO(Xpr),
-    SUBFDC_HYDRO(Xudot), SUBFDC_HYDRO(Xwq),   SUBFDC_HYDRO(Xvp),   SUBFDC_HYDRO(Xvr),
-    SUBFDC_HYDRO(Xqds),  SUBFDC_HYDRO(Xqdb2), SUBFDC_HYDRO(Xrdr),  SUBFDC_HYDRO(Xvv),
-    SUBFDC_HYDRO(Xww),   SUBFDC_HYDRO(Xvdr),  SUBFDC_HYDRO(Xwds),  SUBFDC_HYDRO(Xwdb2),
-    SUBFDC_HYDRO(Xdsds), SUBFDC_HYDRO(Xdrdr), SUBFDC_HYDRO(Xqdsn), SUBFDC_HYDRO(Xwdsn),
+    SUBFDC_HYDRO(Xpp),    SUBFDC_HYDRO(Xqq),   SUBFDC_HYDRO(Xrr),   SUBFDC_HYDRO(Xpr),
+    SUBFDC_HYDRO(Xudot),  SUBFDC_HYDRO(Xwq),   SUBFDC_HYDRO(Xvp),   SUBFDC_HYDRO(Xvr),
+    SUBFDC_HYDRO(Xqds),   SUBFDC_HYDRO(Xqdb2), SUBFDC_HYDRO(Xrdr),  SUBFDC_HYDRO(Xvv),
+    SUBFDC_HYDRO(Xww),    SUBFDC_HYDRO(Xvdr),  SUBFDC_HYDRO(Xwds),  SUBFDC_HYDRO(Xwdb2),
+    SUBFDC_HYDRO(Xdsds),  SUBFDC_HYDRO(Xdrdr), SUBFDC_HYDRO(Xqdsn), SUBFDC_HYDRO(Xwdsn),
     SUBFDC_HYDRO(Xdsdsn), SUBFDC_HYDRO(Ypdot), SUBFDC_HYDRO(Yrdot), SUBFDC_HYDRO(Ypq),
-    SUBFDC_HYDRO(Yqr),   SUBFDC_HYDRO(Yvdot), SUBFDC_HYDRO(Yp),    SUBFDC_HYDRO(Yr),
-    SUBFDC_HYDRO(Yvq),   SUBFDC_HYDRO(Ywp),   SUBFDC_HYDRO(Ywr),   SUBFDC_HYDRO(Yv),
-    SUBFDC_HYDRO(Yvw),   SUBFDC_HYDRO(Ydr),   SUBFDC_HYDRO(Zqdot), SUBFDC_HYDRO(Zpp),
-    SUBFDC_HYDRO(Zpr),   SUBFDC_HYDRO(Zrr),   SUBFDC_HYDRO(Zwdot), SUBFDC_HYDRO(Zq),
-    SUBFDC_HYDRO(Zvp),   SUBFDC_HYDRO(Zvr),   SUBFDC_HYDRO(Zw),    SUBFDC_HYDRO(Zvv),
-    SUBFDC_HYDRO(Zds),   SUBFDC_HYDRO(Zdb2),  SUBFDC_HYDRO(Zqn),   SUBFDC_HYDRO(Zwn),
-    SUBFDC_HYDRO(Zdsn),  SUBFDC_HYDRO(Kpdot), SUBFDC_HYDRO(Krdot), SUBFDC_HYDRO(Kpq),
-    SUBFDC_HYDRO(Kqr),   SUBFDC_HYDRO(Kvdot), SUBFDC_HYDRO(Kp),    SUBFDC_HYDRO(Kr),
-    SUBFDC_HYDRO(Kvq),   SUBFDC_HYDRO(Kwp),   SUBFDC_HYDRO(Kwr),   SUBFDC_HYDRO(Kv),
-    SUBFDC_HYDRO(Kvw),   SUBFDC_HYDRO(Kdb2),  SUBFDC_HYDRO(Kpn),   SUBFDC_HYDRO(Kprop),
-    SUBFDC_HYDRO(Mqdot), SUBFDC_HYDRO(Mpp),   SUBFDC_HYDRO(Mpr),   SUBFDC_HYDRO(Mrr),
-    SUBFDC_HYDRO(Mwdot), SUBFDC_HYDRO(Muq),   SUBFDC_HYDRO(Mvp),   SUBFDC_HYDRO(Mvr),
-    SUBFDC_HYDRO(Muw),   SUBFDC_HYDRO(Mvv),   SUBFDC_HYDRO(Mds),   SUBFDC_HYDRO(Mdb2),
-    SUBFDC_HYDRO(Mqn),   SUBFDC_HYDRO(Mwn),   SUBFDC_HYDRO(Mdsn),  SUBFDC_HYDRO(Npdot),
-    SUBFDC_HYDRO(Nrdot), SUBFDC_HYDRO(Npq),   SUBFDC_HYDRO(Nqr),   SUBFDC_HYDRO(Nvdot),
-    SUBFDC_HYDRO(Np),    SUBFDC_HYDRO(Nr),    SUBFDC_HYDRO(Nvq),   SUBFDC_HYDRO(Nwp),
-    SUBFDC_HYDRO(Nwr),   SUBFDC_HYDRO(Nv),    SUBFDC_HYDRO(Nvw),   SUBFDC_HYDRO(Ndr),
+    SUBFDC_HYDRO(Yqr),    SUBFDC_HYDRO(Yvdot), SUBFDC_HYDRO(Yp),    SUBFDC_HYDRO(Yr),
+    SUBFDC_HYDRO(Yvq),    SUBFDC_HYDRO(Ywp),   SUBFDC_HYDRO(Ywr),   SUBFDC_HYDRO(Yv),
+    SUBFDC_HYDRO(Yvw),    SUBFDC_HYDRO(Ydr),   SUBFDC_HYDRO(Zqdot), SUBFDC_HYDRO(Zpp),
+    SUBFDC_HYDRO(Zpr),    SUBFDC_HYDRO(Zrr),   SUBFDC_HYDRO(Zwdot), SUBFDC_HYDRO(Zq),
+    SUBFDC_HYDRO(Zvp),    SUBFDC_HYDRO(Zvr),   SUBFDC_HYDRO(Zw),    SUBFDC_HYDRO(Zvv),
+    SUBFDC_HYDRO(Zds),    SUBFDC_HYDRO(Zdb2),  SUBFDC_HYDRO(Zqn),   SUBFDC_HYDRO(Zwn),
+    SUBFDC_HYDRO(Zdsn),   SUBFDC_HYDRO(Kpdot), SUBFDC_HYDRO(Krdot), SUBFDC_HYDRO(Kpq),
+    SUBFDC_HYDRO(Kqr),    SUBFDC_HYDRO(Kvdot), SUBFDC_HYDRO(Kp),    SUBFDC_HYDRO(Kr),
+    SUBFDC_HYDRO(Kvq),    SUBFDC_HYDRO(Kwp),   SUBFDC_HYDRO(Kwr),   SUBFDC_HYDRO(Kv),
+    SUBFDC_HYDRO(Kvw),    SUBFDC_HYDRO(Kdb2),  SUBFDC_HYDRO(Kpn),   SUBFDC_HYDRO(Kprop),
+    SUBFDC_HYDRO(Mqdot),  SUBFDC_HYDRO(Mpp),   SUBFDC_HYDRO(Mpr),   SUBFDC_HYDRO(Mrr),
+    SUBFDC_HYDRO(Mwdot),  SUBFDC_HYDRO(Muq),   SUBFDC_HYDRO(Mvp),   SUBFDC_HYDRO(Mvr),
+    SUBFDC_HYDRO(Muw),    SUBFDC_HYDRO(Mvv),   SUBFDC_HYDRO(Mds),   SUBFDC_HYDRO(Mdb2),
+    SUBFDC_HYDRO(Mqn),    SUBFDC_HYDRO(Mwn),   SUBFDC_HYDRO(Mdsn),  SUBFDC_HYDRO(Npdot),
+    SUBFDC_HYDRO(Nrdot),  SUBFDC_HYDRO(Npq),   SUBFDC_HYDRO(Nqr),   SUBFDC_HYDRO(Nvdot),
+    SUBFDC_HYDRO(Np),     SUBFDC_HYDRO(Nr),    SUBFDC_HYDRO(Nvq),   SUBFDC_HYDRO(Nwp),
+    SUBFDC_HYDRO(Nwr),    SUBFDC_HYDRO(Nv),    SUBFDC_HYDRO(Nvw),   SUBFDC_HYDRO(Ndr),
     SUBFDC_HYDRO(Nprop),
 };
 #undef SUBFDC_HYDRO
@@ -145,7 +146,8 @@ VehicleDefinition ParseVehicleDefinition(std::string_view text, std::string_view
     const auto newline = text.find('\n');
     std::string_view line = text.substr(0, newline);
     text = newline == std::string_view::npos ? std::string_view{} : text.substr(newline + 1);
-    if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    if (const auto hash = line.find('#'); hash != std::string_view::npos)
+      line = line.substr(0, hash);
     line = Trim(line);
     if (line.empty()) continue;
     if (line.front() == '[') {
@@ -168,7 +170,8 @@ VehicleDefinition ParseVehicleDefinition(std::string_view text, std::string_view
   vehicle.name = std::string(source_name);
   auto take = [&](const char* key) -> double {
     const auto it = entries.find(key);
-    if (it == entries.end()) Fail(source_name, line_number, std::string("missing key '") + key + "'");
+    if (it == entries.end())
+      Fail(source_name, line_number, std::string("missing key '") + key + "'");
     const double value = ParseFiniteNumber(it->second.first, source_name, it->second.second, key);
     entries.erase(it);
     return value;
