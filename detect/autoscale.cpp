@@ -30,6 +30,14 @@ Scaling ComputeScaling(const Eigen::MatrixXd& basis_block, const Eigen::VectorXd
   s.stddev = ((basis_block.rowwise() - s.mean.transpose()).colwise().squaredNorm().transpose() /
               static_cast<double>(n - 1))
                  .cwiseSqrt();
+  // A column of identical values has spread exactly 0, but its computed mean can differ from the
+  // value by an ulp, leaving round-off residuals that a floor would then scale up. Pin both.
+  for (Eigen::Index j = 0; j < basis_block.cols(); ++j) {
+    if (basis_block.col(j).minCoeff() == basis_block.col(j).maxCoeff()) {
+      s.mean(j) = basis_block(0, j);
+      s.stddev(j) = 0.0;
+    }
+  }
   s.scale = s.stddev.cwiseMax(std_floor);
   s.zero_scale = (s.scale.array() == 0.0).any();
   return s;

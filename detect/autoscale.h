@@ -17,7 +17,8 @@ struct Scaling {
   bool zero_scale = false;
 };
 
-/// Means and sample standard deviations (n - 1) of each column of `basis_block`, with the
+/// Means and sample standard deviations (n - 1) of each column of `basis_block` (a column of
+/// identical values gets exactly that value as mean and exactly 0 as deviation), with the
 /// divisor floored column by column at `std_floor` (same units as the column, >= 0; pass the
 /// sensor resolution to keep round-off-sized spreads from being blown up to unit variance).
 /// Throws std::invalid_argument when the block has fewer than 2 rows or `std_floor` has the wrong

@@ -1,0 +1,56 @@
+// Cost of the T² detector: one block evaluation (two groups of two columns, n_obsv = 17) and
+// DetectAll over 8000 samples (1000 s at 0.125 s), with fixed n_var and with parallel analysis.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "detect/block_detector.h"
+#include "detect/block_evaluator.h"
+
+namespace {
+
+using subfdc::detect::DetectorConfig;
+
+Eigen::MatrixXd Maneuver(int n, double bend) {
+  Eigen::MatrixXd m(n, 4);
+  for (int i = 0; i < n; ++i) {
+    const double t = 0.125 * i, late = std::max(0.0, t - 500.0);
+    m.row(i) << 60.0 + 20.0 * std::sin(0.011 * t) + 0.5 * std::cos(0.13 * t) + bend * late * late,
+        -0.05 * std::cos(0.011 * t) + 0.01 * std::sin(0.29 * t),
+        0.02 * std::sin(0.021 * t) + 0.003 * std::cos(0.41 * t),
+        1.2 * std::sin(0.007 * t) + 0.05 * std::sin(0.17 * t);
+  }
+  return m;
+}
+
+DetectorConfig Config(bool parallel_analysis) {
+  DetectorConfig c;
+  c.groups = {{"vertical", "stern_plane_jam", {0, 1}}, {"horizontal", "rudder_jam", {2, 3}}};
+  if (parallel_analysis) c.components = subfdc::detect::ParallelAnalysis{20, 1};
+  return c;
+}
+
+void BM_EvaluateBlock(benchmark::State& state) {
+  const subfdc::detect::BlockEvaluator evaluator(Config(state.range(0) != 0), 4);
+  const Eigen::MatrixXd basis = Maneuver(17, 0.0), real = Maneuver(17, 0.0).array() + 1e-3;
+  for (auto _ : state) benchmark::DoNotOptimize(evaluator.Evaluate(basis, real));
+}
+BENCHMARK(BM_EvaluateBlock)->ArgName("parallel_analysis")->Arg(0)->Arg(1);
+
+void BM_DetectAll8000(benchmark::State& state) {
+  const int n = 8000;
+  const Eigen::MatrixXd basis = Maneuver(n, 0.0), real = Maneuver(n, 0.01);
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0.0, 0.125 * (n - 1));
+  const DetectorConfig config = Config(state.range(0) != 0);
+  for (auto _ : state) benchmark::DoNotOptimize(subfdc::detect::DetectAll(basis, real, t, config));
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_DetectAll8000)
+    ->ArgName("parallel_analysis")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,419 @@
+#include "cli/monitor_command.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+
+#include "cli/csv_table.h"
+#include "detect/block_detector.h"
+
+namespace subfdc::cli {
+namespace {
+
+// Bad flags or input: reported on stderr with exit status 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct GroupSpec {
+  std::string name, fault_class;
+  std::vector<std::string> columns;
+};
+
+struct Options {
+  std::string basis_path, data_path, rows_out, time_column, format = "csv";
+  std::vector<GroupSpec> groups;
+  std::optional<int> n_obsv, n_var;
+  std::optional<double> alpha;
+  bool parallel_analysis = false;
+  std::optional<int> pa_matrices;
+  std::optional<std::uint64_t> pa_seed;
+  int first_block_start = 0;
+  std::vector<std::pair<std::string, double>> std_floors;
+  bool help = false;
+};
+
+template <typename T>
+T ParseNumber(const std::string& flag, const std::string& text) {
+  T value{};
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end) {
+    throw UsageError(flag + " " + text + ": not a valid number");
+  }
+  if constexpr (std::is_floating_point_v<T>) {
+    if (!std::isfinite(value)) throw UsageError(flag + " " + text + ": must be finite");
+  }
+  return value;
+}
+
+std::vector<std::string> SplitOn(const std::string& s, char sep) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    const auto at = s.find(sep, start);
+    parts.push_back(s.substr(start, at - start));
+    if (at == std::string::npos) return parts;
+    start = at + 1;
+  }
+}
+
+// NAME=CLASS:col1,col2
+GroupSpec ParseGroup(const std::string& text) {
+  const auto eq = text.find('='), colon = text.find(':');
+  if (eq == std::string::npos || colon == std::string::npos || colon < eq || eq == 0 ||
+      colon == eq + 1 || colon + 1 == text.size()) {
+    throw UsageError("--group " + text + ": expected NAME=CLASS:COLUMN[,COLUMN...]");
+  }
+  GroupSpec g{text.substr(0, eq), text.substr(eq + 1, colon - eq - 1),
+              SplitOn(text.substr(colon + 1), ',')};
+  for (const auto& c : g.columns) {
+    if (c.empty()) throw UsageError("--group " + text + ": empty column name");
+  }
+  return g;
+}
+
+Options ParseOptions(const std::vector<std::string>& args) {
+  Options o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string flag = args[i], value;
+    bool has_inline_value = false;
+    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = flag.substr(eq + 1);
+      flag = flag.substr(0, eq);
+      has_inline_value = true;
+    }
+    auto next = [&]() -> std::string {
+      if (has_inline_value) return value;
+      if (i + 1 >= args.size()) throw UsageError(flag + ": missing value");
+      return args[++i];
+    };
+    if (flag == "--help" || flag == "-h") {
+      o.help = true;
+    } else if (flag == "--basis") {
+      o.basis_path = next();
+    } else if (flag == "--data") {
+      o.data_path = next();
+    } else if (flag == "--group") {
+      o.groups.push_back(ParseGroup(next()));
+    } else if (flag == "--n-obsv") {
+      o.n_obsv = ParseNumber<int>(flag, next());
+    } else if (flag == "--n-var") {
+      o.n_var = ParseNumber<int>(flag, next());
+    } else if (flag == "--parallel-analysis") {
+      if (has_inline_value) throw UsageError("--parallel-analysis takes no value");
+      o.parallel_analysis = true;
+    } else if (flag == "--pa-matrices") {
+      o.pa_matrices = ParseNumber<int>(flag, next());
+    } else if (flag == "--pa-seed") {
+      o.pa_seed = ParseNumber<std::uint64_t>(flag, next());
+    } else if (flag == "--alpha") {
+      o.alpha = ParseNumber<double>(flag, next());
+    } else if (flag == "--time-column") {
+      o.time_column = next();
+    } else if (flag == "--first-block-start") {
+      o.first_block_start = ParseNumber<int>(flag, next());
+    } else if (flag == "--std-floor") {
+      const std::string v = next();
+      const auto eq = v.rfind('=');
+      if (eq == std::string::npos || eq == 0) {
+        throw UsageError("--std-floor " + v + ": expected COLUMN=VALUE");
+      }
+      o.std_floors.emplace_back(v.substr(0, eq),
+                                ParseNumber<double>("--std-floor", v.substr(eq + 1)));
+    } else if (flag == "--format") {
+      o.format = next();
+      if (o.format != "csv" && o.format != "json") {
+        throw UsageError("--format " + o.format + ": expected csv or json");
+      }
+    } else if (flag == "--rows-out") {
+      o.rows_out = next();
+    } else {
+      throw UsageError("unknown argument " + args[i]);
+    }
+  }
+  if (o.help) return o;
+  if (o.basis_path.empty()) throw UsageError("--basis FILE is required");
+  if (o.data_path.empty()) throw UsageError("--data FILE is required");
+  if (o.groups.empty()) throw UsageError("at least one --group NAME=CLASS:COLUMNS is required");
+  if (!o.n_obsv) throw UsageError("--n-obsv N is required");
+  if (!o.alpha) throw UsageError("--alpha A is required (the paper uses 0.05 and 0.01)");
+  if (o.n_var.has_value() == o.parallel_analysis) {
+    throw UsageError("give exactly one of --n-var N and --parallel-analysis");
+  }
+  if (!o.parallel_analysis && (o.pa_matrices || o.pa_seed)) {
+    throw UsageError("--pa-matrices and --pa-seed need --parallel-analysis");
+  }
+  return o;
+}
+
+std::string Num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+std::string Opt(const std::optional<double>& x) {
+  return x ? Num(*x) : "";
+}
+
+struct Prepared {
+  Eigen::MatrixXd basis, data;
+  Eigen::VectorXd t_s;
+  std::vector<std::string> columns;  // Names of the matrix columns.
+  detect::DetectorConfig config;
+};
+
+Prepared Prepare(const Options& o) {
+  const CsvTable basis = ReadCsvFile(o.basis_path);
+  const CsvTable data = ReadCsvFile(o.data_path);
+  if (basis.rows.size() != data.rows.size()) {
+    throw UsageError("--basis has " + std::to_string(basis.rows.size()) + " rows but --data has " +
+                     std::to_string(data.rows.size()) +
+                     "; rows are paired by position and must match in number");
+  }
+  Prepared p;
+  std::map<std::string, int> index;
+  for (const GroupSpec& g : o.groups) {
+    detect::VariableGroup group{g.name, g.fault_class, {}};
+    for (const std::string& c : g.columns) {
+      auto [it, inserted] = index.try_emplace(c, static_cast<int>(p.columns.size()));
+      if (inserted) p.columns.push_back(c);
+      group.columns.push_back(it->second);
+    }
+    p.config.groups.push_back(std::move(group));
+  }
+  const auto n = static_cast<Eigen::Index>(basis.rows.size());
+  const auto k = static_cast<Eigen::Index>(p.columns.size());
+  p.basis.resize(n, k);
+  p.data.resize(n, k);
+  for (Eigen::Index j = 0; j < k; ++j) {
+    const int bj = basis.ColumnIndex(p.columns[j]), dj = data.ColumnIndex(p.columns[j]);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      p.basis(i, j) = basis.rows[i][bj];
+      p.data(i, j) = data.rows[i][dj];
+    }
+  }
+  p.t_s.resize(n);
+  if (o.time_column.empty()) {
+    for (Eigen::Index i = 0; i < n; ++i) p.t_s(i) = static_cast<double>(i);
+  } else {
+    const int tj = data.ColumnIndex(o.time_column);
+    for (Eigen::Index i = 0; i < n; ++i) p.t_s(i) = data.rows[i][tj];
+  }
+  p.config.n_obsv = *o.n_obsv;
+  p.config.alpha = *o.alpha;
+  p.config.first_block_start = o.first_block_start;
+  if (o.parallel_analysis) {
+    detect::ParallelAnalysis pa;
+    if (o.pa_matrices) pa.num_matrices = *o.pa_matrices;
+    if (o.pa_seed) pa.seed = *o.pa_seed;
+    p.config.components = pa;
+  } else {
+    p.config.components = detect::FixedComponents{*o.n_var};
+  }
+  p.config.std_floor = Eigen::VectorXd::Zero(k);
+  for (const auto& [column, value] : o.std_floors) {
+    const auto it = index.find(column);
+    if (it == index.end()) {
+      throw UsageError("--std-floor " + column + "=" + Num(value) +
+                       ": column is not in any --group");
+    }
+    p.config.std_floor(it->second) = value;
+  }
+  return p;
+}
+
+void WriteBlocksCsv(const detect::DetectionRun& run, const detect::DetectorConfig& c,
+                    std::ostream& out) {
+  out << "block,first_row,last_row,t_start_s,t_end_s";
+  for (const auto& g : c.groups) {
+    out << ',' << g.name << "_status," << g.name << "_n_var," << g.name << "_t2_sum," << g.name
+        << "_threshold," << g.name << "_exceeded";
+  }
+  out << ",decision,fault_class\n";
+  for (const auto& b : run.blocks) {
+    out << b.index << ',' << b.first_sample << ',' << b.last_sample << ',' << Num(b.t_start_s)
+        << ',' << Num(b.t_end_s);
+    for (const auto& g : b.groups) {
+      out << ',' << detect::ToString(g.status) << ',' << g.n_var << ',' << Opt(g.t2_sum) << ','
+          << Opt(g.threshold) << ',' << (g.exceeded ? 1 : 0);
+    }
+    out << ',' << detect::ToString(b.decision.kind) << ',' << b.decision.fault_class << '\n';
+  }
+}
+
+void WriteRowsCsv(const detect::DetectionRun& run, const Prepared& p, std::ostream& out) {
+  out << "row,t_s,block";
+  for (const auto& g : p.config.groups) out << ',' << g.name << "_t2";
+  out << '\n';
+  for (const auto& b : run.blocks) {
+    for (long r = b.first_sample; r <= b.last_sample; ++r) {
+      out << r << ',' << Num(p.t_s(r)) << ',' << b.index;
+      for (const auto& g : b.groups) {
+        out << ',';
+        if (g.row_t2.size()) out << Num(g.row_t2(r - b.first_sample));
+      }
+      out << '\n';
+    }
+  }
+}
+
+nlohmann::ordered_json ToJson(const detect::DetectionRun& run, const Prepared& p) {
+  using json = nlohmann::ordered_json;
+  const auto& c = p.config;
+  json groups = json::array();
+  for (const auto& g : c.groups) {
+    json cols = json::array();
+    for (int j : g.columns) cols.push_back(p.columns[j]);
+    groups.push_back({{"name", g.name}, {"fault_class", g.fault_class}, {"columns", cols}});
+  }
+  json components;
+  if (const auto* f = std::get_if<detect::FixedComponents>(&c.components)) {
+    components = {{"mode", "fixed"}, {"n_var", f->n_var}};
+  } else {
+    const auto& pa = std::get<detect::ParallelAnalysis>(c.components);
+    components = {
+        {"mode", "parallel_analysis"}, {"num_matrices", pa.num_matrices}, {"seed", pa.seed}};
+  }
+  json floors = json::object();
+  for (std::size_t j = 0; j < p.columns.size(); ++j) floors[p.columns[j]] = c.std_floor(j);
+  json blocks = json::array();
+  for (const auto& b : run.blocks) {
+    json gs = json::array();
+    for (std::size_t g = 0; g < b.groups.size(); ++g) {
+      const auto& r = b.groups[g];
+      json row_t2 = json::array();
+      for (Eigen::Index i = 0; i < r.row_t2.size(); ++i) row_t2.push_back(r.row_t2(i));
+      gs.push_back({{"name", c.groups[g].name},
+                    {"status", detect::ToString(r.status)},
+                    {"n_var", r.n_var},
+                    {"t2_sum", r.t2_sum ? json(*r.t2_sum) : json(nullptr)},
+                    {"threshold", r.threshold ? json(*r.threshold) : json(nullptr)},
+                    {"exceeded", r.exceeded},
+                    {"row_t2", row_t2}});
+    }
+    const bool fault = b.decision.kind == detect::DecisionKind::kFault;
+    blocks.push_back(
+        {{"index", b.index},
+         {"first_row", b.first_sample},
+         {"last_row", b.last_sample},
+         {"t_start_s", b.t_start_s},
+         {"t_end_s", b.t_end_s},
+         {"groups", gs},
+         {"decision",
+          {{"kind", detect::ToString(b.decision.kind)},
+           {"fault_class", fault ? json(b.decision.fault_class) : json(nullptr)},
+           {"group", fault ? json(c.groups[b.decision.group].name) : json(nullptr)}}}});
+  }
+  json detection = nullptr;
+  if (run.detection) {
+    detection = {{"block", run.detection->block_index},
+                 {"t_s", run.detection->t_s},
+                 {"fault_class", run.detection->fault_class},
+                 {"group", c.groups[run.detection->group].name}};
+  }
+  return {{"config",
+           {{"n_obsv", c.n_obsv},
+            {"alpha", c.alpha},
+            {"components", components},
+            {"first_block_start", c.first_block_start},
+            {"groups", groups},
+            {"std_floor", floors}}},
+          {"n_rows", p.basis.rows()},
+          {"blocks", blocks},
+          {"detection", detection}};
+}
+
+}  // namespace
+
+std::string MonitorUsage() {
+  return R"(usage: subfdc monitor --basis FILE --data FILE --group NAME=CLASS:COL[,COL...] [--group ...]
+                      --n-obsv N (--n-var N | --parallel-analysis [--pa-matrices M] [--pa-seed S])
+                      --alpha A [--time-column NAME] [--std-floor COL=VALUE ...]
+                      [--first-block-start ROW] [--format csv|json] [--rows-out FILE]
+
+Runs the block T^2 detector of the paper (Eqs. 1-7, Section 2.E) on data you bring: the basis
+(expected behaviour) and the new data, as CSV files with a header line. Rows are paired by
+position; both files must have the same number of rows and every column named in a group.
+
+  --basis FILE            basis vehicle's CSV
+  --data FILE             real vehicle's CSV
+  --group NAME=CLASS:COLS a variable group: its name, the fault class it signals, and its columns
+                          by header name, e.g. vertical=stern_plane_jam:depth,pitch (repeatable;
+                          any number of groups, which may share columns)
+  --n-obsv N              samples per block (must exceed each group's column count)
+  --n-var N               retained principal components (1 .. smallest group size), or
+  --parallel-analysis     choose n_var per block and group by parallel analysis, averaging the
+                          singular values of M autoscaled standard-normal matrices (--pa-matrices,
+                          default 20) drawn from seed S (--pa-seed, default 1)
+  --alpha A               significance level of the threshold, in (0, 1)
+  --time-column NAME      column of --data holding the sample time in seconds (strictly
+                          increasing); without it t_s is the row index
+  --std-floor COL=VALUE   least standard deviation used to scale COL, in its units (default 0; a
+                          basis block whose column has zero spread and a zero floor is undecidable)
+  --first-block-start ROW first row (0-based) of the first block; default 0. Blocks are
+                          consecutive; a trailing partial block is not evaluated.
+  --format csv|json       csv (default): the blocks table on stdout, the detection on stderr;
+                          json: one document on stdout with configuration, every block, per-row
+                          T^2 and the detection
+  --rows-out FILE         also write the per-row T^2 table (row,t_s,block,<group>_t2...) as CSV
+
+Blocks table columns: block, first_row, last_row, t_start_s, t_end_s, then per group
+<g>_status (ok|zero_variance|rank_deficient|non_finite), <g>_n_var, <g>_t2_sum (Eq. 5; empty unless
+ok), <g>_threshold (Eq. 6), <g>_exceeded, then decision (none|fault|undecidable) and fault_class.
+A decision picks the group with the largest margin T2_sum - threshold among those over threshold.
+Exit status: 0 on success (fault or not), 2 on bad flags or input, 1 on an internal error.
+)";
+}
+
+int RunMonitorCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    const Options o = ParseOptions(args);
+    if (o.help) {
+      out << MonitorUsage();
+      return 0;
+    }
+    const Prepared p = Prepare(o);
+    const detect::DetectionRun run = detect::DetectAll(p.basis, p.data, p.t_s, p.config);
+    if (!o.rows_out.empty()) {
+      std::ofstream rows(o.rows_out);
+      if (!rows) throw UsageError("--rows-out " + o.rows_out + ": cannot open for writing");
+      WriteRowsCsv(run, p, rows);
+      if (!rows.flush()) throw UsageError("--rows-out " + o.rows_out + ": write failed");
+    }
+    if (o.format == "json") {
+      out << ToJson(run, p).dump(2) << '\n';
+    } else {
+      WriteBlocksCsv(run, p.config, out);
+      if (run.detection) {
+        err << "subfdc monitor: detection at t_s = " << Num(run.detection->t_s) << " (block "
+            << run.detection->block_index << "): " << run.detection->fault_class << '\n';
+      } else {
+        err << "subfdc monitor: no detection in " << run.blocks.size() << " blocks\n";
+      }
+    }
+    return 0;
+  } catch (const UsageError& e) {
+    err << "subfdc monitor: " << e.what() << "\n(see subfdc monitor --help)\n";
+    return 2;
+  } catch (const CsvError& e) {
+    err << "subfdc monitor: " << e.what() << '\n';
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    err << "subfdc monitor: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    err << "subfdc monitor: internal error: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace subfdc::cli
