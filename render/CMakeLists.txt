@@ -1,1 +1,11 @@
-# The render part is built here once it exists (see the open issues).
+# render: offscreen figures (OSMesa + FreeType) written as PNG (libpng). Depends on neither sim/
+# nor detect/: it draws plain figure-input structs. Sources are every .cpp in this folder.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(Freetype REQUIRED)
+find_package(PNG REQUIRED)
+
+file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(subfdc_render STATIC ${RENDER_SOURCES})
+target_include_directories(subfdc_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(subfdc_render
+  PRIVATE PkgConfig::OSMESA Freetype::Freetype PNG::PNG subfdc_warnings)
