@@ -34,6 +34,12 @@ LqrWeights BrysonWeights(const Eigen::VectorXd& max_state_errors,
       throw std::invalid_argument(out.str());
     }
     weights.Q(i, i) = std::isinf(e) ? 0.0 : 1.0 / (e * e);
+    if (!std::isfinite(weights.Q(i, i))) {
+      std::ostringstream out;
+      out << "BrysonWeights: max_state_errors(" << i << ") = " << e
+          << " is so small that 1/e^2 overflows";
+      throw std::invalid_argument(out.str());
+    }
   }
   for (Eigen::Index j = 0; j < max_inputs.size(); ++j) {
     const double u = max_inputs(j);
@@ -44,6 +50,12 @@ LqrWeights BrysonWeights(const Eigen::VectorXd& max_state_errors,
       throw std::invalid_argument(out.str());
     }
     weights.R(j, j) = 1.0 / (u * u);
+    if (!std::isfinite(weights.R(j, j))) {
+      std::ostringstream out;
+      out << "BrysonWeights: max_inputs(" << j << ") = " << u
+          << " is so small that 1/u^2 overflows";
+      throw std::invalid_argument(out.str());
+    }
   }
   return weights;
 }
