@@ -108,6 +108,8 @@ struct OdeIntegrator::Impl {
   bool started = false;
   bool failed = false;
   std::exception_ptr rhs_exception;
+  long nonfinite_derivatives = 0;  // In the current AdvanceTo.
+  double first_nonfinite_t_s = 0.0;
   std::string last_error_message;
   Statistics totals;  // Folded in from CVODE's counters at each ReInit.
 
@@ -145,7 +147,10 @@ struct OdeIntegrator::Impl {
     }
     const double* derivative = N_VGetArrayPointer(xdot);
     for (int i = 0; i < impl->n; ++i) {
-      if (!std::isfinite(derivative[i])) return 1;  // Recoverable: CVODE retries a smaller step.
+      if (!std::isfinite(derivative[i])) {
+        if (impl->nonfinite_derivatives++ == 0) impl->first_nonfinite_t_s = t_s;
+        return 1;  // Recoverable: CVODE retries with a smaller step.
+      }
     }
     return 0;
   }
@@ -283,6 +288,7 @@ void OdeIntegrator::AdvanceTo(double t_end_s, double* x) {
   if (t_end_s > impl.t_s) {
     void* mem = impl.cvode.get();
     impl.last_error_message.clear();
+    impl.nonfinite_derivatives = 0;
     impl.Check(CVodeSetStopTime(mem, t_end_s), "CVodeSetStopTime");
     realtype t_reached = impl.t_s;
     const int flag = CVode(mem, t_end_s, impl.state.get(), &t_reached, CV_NORMAL);
@@ -298,6 +304,10 @@ void OdeIntegrator::AdvanceTo(double t_end_s, double* x) {
           << " at t = " << t_reached << " s (integrating from " << impl.t_s << " s to " << t_end_s
           << " s)";
       if (!impl.last_error_message.empty()) out << ": " << impl.last_error_message;
+      if (impl.nonfinite_derivatives > 0) {
+        out << " (the rhs returned a non-finite derivative " << impl.nonfinite_derivatives
+            << " times, first at t = " << impl.first_nonfinite_t_s << " s)";
+      }
       throw OdeIntegrationError(out.str());
     }
     impl.t_s = t_end_s;
