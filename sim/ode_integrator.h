@@ -20,6 +20,9 @@ class OdeIntegrationError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Each integrator owns its own SUNContext and CVODE memory: separate instances may run on
+/// separate threads; one instance is not thread-safe. Results are a deterministic function of the
+/// sequence of calls. A moved-from integrator may only be destroyed or assigned to.
 class OdeIntegrator {
  public:
   /// Writes xdot = f(t_s, x); x and xdot point at state_size doubles. It may throw: the exception
