@@ -7,3 +7,7 @@ target_link_libraries(detect_bench PRIVATE subfdc_detect benchmark::benchmark su
 add_executable(render_bench render_bench.cpp ${PROJECT_SOURCE_DIR}/tests/render/demo_data.cpp)
 target_include_directories(render_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(render_bench PRIVATE subfdc_render benchmark::benchmark subfdc_warnings)
+
+# Numerical building blocks of sim/: one CVODE sample (Restart + AdvanceTo 0.125 s), DARE / LQR.
+add_executable(numerics_bench numerics_bench.cpp)
+target_link_libraries(numerics_bench PRIVATE subfdc_sim benchmark::benchmark subfdc_warnings)
