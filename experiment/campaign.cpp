@@ -1,0 +1,174 @@
+#include "experiment/campaign.h"
+
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace subfdc::experiment {
+
+namespace {
+
+sim::Fault JamAt(sim::FaultKind kind, double time_s) { return {kind, time_s, std::nullopt}; }
+
+CampaignRun Describe(const RunRequest& request) {
+  CampaignRun run;
+  if (const auto fault = FirstFault(request.scenario)) {
+    run.fault_kind = fault->kind;
+    run.fault_time_s = fault->time_s;
+  }
+  if (const auto* fixed = std::get_if<detect::FixedComponents>(&request.detector.components)) {
+    run.n_var = fixed->n_var;
+  }
+  run.n_obsv = request.detector.n_obsv;
+  run.alpha = request.detector.alpha;
+  if (!request.scenario.noise.empty()) run.noise_seed = request.scenario.noise_seed;
+  return run;
+}
+
+void Append(std::vector<PlannedRun>& plan, RunRequest request) {
+  if (plan.size() >= kMaxCampaignRuns) {
+    throw std::invalid_argument("campaign has more than " + std::to_string(kMaxCampaignRuns) +
+                                " runs");
+  }
+  CampaignRun run = Describe(request);
+  run.index = plan.size();
+  plan.push_back({std::move(request), std::move(run)});
+}
+
+void RequireFinite(const char* field, double value) {
+  if (!std::isfinite(value)) {
+    throw std::invalid_argument(std::string(field) + " = " + std::to_string(value) +
+                                ": must be a finite number");
+  }
+}
+
+}  // namespace
+
+std::vector<double> FaultTimeSweep::FaultTimes() const {
+  RequireFinite("sweep.first_fault_s", first_fault_s);
+  RequireFinite("sweep.last_fault_s", last_fault_s);
+  RequireFinite("sweep.step_s", step_s);
+  if (!(step_s > 0.0)) {
+    throw std::invalid_argument("sweep.step_s = " + std::to_string(step_s) + ": must be positive");
+  }
+  if (last_fault_s < first_fault_s) {
+    throw std::invalid_argument("sweep.last_fault_s = " + std::to_string(last_fault_s) +
+                                ": must not be before first_fault_s");
+  }
+  const double count = std::floor((last_fault_s - first_fault_s) / step_s + 1e-9) + 1.0;
+  if (count > static_cast<double>(kMaxCampaignRuns)) {
+    throw std::invalid_argument("sweep has " + std::to_string(count) + " fault times: at most " +
+                                std::to_string(kMaxCampaignRuns));
+  }
+  std::vector<double> times;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(count); ++i) {
+    times.push_back(first_fault_s + static_cast<double>(i) * step_s);  // no accumulated round-off
+  }
+  return times;
+}
+
+std::vector<PlannedRun> PlanSweep(const RunRequest& base, const FaultTimeSweep& sweep) {
+  std::vector<PlannedRun> plan;
+  for (const double t : sweep.FaultTimes()) {
+    RunRequest request = base;
+    request.scenario.faults = {JamAt(sweep.kind, t)};
+    Append(plan, std::move(request));
+  }
+  return plan;
+}
+
+std::vector<PlannedRun> PlanParameterStudy(const RunRequest& base, const ParameterStudy& study) {
+  std::vector<PlannedRun> plan;
+  for (const int n_var : study.n_var) {
+    for (const int extra : study.n_obsv_minus_n_var) {
+      for (const double alpha : study.alpha) {
+        RunRequest request = base;
+        request.scenario.faults = {JamAt(study.kind, study.fault_time_s)};
+        request.detector.components = detect::FixedComponents{n_var};
+        request.detector.n_obsv = n_var + extra;
+        request.detector.alpha = alpha;
+        Append(plan, std::move(request));
+      }
+    }
+  }
+  return plan;
+}
+
+std::vector<PlannedRun> PlanNoiseStudy(const RunRequest& base, const NoiseStudy& study) {
+  if (study.seeds < 1) {
+    throw std::invalid_argument("noise_study.seeds = " + std::to_string(study.seeds) +
+                                ": must be at least 1");
+  }
+  if (base.scenario.noise.empty()) {
+    throw std::invalid_argument("noise_study: the base scenario has no measurement noise");
+  }
+  std::vector<PlannedRun> plan;
+  for (int i = 0; i < study.seeds; ++i) {
+    for (const auto& kind : study.cases) {
+      RunRequest request = base;
+      request.scenario.noise_seed = study.first_seed + static_cast<std::uint64_t>(i);
+      request.scenario.faults.clear();
+      if (kind) request.scenario.faults = {JamAt(*kind, study.fault_time_s)};
+      Append(plan, std::move(request));
+    }
+  }
+  return plan;
+}
+
+CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& options) {
+  if (plan.empty()) throw std::invalid_argument("campaign has no runs");
+  if (plan.size() > kMaxCampaignRuns) {
+    throw std::invalid_argument("campaign has " + std::to_string(plan.size()) +
+                                " runs: at most " + std::to_string(kMaxCampaignRuns));
+  }
+  for (const auto& p : plan) p.request.Validate();
+
+  CampaignResult result;
+  result.planned_runs = plan.size();
+  std::vector<std::optional<CampaignRun>> finished(plan.size());
+  std::atomic<std::size_t> next{0};
+  std::size_t done = 0;
+  std::mutex progress_mutex;
+  const auto cancelled = [&] {
+    return options.cancel && options.cancel->load(std::memory_order_relaxed);
+  };
+
+  auto worker = [&] {
+    RunOptions run_options;
+    run_options.keep_samples = false;
+    run_options.stop_at_detection = true;
+    run_options.cancel = options.cancel;
+    for (std::size_t i = next++; i < plan.size() && !cancelled(); i = next++) {
+      CampaignRun run = plan[i].run;
+      try {
+        const RunResult r = RunExperiment(plan[i].request, run_options);
+        if (r.cancelled) break;
+        run.record = r.record;
+      } catch (const std::exception& e) {
+        run.error = e.what();
+      }
+      finished[i] = std::move(run);
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      ++done;
+      if (options.on_progress) options.on_progress(done, plan.size());
+    }
+  };
+  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(plan.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+
+  std::vector<detect::RunRecord> records;
+  for (auto& run : finished) {
+    if (!run) continue;
+    if (run->error.empty()) records.push_back(run->record);
+    result.runs.push_back(std::move(*run));
+  }
+  result.cancelled = result.runs.size() < plan.size();
+  result.summary = detect::Summarize(records);
+  return result;
+}
+
+}  // namespace subfdc::experiment

@@ -1,0 +1,91 @@
+#pragma once
+// Campaigns of the paper's Section 3: many independent runs of one base request, each changing
+// one thing, on a pool of threads. Results are stored by run index, so they do not depend on the
+// number of threads or on scheduling.
+//   Fault-time sweep (B.1, B.2): one jam per fault time, first..last by step.
+//   Parameter study (Fig. 4): a grid of n_var x (n_obsv - n_var) x alpha at one fault time.
+//   Noise study (3.C): N noise seeds for a stern plane jam, a rudder jam and no fault.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "detect/campaign_statistics.h"
+#include "experiment/run_experiment.h"
+
+namespace subfdc::experiment {
+
+/// Limits on one campaign, so a request cannot ask for unbounded work.
+inline constexpr std::size_t kMaxCampaignRuns = 100000;
+
+struct FaultTimeSweep {
+  sim::FaultKind kind = sim::FaultKind::kSternPlaneJam;
+  double first_fault_s = 50.0;
+  double last_fault_s = 600.0;
+  double step_s = 0.25;
+
+  /// Fault times first, first + step, ..., up to last (inclusive within 1e-9 s).
+  std::vector<double> FaultTimes() const;
+};
+
+struct ParameterStudy {
+  sim::FaultKind kind = sim::FaultKind::kSternPlaneJam;
+  double fault_time_s = 250.0;
+  std::vector<int> n_var = {1, 2};
+  std::vector<int> n_obsv_minus_n_var = {10, 15, 20, 25, 30, 40, 60};
+  std::vector<double> alpha = {0.05, 0.01};
+};
+
+struct NoiseStudy {
+  int seeds = 10;
+  std::uint64_t first_seed = 1;
+  double fault_time_s = 250.0;
+  /// The cases run for every seed; nullopt is the no-fault case.
+  std::vector<std::optional<sim::FaultKind>> cases = {sim::FaultKind::kSternPlaneJam,
+                                                      sim::FaultKind::kRudderJam, std::nullopt};
+};
+
+/// One run of a campaign: what it varied, and its record.
+struct CampaignRun {
+  std::size_t index = 0;
+  std::optional<sim::FaultKind> fault_kind;
+  std::optional<double> fault_time_s;
+  int n_var = 0;  ///< 0 with parallel analysis.
+  int n_obsv = 0;
+  double alpha = 0.0;
+  std::optional<std::uint64_t> noise_seed;
+  detect::RunRecord record;
+  std::string error;  ///< Non-empty when this run failed (the campaign goes on).
+};
+
+struct CampaignResult {
+  std::vector<CampaignRun> runs;  ///< In index order; runs not reached when cancelled are absent.
+  detect::CampaignSummary summary;
+  bool cancelled = false;
+  std::size_t planned_runs = 0;
+};
+
+struct CampaignOptions {
+  int threads = 2;
+  /// Called after each finished run with (finished, total), from worker threads, serialized.
+  std::function<void(std::size_t, std::size_t)> on_progress;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+/// The requests a campaign runs, in index order, each with its CampaignRun parameters filled.
+struct PlannedRun {
+  RunRequest request;
+  CampaignRun run;
+};
+std::vector<PlannedRun> PlanSweep(const RunRequest& base, const FaultTimeSweep& sweep);
+std::vector<PlannedRun> PlanParameterStudy(const RunRequest& base, const ParameterStudy& study);
+std::vector<PlannedRun> PlanNoiseStudy(const RunRequest& base, const NoiseStudy& study);
+
+/// Runs every planned run (each stops at its detection) and summarizes. Throws
+/// std::invalid_argument if the plan is empty, exceeds kMaxCampaignRuns, or a request is bad.
+CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& options = {});
+
+}  // namespace subfdc::experiment

@@ -1,0 +1,36 @@
+#include "experiment/detector_settings.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace subfdc::experiment {
+
+detect::DetectorConfig DetectorSettings::ToDetectorConfig() const {
+  detect::DetectorConfig config;
+  config.n_obsv = n_obsv;
+  config.components = components;
+  config.alpha = alpha;
+  for (const auto& g : groups) {
+    detect::VariableGroup group{g.name, g.fault_class, {}};
+    for (const auto v : g.variables) group.columns.push_back(sim::Index(v));
+    config.groups.push_back(std::move(group));
+  }
+  config.std_floor = std_floor;
+  return config;
+}
+
+void DetectorSettings::Validate() const {
+  ToDetectorConfig().Validate(sim::kMeasuredVariableCount);
+}
+
+DetectorSettings PaperDetectorSettings() {
+  using sim::MeasuredVariable;
+  DetectorSettings settings;
+  settings.groups = {
+      {"vertical", "stern_plane_jam", {MeasuredVariable::kDepth, MeasuredVariable::kPitch}},
+      {"horizontal", "rudder_jam", {MeasuredVariable::kRoll, MeasuredVariable::kYaw}},
+  };
+  return settings;
+}
+
+}  // namespace subfdc::experiment

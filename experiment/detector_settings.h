@@ -1,0 +1,39 @@
+#pragma once
+// The detector as the paper's experiment uses it: groups named by measured variable rather than
+// by column index, over the eight measured variables of sim/ in their fixed order.
+
+#include <string>
+#include <vector>
+
+#include "detect/detector_config.h"
+#include "sim/measured_variables.h"
+
+namespace subfdc::experiment {
+
+/// One variable group and the fault class it indicates (paper Section 2.E).
+struct GroupSpec {
+  std::string name;
+  std::string fault_class;
+  std::vector<sim::MeasuredVariable> variables;
+};
+
+struct DetectorSettings {
+  int n_obsv = 17;
+  detect::ComponentSelection components = detect::FixedComponents{2};
+  double alpha = 0.05;
+  std::vector<GroupSpec> groups;
+  /// Least standard deviation per measured variable when a basis block is scaled (SI units).
+  sim::Measurement std_floor = sim::Measurement::Zero();
+
+  /// The column-index form the detector takes; columns are Index(MeasuredVariable).
+  detect::DetectorConfig ToDetectorConfig() const;
+  /// Throws std::invalid_argument naming the field and the rule (detect's rules included).
+  void Validate() const;
+};
+
+/// The paper's B.1/B.2 settings: n_var = 2, n_obsv = 17, alpha = 0.05, groups
+/// vertical {depth, pitch} -> stern_plane_jam and horizontal {roll, yaw} -> rudder_jam,
+/// and no standard-deviation floor.
+DetectorSettings PaperDetectorSettings();
+
+}  // namespace subfdc::experiment
