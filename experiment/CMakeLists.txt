@@ -3,5 +3,5 @@
 file(GLOB EXPERIMENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(subfdc_experiment STATIC ${EXPERIMENT_SOURCES})
 target_include_directories(subfdc_experiment PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(subfdc_experiment PUBLIC subfdc_sim subfdc_detect Threads::Threads
+target_link_libraries(subfdc_experiment PUBLIC subfdc_sim subfdc_detect subfdc_render Threads::Threads
                       PRIVATE subfdc_warnings)

@@ -1,0 +1,123 @@
+#include "experiment/figure_inputs.h"
+
+#include <cstdio>
+#include <map>
+
+namespace subfdc::experiment {
+
+namespace {
+
+render::Point3 Position(const sim::VehicleSample& v) { return {v.eta(0), v.eta(1), v.eta(2)}; }
+
+std::optional<render::Point3> PositionAt(const RunResult& run, std::optional<double> t_s) {
+  if (!t_s || run.samples.empty()) return std::nullopt;
+  for (const auto& s : run.samples) {
+    if (s.t_s >= *t_s) return Position(s.real);
+  }
+  return Position(run.samples.back().real);
+}
+
+std::string Readable(std::string s) {
+  for (auto& c : s) c = c == '_' ? ' ' : c;
+  return s;
+}
+
+void AppendVehicle(render::VehicleTimeSeries& out, const sim::VehicleSample& v) {
+  out.depth_m.push_back(v.eta(2));
+  out.roll_rad.push_back(v.eta(3));
+  out.pitch_rad.push_back(v.eta(4));
+  out.yaw_rad.push_back(v.eta(5));
+  out.rudder_rad.push_back(v.applied_rad[sim::Index(sim::Surface::kRudder)]);
+  out.stern_plane_rad.push_back(v.applied_rad[sim::Index(sim::Surface::kSternPlane)]);
+  out.bow_plane_rad.push_back(v.applied_rad[sim::Index(sim::Surface::kBowPlane)]);
+}
+
+}  // namespace
+
+render::TrajectoryFigureData TrajectoryFigure(const RunResult& run) {
+  render::TrajectoryFigureData fig;
+  for (const auto& s : run.samples) {
+    fig.basis.push_back(Position(s.basis));
+    fig.real.push_back(Position(s.real));
+  }
+  fig.fault_point = PositionAt(run, run.record.fault_time_s);
+  fig.detection_point = PositionAt(run, run.record.detection_time_s);
+  return fig;
+}
+
+render::StatisticsFigureData StatisticsFigure(const RunResult& run, const DetectorSettings& detector) {
+  render::StatisticsFigureData fig;
+  for (std::size_t g = 0; g < detector.groups.size(); ++g) {
+    const GroupSpec& spec = detector.groups[g];
+    render::GroupSeries series;
+    series.name = spec.name + " (";
+    for (std::size_t k = 0; k < spec.variables.size(); ++k) {
+      series.name += (k ? ", " : "") + Readable(std::string(sim::kMeasuredVariableKeys[sim::Index(spec.variables[k])]));
+    }
+    series.name += ")";
+    series.fault_class = Readable(spec.fault_class);
+    for (const auto& block : run.blocks) {
+      const auto& gr = block.groups[g];
+      if (!gr.t2_sum || !gr.threshold) continue;
+      series.block_end_t_s.push_back(block.t_end_s);
+      series.t2_sum.push_back(*gr.t2_sum);
+      series.threshold.push_back(*gr.threshold);
+    }
+    fig.groups.push_back(std::move(series));
+  }
+  fig.fault_time_s = run.record.fault_time_s;
+  fig.detection_time_s = run.record.detection_time_s;
+  fig.detected_class = Readable(run.record.detected_class);
+  return fig;
+}
+
+render::TimeSeriesFigureData TimeSeriesFigure(const RunResult& run) {
+  render::TimeSeriesFigureData fig;
+  for (const auto& s : run.samples) {
+    fig.t_s.push_back(s.t_s);
+    AppendVehicle(fig.basis, s.basis);
+    AppendVehicle(fig.real, s.real);
+  }
+  fig.fault_time_s = run.record.fault_time_s;
+  fig.detection_time_s = run.record.detection_time_s;
+  return fig;
+}
+
+render::SweepFigureData SweepFigure(const CampaignResult& campaign) {
+  render::SweepFigureData fig;
+  for (const auto& run : campaign.runs) {
+    if (!run.error.empty() || !run.fault_time_s) continue;
+    render::SweepRun point;
+    point.fault_time_s = *run.fault_time_s;
+    const auto& r = run.record;
+    if (r.detection_time_s) point.detection_delay_s = *r.detection_time_s - *run.fault_time_s;
+    switch (r.outcome) {
+      case detect::RunOutcome::kCorrect: point.outcome = render::SweepOutcome::kCorrect; break;
+      case detect::RunOutcome::kMisclassified: point.outcome = render::SweepOutcome::kMisclassified; break;
+      case detect::RunOutcome::kPremature: point.outcome = render::SweepOutcome::kPremature; break;
+      default: point.outcome = render::SweepOutcome::kMissed; break;
+    }
+    fig.runs.push_back(point);
+  }
+  return fig;
+}
+
+render::StudyFigureData StudyFigure(const CampaignResult& campaign) {
+  std::map<std::pair<int, double>, render::StudySeries> by_setting;
+  for (const auto& run : campaign.runs) {
+    if (!run.error.empty() || !run.fault_time_s) continue;
+    auto& series = by_setting[{run.n_var, run.alpha}];
+    if (series.label.empty()) {
+      char label[64];
+      std::snprintf(label, sizeof label, "n_{var} = %d, α = %g", run.n_var, run.alpha);
+      series.label = label;
+    }
+    series.n_obsv_minus_n_var.push_back(run.n_obsv - run.n_var);
+    series.detection_delay_s.push_back(run.record.ReportedDetectionTimeS() - *run.fault_time_s);
+  }
+  render::StudyFigureData fig;
+  for (auto& [key, series] : by_setting) fig.series.push_back(std::move(series));
+  return fig;
+}
+
+}  // namespace subfdc::experiment
