@@ -31,15 +31,31 @@ std::string Where(const std::string& source, long line) {
   return source + ":" + std::to_string(line) + ": ";
 }
 
-}  // namespace
-
-int CsvTable::ColumnIndex(const std::string& name) const {
+int FindColumn(const std::vector<std::string>& header, const std::string& source,
+               const std::string& name) {
   for (std::size_t j = 0; j < header.size(); ++j) {
     if (header[j] == name) return static_cast<int>(j);
   }
   std::string present;
   for (const auto& h : header) present += (present.empty() ? "" : ", ") + h;
   throw CsvError(source + ": no column named \"" + name + "\" (columns: " + present + ")");
+}
+
+}  // namespace
+
+int CsvTable::ColumnIndex(const std::string& name) const {
+  return FindColumn(header, source, name);
+}
+
+int CsvTextTable::ColumnIndex(const std::string& name) const {
+  return FindColumn(header, source, name);
+}
+
+bool CsvTextTable::HasColumn(const std::string& name) const {
+  for (const auto& h : header) {
+    if (h == name) return true;
+  }
+  return false;
 }
 
 std::vector<double> CsvTable::Column(int index) const {
@@ -49,8 +65,8 @@ std::vector<double> CsvTable::Column(int index) const {
   return column;
 }
 
-CsvTable ParseCsv(std::istream& in, const std::string& source) {
-  CsvTable table;
+CsvTextTable ParseCsvText(std::istream& in, const std::string& source) {
+  CsvTextTable table;
   table.source = source;
   std::string line;
   long line_no = 0;
@@ -80,22 +96,45 @@ CsvTable ParseCsv(std::istream& in, const std::string& source) {
       throw CsvError(Where(source, line_no) + "row has " + std::to_string(fields.size()) +
                      " fields but the header has " + std::to_string(table.header.size()));
     }
-    std::vector<double> row(fields.size());
-    for (std::size_t j = 0; j < fields.size(); ++j) {
-      const std::string_view f = fields[j];
-      // from_chars rejects a leading '+', which spreadsheets write.
-      const char* begin = f.data() + (f.size() > 1 && f[0] == '+' ? 1 : 0);
-      const char* end = f.data() + f.size();
-      const auto [ptr, ec] = std::from_chars(begin, end, row[j]);
-      if (f.empty() || ec != std::errc() || ptr != end || !std::isfinite(row[j])) {
-        throw CsvError(Where(source, line_no) + "column \"" + table.header[j] + "\": \"" +
-                       std::string(f) + "\" is not a finite number");
-      }
-    }
-    table.rows.push_back(std::move(row));
+    table.rows.emplace_back(fields.begin(), fields.end());
+    table.line_numbers.push_back(line_no);
   }
   if (in.bad()) throw CsvError(source + ": read error");
   if (!have_header) throw CsvError(source + ": empty file (no header line)");
+  return table;
+}
+
+CsvTextTable ReadCsvTextFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw CsvError(path + ": cannot open file");
+  return ParseCsvText(in, path);
+}
+
+double ParseFiniteCell(const CsvTextTable& table, std::size_t row, std::size_t column) {
+  const std::string& f = table.rows[row][column];
+  // from_chars rejects a leading '+', which spreadsheets write.
+  const char* begin = f.data() + (f.size() > 1 && f[0] == '+' ? 1 : 0);
+  const char* end = f.data() + f.size();
+  double value = 0.0;
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (f.empty() || ec != std::errc() || ptr != end || !std::isfinite(value)) {
+    throw CsvError(Where(table.source, table.line_numbers[row]) + "column \"" +
+                   table.header[column] + "\": \"" + f + "\" is not a finite number");
+  }
+  return value;
+}
+
+CsvTable ParseCsv(std::istream& in, const std::string& source) {
+  const CsvTextTable text = ParseCsvText(in, source);
+  CsvTable table;
+  table.source = text.source;
+  table.header = text.header;
+  table.rows.reserve(text.rows.size());
+  for (std::size_t i = 0; i < text.rows.size(); ++i) {
+    std::vector<double> row(text.header.size());
+    for (std::size_t j = 0; j < row.size(); ++j) row[j] = ParseFiniteCell(text, i, j);
+    table.rows.push_back(std::move(row));
+  }
   return table;
 }
 

@@ -27,6 +27,23 @@ struct CsvTable {
   std::vector<double> Column(int index) const;
 };
 
+/// A CSV table of text cells (empty cells and words allowed), with the same header rules.
+struct CsvTextTable {
+  std::string source;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::vector<long> line_numbers;  ///< File line of each row, for messages.
+  /// Index of the column called `name`; throws CsvError naming the source and the columns present.
+  int ColumnIndex(const std::string& name) const;
+  bool HasColumn(const std::string& name) const;
+};
+
+/// Parses CSV text from `in` into text cells; `source` names it in error messages.
+CsvTextTable ParseCsvText(std::istream& in, const std::string& source);
+CsvTextTable ReadCsvTextFile(const std::string& path);
+/// Cell (row, column) as a finite number; throws CsvError naming the file line and column.
+double ParseFiniteCell(const CsvTextTable& table, std::size_t row, std::size_t column);
+
 /// Parses CSV text from `in`; `source` names it in error messages. Throws CsvError.
 CsvTable ParseCsv(std::istream& in, const std::string& source);
 

@@ -3,25 +3,38 @@
 #include <string>
 #include <vector>
 
+#include "cli/campaign_command.h"
 #include "cli/monitor_command.h"
+#include "cli/plot_command.h"
+#include "cli/run_command.h"
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   const std::string usage =
       "usage: subfdc <command> [options]\n\ncommands:\n"
-      "  monitor   run the T^2 detector on your own basis and new-data CSV files\n\n"
+      "  run          one run of the paper's maneuver with a fault, noise and the T^2 detector\n"
+      "  sweep        a fault-time sweep (the paper's B.1 and B.2)\n"
+      "  study        a parameter study (the paper's Fig. 4)\n"
+      "  noise-study  runs under measurement noise (the paper's Section 3.C)\n"
+      "  plot         a figure from the CSV that run, sweep or study wrote\n"
+      "  monitor      the T^2 detector on your own basis and new-data CSV files\n\n"
       "`subfdc <command> --help` describes a command.\n";
   if (args.empty()) {
     std::cerr << usage;
     return 2;
   }
-  if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+  const std::string& command = args[0];
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (command == "--help" || command == "-h" || command == "help") {
     std::cout << usage;
     return 0;
   }
-  if (args[0] == "monitor") {
-    return subfdc::cli::RunMonitorCommand({args.begin() + 1, args.end()}, std::cout, std::cerr);
+  if (command == "run") return subfdc::cli::RunRunCommand(rest, std::cout, std::cerr);
+  if (command == "sweep" || command == "study" || command == "noise-study") {
+    return subfdc::cli::RunCampaignCommand(command, rest, std::cout, std::cerr);
   }
-  std::cerr << "subfdc: unknown command \"" << args[0] << "\"\n" << usage;
+  if (command == "plot") return subfdc::cli::RunPlotCommand(rest, std::cout, std::cerr);
+  if (command == "monitor") return subfdc::cli::RunMonitorCommand(rest, std::cout, std::cerr);
+  std::cerr << "subfdc: unknown command \"" << command << "\"\n" << usage;
   return 2;
 }

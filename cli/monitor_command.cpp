@@ -10,6 +10,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "cli/arguments.h"
 #include "cli/csv_table.h"
 #include "detect/block_detector.h"
 
@@ -17,11 +18,6 @@ namespace subfdc::cli {
 namespace {
 
 // Bad flags or input: reported on stderr with exit status 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 struct GroupSpec {
   std::string name, fault_class;
   std::vector<std::string> columns;
@@ -39,31 +35,6 @@ struct Options {
   std::vector<std::pair<std::string, double>> std_floors;
   bool help = false;
 };
-
-template <typename T>
-T ParseNumber(const std::string& flag, const std::string& text) {
-  T value{};
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec != std::errc() || ptr != end) {
-    throw UsageError(flag + " " + text + ": not a valid number");
-  }
-  if constexpr (std::is_floating_point_v<T>) {
-    if (!std::isfinite(value)) throw UsageError(flag + " " + text + ": must be finite");
-  }
-  return value;
-}
-
-std::vector<std::string> SplitOn(const std::string& s, char sep) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    const auto at = s.find(sep, start);
-    parts.push_back(s.substr(start, at - start));
-    if (at == std::string::npos) return parts;
-    start = at + 1;
-  }
-}
 
 // NAME=CLASS:col1,col2
 GroupSpec ParseGroup(const std::string& text) {

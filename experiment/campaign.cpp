@@ -9,7 +9,9 @@ namespace subfdc::experiment {
 
 namespace {
 
-sim::Fault JamAt(sim::FaultKind kind, double time_s) { return {kind, time_s, std::nullopt}; }
+sim::Fault JamAt(sim::FaultKind kind, double time_s) {
+  return {kind, time_s, std::nullopt};
+}
 
 CampaignRun Describe(const RunRequest& request) {
   CampaignRun run;
@@ -119,8 +121,8 @@ std::vector<PlannedRun> PlanNoiseStudy(const RunRequest& base, const NoiseStudy&
 CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& options) {
   if (plan.empty()) throw std::invalid_argument("campaign has no runs");
   if (plan.size() > kMaxCampaignRuns) {
-    throw std::invalid_argument("campaign has " + std::to_string(plan.size()) +
-                                " runs: at most " + std::to_string(kMaxCampaignRuns));
+    throw std::invalid_argument("campaign has " + std::to_string(plan.size()) + " runs: at most " +
+                                std::to_string(kMaxCampaignRuns));
   }
   for (const auto& p : plan) p.request.Validate();
 

@@ -7,7 +7,9 @@ namespace subfdc::experiment {
 
 namespace {
 
-render::Point3 Position(const sim::VehicleSample& v) { return {v.eta(0), v.eta(1), v.eta(2)}; }
+render::Point3 Position(const sim::VehicleSample& v) {
+  return {v.eta(0), v.eta(1), v.eta(2)};
+}
 
 std::optional<render::Point3> PositionAt(const RunResult& run, std::optional<double> t_s) {
   if (!t_s || run.samples.empty()) return std::nullopt;
@@ -45,14 +47,17 @@ render::TrajectoryFigureData TrajectoryFigure(const RunResult& run) {
   return fig;
 }
 
-render::StatisticsFigureData StatisticsFigure(const RunResult& run, const DetectorSettings& detector) {
+render::StatisticsFigureData StatisticsFigure(const RunResult& run,
+                                              const DetectorSettings& detector) {
   render::StatisticsFigureData fig;
   for (std::size_t g = 0; g < detector.groups.size(); ++g) {
     const GroupSpec& spec = detector.groups[g];
     render::GroupSeries series;
     series.name = spec.name + " (";
     for (std::size_t k = 0; k < spec.variables.size(); ++k) {
-      series.name += (k ? ", " : "") + Readable(std::string(sim::kMeasuredVariableKeys[sim::Index(spec.variables[k])]));
+      series.name +=
+          (k ? ", " : "") +
+          Readable(std::string(sim::kMeasuredVariableKeys[sim::Index(spec.variables[k])]));
     }
     series.name += ")";
     series.fault_class = Readable(spec.fault_class);
@@ -92,10 +97,18 @@ render::SweepFigureData SweepFigure(const CampaignResult& campaign) {
     const auto& r = run.record;
     if (r.detection_time_s) point.detection_delay_s = *r.detection_time_s - *run.fault_time_s;
     switch (r.outcome) {
-      case detect::RunOutcome::kCorrect: point.outcome = render::SweepOutcome::kCorrect; break;
-      case detect::RunOutcome::kMisclassified: point.outcome = render::SweepOutcome::kMisclassified; break;
-      case detect::RunOutcome::kPremature: point.outcome = render::SweepOutcome::kPremature; break;
-      default: point.outcome = render::SweepOutcome::kMissed; break;
+      case detect::RunOutcome::kCorrect:
+        point.outcome = render::SweepOutcome::kCorrect;
+        break;
+      case detect::RunOutcome::kMisclassified:
+        point.outcome = render::SweepOutcome::kMisclassified;
+        break;
+      case detect::RunOutcome::kPremature:
+        point.outcome = render::SweepOutcome::kPremature;
+        break;
+      default:
+        point.outcome = render::SweepOutcome::kMissed;
+        break;
     }
     fig.runs.push_back(point);
   }

@@ -11,7 +11,8 @@ namespace subfdc::experiment {
 /// Fig. 2: both paths, with markers at the fault and at the detection.
 render::TrajectoryFigureData TrajectoryFigure(const RunResult& run);
 /// Figs. 5-7: T^2_sum per block for each group (blocks where a group is undefined are left out).
-render::StatisticsFigureData StatisticsFigure(const RunResult& run, const DetectorSettings& detector);
+render::StatisticsFigureData StatisticsFigure(const RunResult& run,
+                                              const DetectorSettings& detector);
 /// Depth, pitch, roll, yaw and the three applied surface angles of both vehicles.
 render::TimeSeriesFigureData TimeSeriesFigure(const RunResult& run);
 /// Fig. 3: detection delay against fault time (runs that failed are left out).

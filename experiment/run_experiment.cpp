@@ -9,12 +9,15 @@ void RunRequest::Validate() const {
   detector.Validate();
 }
 
-RunRequest PaperRunRequest() { return {sim::PaperScenario(), PaperDetectorSettings()}; }
+RunRequest PaperRunRequest() {
+  return {sim::PaperScenario(), PaperDetectorSettings()};
+}
 
 std::optional<sim::Fault> FirstFault(const sim::Scenario& scenario) {
   if (scenario.faults.empty()) return std::nullopt;
-  return *std::min_element(scenario.faults.begin(), scenario.faults.end(),
-                           [](const sim::Fault& a, const sim::Fault& b) { return a.time_s < b.time_s; });
+  return *std::min_element(
+      scenario.faults.begin(), scenario.faults.end(),
+      [](const sim::Fault& a, const sim::Fault& b) { return a.time_s < b.time_s; });
 }
 
 RunResult RunExperiment(const RunRequest& request, const RunOptions& options) {
@@ -44,10 +47,9 @@ RunResult RunExperiment(const RunRequest& request, const RunOptions& options) {
   }
   result.detection = detector.first_detection();
   const auto fault = FirstFault(request.scenario);
-  const double run_end_s =
-      result.cancelled || (options.stop_at_detection && result.detection)
-          ? request.scenario.maneuver.duration_s
-          : last_t_s;
+  const double run_end_s = result.cancelled || (options.stop_at_detection && result.detection)
+                               ? request.scenario.maneuver.duration_s
+                               : last_t_s;
   result.record = detect::MakeRunRecord(
       fault ? std::optional<double>(fault->time_s) : std::nullopt,
       fault ? std::string(sim::FaultKindName(fault->kind)) : std::string(),

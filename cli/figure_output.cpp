@@ -1,0 +1,25 @@
+#include "cli/figure_output.h"
+
+namespace subfdc::cli {
+
+bool ApplyRenderFlag(FlagReader& r, render::RenderOptions& options) {
+  if (r.flag() == "--width-px") {
+    options.width_px = ParseNumber<int>(r.flag(), r.Value());
+  } else if (r.flag() == "--height-px") {
+    options.height_px = ParseNumber<int>(r.flag(), r.Value());
+  } else if (r.flag() == "--pixel-density") {
+    options.pixel_density = ParseNumber<double>(r.flag(), r.Value());
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::string RenderFlagsUsage() {
+  return R"(Figures:
+  --width-px W --height-px H       image size (default 1200 x 800)
+  --pixel-density D                scale of text and lines (default 1; 2 for high-DPI)
+)";
+}
+
+}  // namespace subfdc::cli

@@ -1,0 +1,157 @@
+#include "cli/request_flags.h"
+
+#include "sim/environment.h"
+
+namespace subfdc::cli {
+
+namespace {
+
+using sim::MeasuredVariable;
+
+sim::FaultKind ParseFaultKind(const std::string& flag, const std::string& text) {
+  for (const auto kind :
+       {sim::FaultKind::kSternPlaneJam, sim::FaultKind::kRudderJam, sim::FaultKind::kBowPlaneJam}) {
+    if (text == sim::FaultKindName(kind)) return kind;
+  }
+  throw UsageError(flag + " " + text +
+                   ": fault kind must be stern_plane_jam, rudder_jam or bow_plane_jam");
+}
+
+MeasuredVariable ParseVariable(const std::string& flag, const std::string& text) {
+  if (const auto v = sim::MeasuredVariableFromKey(text)) return *v;
+  throw UsageError(flag + " " + text +
+                   ": variable must be one of depth, pitch, depth_rate, pitch_rate, roll, yaw, "
+                   "roll_rate, yaw_rate");
+}
+
+// API unit of each measured variable -> SI: feet for depth, degrees for angles.
+double ToSi(MeasuredVariable v, double value) {
+  switch (v) {
+    case MeasuredVariable::kDepth:
+    case MeasuredVariable::kDepthRate:
+      return value * sim::kFeetToMeters;
+    default:
+      return value * sim::kDegToRad;
+  }
+}
+
+// KIND@TIME_S or KIND@TIME_S=ANGLE_DEG
+sim::Fault ParseFault(const std::string& flag, const std::string& text) {
+  const auto at = text.find('@');
+  if (at == std::string::npos)
+    throw UsageError(flag + " " + text + ": expected KIND@TIME_S[=ANGLE_DEG]");
+  sim::Fault fault;
+  fault.kind = ParseFaultKind(flag, text.substr(0, at));
+  const std::string rest = text.substr(at + 1);
+  const auto eq = rest.find('=');
+  fault.time_s = ParseNumber<double>(flag, rest.substr(0, eq));
+  if (eq != std::string::npos) {
+    fault.angle_rad = ParseNumber<double>(flag, rest.substr(eq + 1)) * sim::kDegToRad;
+  }
+  return fault;
+}
+
+// VARIABLE:uniform|gaussian:AMPLITUDE (in the variable's API unit)
+sim::NoiseSpec ParseNoise(const std::string& flag, const std::string& text) {
+  const auto parts = SplitOn(text, ':');
+  if (parts.size() != 3)
+    throw UsageError(flag + " " + text + ": expected VARIABLE:DISTRIBUTION:AMPLITUDE");
+  sim::NoiseSpec spec;
+  spec.variable = ParseVariable(flag, parts[0]);
+  if (parts[1] == "uniform") {
+    spec.distribution = sim::NoiseDistribution::kUniform;
+  } else if (parts[1] == "gaussian") {
+    spec.distribution = sim::NoiseDistribution::kGaussian;
+  } else {
+    throw UsageError(flag + " " + text + ": distribution must be uniform or gaussian");
+  }
+  spec.amplitude = ToSi(spec.variable, ParseNumber<double>(flag, parts[2]));
+  return spec;
+}
+
+experiment::GroupSpec ParseGroup(const std::string& flag, const std::string& text) {
+  const auto eq = text.find('='), colon = text.find(':');
+  if (eq == std::string::npos || colon == std::string::npos || colon < eq || eq == 0) {
+    throw UsageError(flag + " " + text + ": expected NAME=CLASS:VARIABLE[,VARIABLE...]");
+  }
+  experiment::GroupSpec group{text.substr(0, eq), text.substr(eq + 1, colon - eq - 1), {}};
+  for (const auto& v : SplitOn(text.substr(colon + 1), ','))
+    group.variables.push_back(ParseVariable(flag, v));
+  return group;
+}
+
+}  // namespace
+
+bool ApplyRequestFlag(FlagReader& r, experiment::RunRequest& request) {
+  auto& s = request.scenario;
+  auto& d = request.detector;
+  const std::string& f = r.flag();
+  if (f == "--fault") {
+    s.faults.push_back(ParseFault(f, r.Value()));
+  } else if (f == "--no-faults") {
+    r.NoValue();
+    s.faults.clear();
+  } else if (f == "--noise") {
+    s.noise.push_back(ParseNoise(f, r.Value()));
+  } else if (f == "--depth-noise-ft") {
+    s.noise.push_back({MeasuredVariable::kDepth, sim::NoiseDistribution::kUniform,
+                       ParseNumber<double>(f, r.Value()) * sim::kFeetToMeters});
+  } else if (f == "--seed") {
+    s.noise_seed = ParseNumber<std::uint64_t>(f, r.Value());
+  } else if (f == "--duration-s") {
+    s.maneuver.duration_s = ParseNumber<double>(f, r.Value());
+  } else if (f == "--length-m") {
+    s.vehicle_length_m = ParseNumber<double>(f, r.Value());
+  } else if (f == "--speed-kn") {
+    s.maneuver.speed_m_s = ParseNumber<double>(f, r.Value()) * sim::kKnotsToMetersPerSecond;
+  } else if (f == "--n-obsv") {
+    d.n_obsv = ParseNumber<int>(f, r.Value());
+  } else if (f == "--n-var") {
+    d.components = detect::FixedComponents{ParseNumber<int>(f, r.Value())};
+  } else if (f == "--parallel-analysis") {
+    r.NoValue();
+    d.components = detect::ParallelAnalysis{};
+  } else if (f == "--alpha") {
+    d.alpha = ParseNumber<double>(f, r.Value());
+  } else if (f == "--group") {
+    d.groups.push_back(ParseGroup(f, r.Value()));
+  } else if (f == "--clear-groups") {
+    r.NoValue();
+    d.groups.clear();
+  } else if (f == "--std-floor") {
+    const std::string v = r.Value();
+    const auto eq = v.find('=');
+    if (eq == std::string::npos) throw UsageError(f + " " + v + ": expected VARIABLE=VALUE");
+    const MeasuredVariable var = ParseVariable(f, v.substr(0, eq));
+    d.std_floor(sim::Index(var)) = ToSi(var, ParseNumber<double>(f, v.substr(eq + 1)));
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::string RequestFlagsUsage() {
+  return R"(Scenario (defaults: the paper's 12-knot maneuver, 200 -> 600 ft turning 120 deg to starboard):
+  --fault KIND@TIME_S[=ANGLE_DEG]  jam a surface at TIME_S, at its current angle or ANGLE_DEG;
+                                   KIND is stern_plane_jam, rudder_jam or bow_plane_jam (repeatable)
+  --no-faults                      drop the faults given so far
+  --depth-noise-ft A               uniform noise of +-A ft on depth (the paper's case: 0.224)
+  --noise VAR:DIST:AMPLITUDE       noise on a measured variable (depth, pitch, depth_rate,
+                                   pitch_rate, roll, yaw, roll_rate, yaw_rate); DIST is uniform
+                                   (half-width) or gaussian (std); ft, ft/s, deg or deg/s
+  --seed N                         noise seed (default 1)
+  --duration-s T                   run length (default 1000)
+  --length-m L                     vehicle length (default 53, see README "Vehicle length")
+  --speed-kn U                     total speed (default 12)
+Detector (defaults: the paper's n_var = 2, n_obsv = 17, alpha = 0.05, groups
+vertical=stern_plane_jam:depth,pitch and horizontal=rudder_jam:roll,yaw):
+  --n-obsv N                       samples per block
+  --n-var N | --parallel-analysis  retained components, fixed or by parallel analysis
+  --alpha A                        significance of the F threshold, in (0, 1)
+  --clear-groups                   drop the default groups (then give --group)
+  --group NAME=CLASS:VAR[,VAR...]  a variable group and the fault class it indicates
+  --std-floor VAR=VALUE            least standard deviation of VAR in a basis block (ft or deg)
+)";
+}
+
+}  // namespace subfdc::cli
