@@ -6,6 +6,7 @@
 #include "cli/campaign_command.h"
 #include "cli/monitor_command.h"
 #include "cli/plot_command.h"
+#include "cli/reproduce_command.h"
 #include "cli/run_command.h"
 
 int main(int argc, char** argv) {
@@ -17,7 +18,8 @@ int main(int argc, char** argv) {
       "  study        a parameter study (the paper's Fig. 4)\n"
       "  noise-study  runs under measurement noise (the paper's Section 3.C)\n"
       "  plot         a figure from the CSV that run, sweep or study wrote\n"
-      "  monitor      the T^2 detector on your own basis and new-data CSV files\n\n"
+      "  monitor      the T^2 detector on your own basis and new-data CSV files\n"
+      "  reproduce    every experiment of the paper, written to docs/reproduction.md\n\n"
       "`subfdc <command> --help` describes a command.\n";
   if (args.empty()) {
     std::cerr << usage;
@@ -34,6 +36,7 @@ int main(int argc, char** argv) {
     return subfdc::cli::RunCampaignCommand(command, rest, std::cout, std::cerr);
   }
   if (command == "plot") return subfdc::cli::RunPlotCommand(rest, std::cout, std::cerr);
+  if (command == "reproduce") return subfdc::cli::RunReproduceCommand(rest, std::cout, std::cerr);
   if (command == "monitor") return subfdc::cli::RunMonitorCommand(rest, std::cout, std::cerr);
   std::cerr << "subfdc: unknown command \"" << command << "\"\n" << usage;
   return 2;

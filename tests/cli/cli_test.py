@@ -1,0 +1,172 @@
+"""End-to-end tests of the subfdc command-line tool: run, sweep, study, noise-study, plot.
+
+Usage: cli_test.py PATH/TO/subfdc   (CTest passes the built binary)
+"""
+import csv
+import os
+import struct
+import subprocess
+import sys
+import tempfile
+import unittest
+
+SUBFDC = None
+
+
+def run(*args, expect=0):
+    proc = subprocess.run([SUBFDC, *args], capture_output=True, text=True, timeout=600)
+    if proc.returncode != expect:
+        raise AssertionError(f"subfdc {' '.join(args)} exited {proc.returncode}, expected {expect}\n"
+                             f"stdout: {proc.stdout}\nstderr: {proc.stderr}")
+    return proc
+
+
+def png_size(path):
+    with open(path, "rb") as f:
+        head = f.read(24)
+    assert head[:8] == b"\x89PNG\r\n\x1a\n", f"{path} is not a PNG"
+    return struct.unpack(">II", head[16:24])
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+class RunAndPlot(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="subfdc-cli-")
+        cls.samples = os.path.join(cls.dir, "samples.csv")
+        cls.blocks = os.path.join(cls.dir, "blocks.csv")
+        cls.plots = os.path.join(cls.dir, "plots")
+        cls.proc = run("run", "--duration-s", "300", "--fault", "stern_plane_jam@250",
+                       "--samples-out", cls.samples, "--blocks-out", cls.blocks,
+                       "--plot-dir", cls.plots)
+
+    def test_summary_reports_a_correct_detection_after_the_fault(self):
+        out = self.proc.stdout
+        self.assertIn("outcome: correct", out)
+        detected_at = float(out.split("detection: stern_plane_jam at ")[1].split(" s")[0])
+        self.assertGreaterEqual(detected_at, 250.0)
+        self.assertLess(detected_at, 280.0)
+
+    def test_samples_table_has_units_in_its_names_and_one_row_per_sample(self):
+        rows = read_csv(self.samples)
+        self.assertEqual(len(rows), 2401)
+        self.assertAlmostEqual(float(rows[0]["basis_depth_ft"]), 200.0, places=9)
+        self.assertAlmostEqual(float(rows[-1]["t_s"]), 300.0)
+        # Identical until the fault, different after it.
+        before = [r for r in rows if float(r["t_s"]) <= 250.0]
+        self.assertTrue(all(r["basis_depth_ft"] == r["real_depth_ft"] for r in before))
+        self.assertNotEqual(rows[-1]["basis_depth_ft"], rows[-1]["real_depth_ft"])
+
+    def test_blocks_table_decides_the_stern_plane_jam(self):
+        rows = read_csv(self.blocks)
+        self.assertEqual(len(rows), 2401 // 17)
+        faults = [r for r in rows if r["decision"] == "fault"]
+        self.assertTrue(faults)
+        self.assertEqual(faults[0]["decided_class"], "stern_plane_jam")
+
+    def test_run_writes_three_figures(self):
+        for name in ("trajectory.png", "statistics.png", "timeseries.png"):
+            self.assertEqual(png_size(os.path.join(self.plots, name)), (1200, 800))
+
+    def test_plot_renders_each_figure_from_the_csv(self):
+        for figure, flag, source in (("trajectory", "--samples", self.samples),
+                                     ("timeseries", "--samples", self.samples),
+                                     ("statistics", "--blocks", self.blocks)):
+            out = os.path.join(self.dir, f"{figure}-from-csv.png")
+            run("plot", figure, flag, source, "--out", out, "--width-px", "1000",
+                "--height-px", "700", "--fault-time-s", "250")
+            self.assertEqual(png_size(out), (1000, 700))
+
+
+class Campaigns(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="subfdc-cli-")
+
+    def test_sweep_writes_one_record_per_fault_time_and_its_figure(self):
+        records = os.path.join(self.dir, "sweep.csv")
+        plot = os.path.join(self.dir, "sweep.png")
+        proc = run("sweep", "--kind", "rudder_jam", "--first-s", "100", "--last-s", "110",
+                   "--step-s", "5", "--records-out", records, "--plot", plot, "--threads", "2")
+        rows = read_csv(records)
+        self.assertEqual([float(r["fault_time_s"]) for r in rows], [100.0, 105.0, 110.0])
+        for r in rows:
+            self.assertEqual(r["outcome"], "correct")
+            self.assertGreaterEqual(float(r["delay_s"]), 0.0)
+        self.assertIn("correct", proc.stdout)
+        self.assertEqual(png_size(plot), (1200, 800))
+        again = os.path.join(self.dir, "sweep-from-csv.png")
+        run("plot", "sweep", "--records", records, "--out", again)
+        self.assertEqual(png_size(again), (1200, 800))
+
+    def test_sweep_records_do_not_depend_on_the_thread_count(self):
+        one, two = (os.path.join(self.dir, f"{n}.csv") for n in ("one", "two"))
+        args = ("sweep", "--first-s", "200", "--last-s", "201", "--step-s", "0.5", "--quiet")
+        run(*args, "--threads", "1", "--records-out", one)
+        run(*args, "--threads", "2", "--records-out", two)
+        with open(one) as a, open(two) as b:
+            self.assertEqual(a.read(), b.read())
+
+    def test_study_runs_the_grid(self):
+        records = os.path.join(self.dir, "study.csv")
+        run("study", "--n-var-list", "1,2", "--extra-obsv-list", "10,20", "--alpha-list", "0.05",
+            "--records-out", records)
+        rows = read_csv(records)
+        self.assertEqual([(r["n_var"], r["n_obsv"]) for r in rows],
+                         [("1", "11"), ("1", "21"), ("2", "12"), ("2", "22")])
+        plot = os.path.join(self.dir, "study.png")
+        run("plot", "study", "--records", records, "--out", plot)
+        self.assertEqual(png_size(plot), (1200, 800))
+
+    def test_noise_study_runs_three_cases_per_seed(self):
+        records = os.path.join(self.dir, "noise.csv")
+        run("noise-study", "--seeds", "2", "--n-var", "1", "--records-out", records)
+        rows = read_csv(records)
+        self.assertEqual([r["fault_kind"] for r in rows],
+                         ["stern_plane_jam", "rudder_jam", "none"] * 2)
+        self.assertEqual([r["noise_seed"] for r in rows], ["1"] * 3 + ["2"] * 3)
+
+
+class BadInput(unittest.TestCase):
+    def expect_usage_error(self, args, *fragments):
+        proc = run(*args, expect=2)
+        for fragment in fragments:
+            self.assertIn(fragment, proc.stderr, f"args {args}")
+
+    def test_each_bad_input_names_what_is_wrong(self):
+        cases = [
+            (("run", "--bogus"), "unknown argument --bogus"),
+            (("run", "--fault", "anchor_jam@3"), "--fault", "fault kind"),
+            (("run", "--fault", "stern_plane_jam@2000"), "faults[0].time_s"),
+            (("run", "--duration-s", "-4"), "maneuver.duration_s"),
+            (("run", "--duration-s", "nan"), "--duration-s"),
+            (("run", "--n-var", "5"), "n_var"),
+            (("run", "--alpha", "1.5"), "alpha"),
+            (("run", "--noise", "depth:pink:1"), "distribution"),
+            (("run", "--n-obsv"), "missing value"),
+            (("sweep", "--step-s", "0"), "step_s"),
+            (("sweep", "--first-s", "50", "--last-s", "1e9", "--step-s", "0.001"), "at most"),
+            (("study", "--n-var-list", "1,x"), "--n-var-list"),
+            (("noise-study", "--seeds", "0"), "seeds"),
+            (("plot", "sweep", "--records", "/nonexistent.csv", "--out", "/tmp/x.png"), "cannot open"),
+            (("plot", "pie", "--out", "/tmp/x.png"), "figure must be"),
+            (("plot", "trajectory"), "--out"),
+            (("frobnicate",), "unknown command"),
+        ]
+        for args, *fragments in cases:
+            with self.subTest(args=args):
+                self.expect_usage_error(args, *fragments)
+
+    def test_every_command_documents_itself(self):
+        for command in ("run", "sweep", "study", "noise-study", "plot", "monitor", "reproduce"):
+            with self.subTest(command=command):
+                proc = run(command, "--help")
+                self.assertIn("usage: subfdc " + command, proc.stdout)
+
+
+if __name__ == "__main__":
+    SUBFDC = sys.argv.pop(1)
+    unittest.main(verbosity=2)
