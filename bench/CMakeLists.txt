@@ -11,3 +11,7 @@ target_link_libraries(render_bench PRIVATE subfdc_render benchmark::benchmark su
 # Numerical building blocks of sim/: one CVODE sample (Restart + AdvanceTo 0.125 s), DARE / LQR.
 add_executable(numerics_bench numerics_bench.cpp)
 target_link_libraries(numerics_bench PRIVATE subfdc_sim benchmark::benchmark subfdc_warnings)
+
+# sim: one 1000 s paper run with both vehicles, with and without detection.
+add_executable(sim_bench sim_bench.cpp)
+target_link_libraries(sim_bench PRIVATE subfdc_experiment benchmark::benchmark subfdc_warnings)
