@@ -1,0 +1,45 @@
+#pragma once
+// Campaign documents: {"base": <run request>, "sweep" | "parameter_study" | "noise_study": {...}}
+// in wire units, the plan they make, and their results (per-run records as JSON and CSV).
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "api/problem.h"
+#include "experiment/campaign.h"
+
+namespace subfdc::api {
+
+using CampaignKind =
+    std::variant<experiment::FaultTimeSweep, experiment::ParameterStudy, experiment::NoiseStudy>;
+
+struct CampaignSpec {
+  experiment::RunRequest base;  ///< The paper's run when "base" is absent.
+  CampaignKind kind;
+};
+
+/// "sweep", "parameter_study" or "noise_study".
+const char* CampaignKindName(const CampaignKind& kind);
+
+/// Parses a campaign document and plans it. Exactly one of sweep, parameter_study, noise_study
+/// must be given. `max_runs` bounds the plan (a larger one is a problem at the kind's pointer).
+/// Throws RequestError listing every problem.
+CampaignSpec ParseCampaignSpec(const nlohmann::json& doc, std::size_t max_runs);
+
+/// The runs of a spec (experiment::PlanSweep etc.); throws RequestError for a plan the domain
+/// rejects or one over max_runs.
+std::vector<experiment::PlannedRun> PlanCampaign(const CampaignSpec& spec, std::size_t max_runs);
+
+/// The document of a spec with every default spelled out; ParseCampaignSpec reads it back.
+nlohmann::json ToJson(const CampaignSpec& spec);
+
+/// One run: {index, fault_kind, fault_time_s, n_var, n_obsv, alpha, noise_seed, record, error}.
+nlohmann::json CampaignRunToJson(const experiment::CampaignRun& run);
+/// {planned_runs, finished_runs, cancelled, summary, runs: [...]}.
+nlohmann::json CampaignResultToJson(const experiment::CampaignResult& result);
+/// One line per run: index, the varied parameters, the record, the error.
+std::string CampaignRunsToCsv(const std::vector<experiment::CampaignRun>& runs);
+
+}  // namespace subfdc::api

@@ -1,0 +1,228 @@
+#include "api/results_json.h"
+
+#include <charconv>
+#include <cmath>
+
+#include "api/units.h"
+
+namespace subfdc::api {
+
+namespace {
+
+using nlohmann::json;
+
+json Finite(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+json Optional(const std::optional<double>& v) {
+  return v ? Finite(*v) : json(nullptr);
+}
+
+json StringOrNull(const std::string& s) {
+  return s.empty() ? json(nullptr) : json(s);
+}
+
+constexpr const char* kSurfaceNames[] = {"rudder", "stern_plane", "bow_plane"};
+
+json DelayToJson(const detect::DelayStatistics& d) {
+  return {{"count", d.count},
+          {"mean_s", Finite(d.mean_s)},
+          {"median_s", Finite(d.median_s)},
+          {"max_s", Finite(d.max_s)}};
+}
+
+void AppendMeasurementColumns(const std::string& prefix, std::vector<std::string>* columns) {
+  for (int v = 0; v < sim::kMeasuredVariableCount; ++v) {
+    columns->push_back(prefix + std::string(sim::kMeasuredVariableKeys[v]) + "_" +
+                       MeasuredVariableUnit(v).suffix);
+  }
+}
+
+void AppendMeasurement(const sim::Measurement& m, std::vector<double>* row) {
+  for (int v = 0; v < sim::kMeasuredVariableCount; ++v) {
+    row->push_back(m(v) / MeasuredVariableUnit(v).factor);
+  }
+}
+
+void AppendVehicleColumns(const std::string& who, std::vector<std::string>* columns) {
+  AppendMeasurementColumns(who + "_", columns);
+  for (const char* s : kSurfaceNames) columns->push_back(who + "_" + s + "_deg");
+  for (const char* s : kSurfaceNames) columns->push_back(who + "_" + s + "_command_deg");
+  columns->push_back(who + "_x_ft");
+  columns->push_back(who + "_y_ft");
+}
+
+void AppendVehicle(const sim::VehicleSample& v, std::vector<double>* row) {
+  AppendMeasurement(v.measured, row);
+  for (const double a : v.applied_rad) row->push_back(a / kDeg);
+  for (const double a : v.commanded_rad) row->push_back(a / kDeg);
+  row->push_back(v.eta(0) / kFt);
+  row->push_back(v.eta(1) / kFt);
+}
+
+}  // namespace
+
+std::vector<std::string> GroupNames(const experiment::DetectorSettings& settings) {
+  std::vector<std::string> names;
+  for (const auto& g : settings.groups) names.push_back(g.name);
+  return names;
+}
+
+std::vector<std::string> GroupNames(const detect::DetectorConfig& config) {
+  std::vector<std::string> names;
+  for (const auto& g : config.groups) names.push_back(g.name);
+  return names;
+}
+
+json DetectionToJson(const std::optional<detect::Detection>& detection,
+                     const std::vector<std::string>& group_names) {
+  if (!detection) return nullptr;
+  const bool named =
+      detection->group >= 0 && static_cast<std::size_t>(detection->group) < group_names.size();
+  return {{"block_index", detection->block_index},
+          {"t_s", Finite(detection->t_s)},
+          {"group", named ? json(group_names[detection->group]) : json(nullptr)},
+          {"fault_class", detection->fault_class}};
+}
+
+json BlockToJson(const detect::BlockResult& block, const std::vector<std::string>& group_names,
+                 const std::optional<detect::Detection>& detection) {
+  json groups = json::array();
+  for (std::size_t i = 0; i < block.groups.size(); ++i) {
+    const auto& g = block.groups[i];
+    groups.push_back({{"name", i < group_names.size() ? group_names[i] : std::to_string(i)},
+                      {"status", detect::ToString(g.status)},
+                      {"n_var", g.n_var},
+                      {"threshold", Optional(g.threshold)},
+                      {"t2_sum", Optional(g.t2_sum)},
+                      {"exceeded", g.exceeded}});
+  }
+  const auto& d = block.decision;
+  const bool named = d.group >= 0 && static_cast<std::size_t>(d.group) < group_names.size();
+  return {{"index", block.index},
+          {"first_sample", block.first_sample},
+          {"last_sample", block.last_sample},
+          {"t_start_s", Finite(block.t_start_s)},
+          {"t_end_s", Finite(block.t_end_s)},
+          {"groups", groups},
+          {"decision",
+           {{"kind", detect::ToString(d.kind)},
+            {"group", named ? json(group_names[d.group]) : json(nullptr)},
+            {"fault_class", StringOrNull(d.fault_class)}}},
+          {"detection", DetectionToJson(detection, group_names)}};
+}
+
+json RecordToJson(const detect::RunRecord& r) {
+  json delay = nullptr;
+  if (r.fault_time_s && r.detection_time_s && *r.detection_time_s >= *r.fault_time_s) {
+    delay = Finite(*r.detection_time_s - *r.fault_time_s);
+  }
+  return {{"fault_time_s", Optional(r.fault_time_s)},
+          {"expected_class", StringOrNull(r.expected_class)},
+          {"detection_time_s", Optional(r.detection_time_s)},
+          {"detected_class", StringOrNull(r.detected_class)},
+          {"run_end_s", Finite(r.run_end_s)},
+          {"reported_detection_time_s", Finite(r.ReportedDetectionTimeS())},
+          {"delay_s", delay},
+          {"outcome", detect::ToString(r.outcome)},
+          {"correct", r.outcome == detect::RunOutcome::kCorrect ||
+                          r.outcome == detect::RunOutcome::kTrueNegative}};
+}
+
+json RunSummaryToJson(const experiment::RunResult& result,
+                      const experiment::DetectorSettings& settings) {
+  return {{"record", RecordToJson(result.record)},
+          {"detection", DetectionToJson(result.detection, GroupNames(settings))},
+          {"blocks", result.blocks.size()},
+          {"samples", result.samples_simulated},
+          {"cancelled", result.cancelled}};
+}
+
+json CampaignSummaryToJson(const detect::CampaignSummary& s) {
+  return {{"total", s.total},
+          {"counts",
+           {{"correct", s.correct},
+            {"misclassified", s.misclassified},
+            {"missed", s.missed},
+            {"premature", s.premature},
+            {"false_alarm", s.false_alarm},
+            {"true_negative", s.true_negative}}},
+          {"rates",
+           {{"correct", Finite(s.correct_rate)},
+            {"misclassified", Finite(s.misclassified_rate)},
+            {"missed", Finite(s.missed_rate)},
+            {"premature", Finite(s.premature_rate)},
+            {"false_alarm", Finite(s.false_alarm_rate)},
+            {"true_negative", Finite(s.true_negative_rate)}}},
+          {"delays",
+           {{"correct", DelayToJson(s.correct_delay)},
+            {"misclassified", DelayToJson(s.misclassified_delay)},
+            {"detected", DelayToJson(s.detected_delay)}}}};
+}
+
+const std::vector<std::string>& SampleColumns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c = {"t_s"};
+    AppendMeasurementColumns("reference_", &c);
+    AppendVehicleColumns("basis", &c);
+    AppendVehicleColumns("real", &c);
+    return c;
+  }();
+  return columns;
+}
+
+std::vector<double> SampleRow(const sim::Sample& sample) {
+  std::vector<double> row;
+  row.reserve(SampleColumns().size());
+  row.push_back(sample.t_s);
+  AppendMeasurement(sample.reference, &row);
+  AppendVehicle(sample.basis, &row);
+  AppendVehicle(sample.real, &row);
+  return row;
+}
+
+json SamplesToJson(const std::vector<sim::Sample>& samples) {
+  json rows = json::array();
+  for (const auto& s : samples) {
+    json row = json::array();
+    for (const double v : SampleRow(s)) row.push_back(Finite(v));
+    rows.push_back(std::move(row));
+  }
+  return {{"columns", SampleColumns()}, {"rows", std::move(rows)}};
+}
+
+std::string FormatNumber(double value) {
+  if (!std::isfinite(value)) return "";
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof text, value);
+  return std::string(text, result.ptr);
+}
+
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string SamplesToCsv(const std::vector<sim::Sample>& samples) {
+  std::string out;
+  const auto& columns = SampleColumns();
+  for (std::size_t i = 0; i < columns.size(); ++i) out += (i ? "," : "") + columns[i];
+  out += "\n";
+  for (const auto& s : samples) {
+    const auto row = SampleRow(s);
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      if (i) out += ',';
+      out += FormatNumber(row[i]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace subfdc::api

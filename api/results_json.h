@@ -1,0 +1,61 @@
+#pragma once
+// What runs produce, as JSON in wire units: blocks of the T² detector, the detection, run
+// records and campaign summaries, and the samples (CSV and JSON with a unit in every column
+// name). Every number written is finite; a value the domain leaves undefined is null.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "detect/block_detector.h"
+#include "detect/campaign_statistics.h"
+#include "experiment/run_experiment.h"
+
+namespace subfdc::api {
+
+/// One block: {index, first_sample, last_sample, t_start_s, t_end_s, groups: [{name,
+/// fault_class, status, n_var, threshold, t2_sum, exceeded}], decision: {kind, group,
+/// fault_class}, detection}. `group_names`/`fault_classes` come from the detector settings, in
+/// group order. `detection` is the first detection up to and including this block (the decision
+/// so far), null before it.
+nlohmann::json BlockToJson(const detect::BlockResult& block,
+                           const std::vector<std::string>& group_names,
+                           const std::optional<detect::Detection>& detection);
+
+/// Group names of the settings, in order (for BlockToJson).
+std::vector<std::string> GroupNames(const experiment::DetectorSettings& settings);
+std::vector<std::string> GroupNames(const detect::DetectorConfig& config);
+
+/// {block_index, t_s, group, fault_class} or null. `group_names` names the group.
+nlohmann::json DetectionToJson(const std::optional<detect::Detection>& detection,
+                               const std::vector<std::string>& group_names);
+
+/// {fault_time_s, expected_class, detection_time_s, detected_class, run_end_s,
+///  reported_detection_time_s, delay_s, outcome, correct}; absent values are null.
+nlohmann::json RecordToJson(const detect::RunRecord& record);
+
+/// A finished run: {record, detection, blocks (count), samples (count), cancelled}.
+nlohmann::json RunSummaryToJson(const experiment::RunResult& result,
+                                const experiment::DetectorSettings& settings);
+
+/// {total, counts{correct, ...}, rates{correct, ...}, delays{correct, misclassified, detected:
+/// {count, mean_s, median_s, max_s}}}.
+nlohmann::json CampaignSummaryToJson(const detect::CampaignSummary& summary);
+
+/// Names of the sample columns, each with its unit: t_s, reference_depth_ft, ...,
+/// basis_depth_ft, ..., basis_rudder_deg, ..., basis_x_ft, ..., real_...
+const std::vector<std::string>& SampleColumns();
+/// One row of SampleColumns() for a sample, in wire units.
+std::vector<double> SampleRow(const sim::Sample& sample);
+/// {columns: [...], rows: [[...], ...]}.
+nlohmann::json SamplesToJson(const std::vector<sim::Sample>& samples);
+/// A header line and one line per sample; numbers in shortest round-trip form.
+std::string SamplesToCsv(const std::vector<sim::Sample>& samples);
+
+/// A number as the shortest text that reads back as the same double ("" for non-finite).
+std::string FormatNumber(double value);
+/// A CSV field, quoted when it holds a comma, quote or line break (RFC 4180).
+std::string CsvField(const std::string& text);
+
+}  // namespace subfdc::api

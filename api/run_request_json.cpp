@@ -1,0 +1,467 @@
+#include "api/run_request_json.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "api/field_reader.h"
+#include "api/units.h"
+
+namespace subfdc::api {
+
+namespace {
+
+using nlohmann::json;
+using sim::MeasuredVariable;
+using sim::Surface;
+
+// Wire bounds. They mirror sim::Scenario::Validate and detect::DetectorConfig::Validate (which
+// still run afterwards) and are the minimum/maximum of api/openapi.json's schemas.
+const Bounds kLengthM{sim::kMinLengthM, sim::kMaxLengthM};
+const Bounds kSurfaceDeg{0.0, 90.0, true};
+const Bounds kTimeConstantS{0.0, 10.0};
+const Bounds kRateLimitDegS{0.0, 5000.0};
+const Bounds kK1{-1e-2, 1e-2}, kK2{-1e-4, 1e-4}, kK3{-1e-6, 1e-6};
+const Bounds kSpeedKn{0.0, 40.0, true};
+const Bounds kDurationS{0.0, sim::kMaxDurationS, true};
+const Bounds kSampleTimeS{sim::kMinSampleTimeS, sim::kMaxSampleTimeS};
+const Bounds kDepthFt{0.0, 3280.0};
+const Bounds kWindowS{0.0, sim::kMaxDurationS};
+const Bounds kHeadingDeg{-360.0, 360.0};
+const Bounds kHeadingChangeDeg{-720.0, 720.0};
+const Bounds kPositiveWeight{0.0, 1e6, true};
+const Bounds kFaultAngleDeg{-90.0, 90.0};
+const Bounds kAmplitude{0.0, 1e6};
+const Bounds kRelativeTolerance{1e-12, 1e-3};
+const Bounds kAlpha{0.0, 1.0, true, true};
+const Bounds kStdFloor{0.0, 1e6};
+
+constexpr const char* kSurfaceKeys[] = {"rudder_deg", "stern_plane_deg", "bow_plane_deg"};
+
+std::string VariableField(int v, const char* prefix = "") {
+  return std::string(prefix) + std::string(sim::kMeasuredVariableKeys[v]) + "_" +
+         MeasuredVariableUnit(v).suffix;
+}
+
+void ReadSurfaces(FieldReader& r, const Bounds& bounds, sim::SurfaceAngles* angles) {
+  for (int s = 0; s < sim::kSurfaceCount; ++s)
+    r.Number(kSurfaceKeys[s], kDeg, bounds, &(*angles)[s]);
+}
+
+void ReadMeasurement(FieldReader& r, const Bounds& bounds, sim::Measurement* m) {
+  for (int v = 0; v < sim::kMeasuredVariableCount; ++v) {
+    r.Number(VariableField(v), MeasuredVariableUnit(v).factor, bounds, &(*m)(v));
+  }
+}
+
+void ReadVehicle(FieldReader r, sim::Scenario* s) {
+  r.Number("length_m", kOne, kLengthM, &s->vehicle_length_m);
+  {
+    FieldReader limits = r.Object("limits");
+    ReadSurfaces(limits, kSurfaceDeg, &s->surface_limits.max_deflection_rad);
+  }
+  {
+    FieldReader actuator = r.Object("actuator");
+    actuator.Number("time_constant_s", kOne, kTimeConstantS, &s->actuator_dynamics.time_constant_s);
+    actuator.Number("rate_limit_deg_s", kDeg, kRateLimitDegS,
+                    &s->actuator_dynamics.rate_limit_rad_s);
+  }
+  FieldReader buoyancy = r.Object("buoyancy");
+  buoyancy.Number("k1_per_m", kOne, kK1, &s->buoyancy_k1_per_m);
+  buoyancy.Number("k2_per_m2", kOne, kK2, &s->buoyancy_k2_per_m2);
+  buoyancy.Number("k3_per_m3", kOne, kK3, &s->buoyancy_k3_per_m3);
+}
+
+void ReadManeuver(FieldReader r, sim::Scenario* s) {
+  auto& m = s->maneuver;
+  r.Number("speed_kn", kKn, kSpeedKn, &m.speed_m_s);
+  r.Number("duration_s", kOne, kDurationS, &m.duration_s);
+  r.Number("sample_time_s", kOne, kSampleTimeS, &s->sample_time_s);
+  {
+    FieldReader depth = r.Object("depth");
+    // The wire gives the final depth, the bell transition holds the change: convert the change
+    // in feet, so that 200 -> 600 ft gives exactly 400 ft of change in metres.
+    double initial_ft = ToWire(m.depth_m.initial, kFt);
+    double final_ft = ToWire(m.depth_m.initial + m.depth_m.change, kFt);
+    const bool initial = depth.Number("initial_ft", kOne, kDepthFt, &initial_ft);
+    const bool final = depth.Number("final_ft", kOne, kDepthFt, &final_ft);
+    if (initial || final) {
+      m.depth_m.initial = initial_ft * kFt;
+      m.depth_m.change = (final_ft - initial_ft) * kFt;
+    }
+    depth.Number("start_s", kOne, kWindowS, &m.depth_m.start_s);
+    depth.Number("end_s", kOne, kWindowS, &m.depth_m.end_s);
+  }
+  FieldReader heading = r.Object("heading");
+  heading.Number("initial_deg", kDeg, kHeadingDeg, &m.heading_rad.initial);
+  heading.Number("change_deg", kDeg, kHeadingChangeDeg, &m.heading_rad.change);
+  heading.Number("start_s", kOne, kWindowS, &m.heading_rad.start_s);
+  heading.Number("end_s", kOne, kWindowS, &m.heading_rad.end_s);
+}
+
+void ReadAutopilot(FieldReader r, sim::Scenario* s) {
+  {
+    FieldReader max_error = r.Object("max_error");
+    ReadMeasurement(max_error, kPositiveWeight, &s->autopilot.max_error);
+  }
+  FieldReader max_deflection = r.Object("max_deflection");
+  ReadSurfaces(max_deflection, kSurfaceDeg, &s->autopilot.max_deflection_rad);
+}
+
+void ReadFaults(FieldReader& r, sim::Scenario* s) {
+  const json* faults = r.Array("faults", 0, sim::kMaxFaults);
+  if (!faults) return;
+  s->faults.clear();
+  const std::string base = r.PointerTo("faults");
+  for (std::size_t i = 0; i < faults->size(); ++i) {
+    FieldReader f(&(*faults)[i], AppendPointer(base, i), r.problems());
+    if (!f.present()) continue;
+    sim::Fault fault;
+    if (!f.Has("kind")) f.Problem(f.PointerTo("kind"), nullptr, "is required");
+    if (const auto kind = f.Enum("kind", FaultKindNames())) {
+      fault.kind = static_cast<sim::FaultKind>(*kind);
+    }
+    if (!f.Has("time_s")) f.Problem(f.PointerTo("time_s"), nullptr, "is required");
+    f.Number("time_s", kOne, kWindowS, &fault.time_s);
+    double angle_rad = 0.0;
+    if (f.Number("angle_deg", kDeg, kFaultAngleDeg, &angle_rad)) fault.angle_rad = angle_rad;
+    s->faults.push_back(fault);
+  }
+}
+
+void ReadNoise(FieldReader r, sim::Scenario* s) {
+  r.Unsigned("seed", kMaxSeed, &s->noise_seed);
+  const json* variables = r.Array("variables", 0, sim::kMeasuredVariableCount);
+  if (!variables) return;
+  s->noise.clear();
+  const std::string base = r.PointerTo("variables");
+  for (std::size_t i = 0; i < variables->size(); ++i) {
+    FieldReader v(&(*variables)[i], AppendPointer(base, i), r.problems());
+    if (!v.present()) continue;
+    sim::NoiseSpec spec;
+    if (!v.Has("variable")) v.Problem(v.PointerTo("variable"), nullptr, "is required");
+    const auto variable = v.Enum("variable", MeasuredVariableKeys());
+    if (const auto d = v.Enum("distribution", {"uniform", "gaussian"})) {
+      spec.distribution = static_cast<sim::NoiseDistribution>(*d);
+    }
+    if (!variable) {
+      for (const char* key :
+           {"amplitude_ft", "amplitude_deg", "amplitude_ft_s", "amplitude_deg_s"}) {
+        v.Get(key);
+      }
+      continue;
+    }
+    spec.variable = static_cast<MeasuredVariable>(*variable);
+    const VariableUnit unit = MeasuredVariableUnit(*variable);
+    const std::string amplitude_key = std::string("amplitude_") + unit.suffix;
+    if (!v.Has(amplitude_key)) {
+      v.Problem(v.PointerTo(amplitude_key), nullptr,
+                "is required for variable " + std::string(sim::kMeasuredVariableKeys[*variable]));
+    }
+    v.Number(amplitude_key, unit.factor, kAmplitude, &spec.amplitude);
+    for (const auto& earlier : s->noise) {
+      if (earlier.variable == spec.variable) {
+        v.Problem(v.PointerTo("variable"), v.Get("variable") ? *v.Get("variable") : json(),
+                  "each variable may appear once");
+      }
+    }
+    s->noise.push_back(spec);
+  }
+}
+
+void ReadIntegrator(FieldReader r, sim::Scenario* s) {
+  if (const auto method = r.Enum("method", {"adams", "bdf"})) {
+    s->integrator.method = static_cast<sim::OdeIntegrator::Method>(*method);
+  }
+  r.Number("relative_tolerance", kOne, kRelativeTolerance, &s->integrator.relative_tolerance);
+}
+
+void ReadScenario(FieldReader r, sim::Scenario* s) {
+  r.String("name", 1, kMaxNameLength, &s->name);
+  ReadVehicle(r.Object("vehicle"), s);
+  ReadManeuver(r.Object("maneuver"), s);
+  ReadAutopilot(r.Object("autopilot"), s);
+  ReadFaults(r, s);
+  ReadNoise(r.Object("noise"), s);
+  ReadIntegrator(r.Object("integrator"), s);
+}
+
+void ReadGroups(FieldReader& r, experiment::DetectorSettings* d) {
+  const json* groups = r.Array("groups", 1, kMaxGroups);
+  if (!groups) return;
+  d->groups.clear();
+  const std::string base = r.PointerTo("groups");
+  for (std::size_t i = 0; i < groups->size(); ++i) {
+    FieldReader g(&(*groups)[i], AppendPointer(base, i), r.problems());
+    if (!g.present()) continue;
+    experiment::GroupSpec group;
+    for (const char* key : {"name", "fault_class", "variables"}) {
+      if (!g.Has(key)) g.Problem(g.PointerTo(key), nullptr, "is required");
+    }
+    g.String("name", 1, kMaxNameLength, &group.name);
+    g.String("fault_class", 1, kMaxNameLength, &group.fault_class);
+    if (const json* variables = g.Array("variables", 1, sim::kMeasuredVariableCount)) {
+      for (std::size_t k = 0; k < variables->size(); ++k) {
+        const auto pointer = AppendPointer(g.PointerTo("variables"), k);
+        if (const auto v =
+                ReadEnum((*variables)[k], pointer, MeasuredVariableKeys(), r.problems())) {
+          const auto variable = static_cast<MeasuredVariable>(*v);
+          for (const auto earlier : group.variables) {
+            if (earlier == variable) g.Problem(pointer, (*variables)[k], "listed twice");
+          }
+          group.variables.push_back(variable);
+        }
+      }
+    }
+    for (const auto& earlier : d->groups) {
+      if (!group.name.empty() && earlier.name == group.name) {
+        g.Problem(g.PointerTo("name"), group.name, "duplicates another group's name");
+      }
+    }
+    d->groups.push_back(std::move(group));
+  }
+}
+
+void ReadDetector(FieldReader r, experiment::DetectorSettings* d) {
+  r.Integer("n_obsv", 2, kMaxNObsv, &d->n_obsv);
+  if (r.Has("n_var") && r.Has("parallel_analysis")) {
+    r.Problem(r.PointerTo("parallel_analysis"), nullptr,
+              "give either n_var or parallel_analysis, not both");
+  }
+  if (r.Has("parallel_analysis")) {
+    FieldReader pa = r.Object("parallel_analysis");
+    detect::ParallelAnalysis analysis;
+    pa.Integer("matrices", 1, kMaxParallelAnalysisMatrices, &analysis.num_matrices);
+    pa.Unsigned("seed", kMaxSeed, &analysis.seed);
+    d->components = analysis;
+  } else {
+    int n_var = 2;
+    if (const auto* fixed = std::get_if<detect::FixedComponents>(&d->components)) {
+      n_var = fixed->n_var;
+    }
+    r.Integer("n_var", 1, sim::kMeasuredVariableCount, &n_var);
+    d->components = detect::FixedComponents{n_var};
+  }
+  r.Get("n_var");
+  r.Number("alpha", kOne, kAlpha, &d->alpha);
+  ReadGroups(r, d);
+  FieldReader floor = r.Object("std_floor");
+  ReadMeasurement(floor, kStdFloor, &d->std_floor);
+}
+
+struct DomainField {
+  const char* message_prefix;
+  const char* pointer;
+};
+
+// Domain messages start with the field they are about (see sim::Scenario::Validate,
+// sim::ReferenceManeuver::Validate, detect::DetectorConfig::Validate).
+constexpr DomainField kDomainFields[] = {
+    {"vehicle.length_m", "/scenario/vehicle/length_m"},
+    {"vehicle.limits.rudder", "/scenario/vehicle/limits/rudder_deg"},
+    {"vehicle.limits.stern_plane", "/scenario/vehicle/limits/stern_plane_deg"},
+    {"vehicle.limits.bow_plane", "/scenario/vehicle/limits/bow_plane_deg"},
+    {"vehicle.actuator.time_constant_s", "/scenario/vehicle/actuator/time_constant_s"},
+    {"vehicle.actuator.rate_limit_rad_s", "/scenario/vehicle/actuator/rate_limit_deg_s"},
+    {"vehicle.buoyancy.k1_per_m", "/scenario/vehicle/buoyancy/k1_per_m"},
+    {"vehicle.buoyancy.k2_per_m2", "/scenario/vehicle/buoyancy/k2_per_m2"},
+    {"vehicle.buoyancy.k3_per_m3", "/scenario/vehicle/buoyancy/k3_per_m3"},
+    {"maneuver.duration_s", "/scenario/maneuver/duration_s"},
+    {"maneuver.depth.initial_m", "/scenario/maneuver/depth/initial_ft"},
+    {"maneuver.depth.final_m", "/scenario/maneuver/depth/final_ft"},
+    {"maneuver speed", "/scenario/maneuver/speed_kn"},
+    {"maneuver duration", "/scenario/maneuver/duration_s"},
+    {"depth reference", "/scenario/maneuver/depth"},
+    {"heading reference", "/scenario/maneuver/heading"},
+    {"autopilot max error", "/scenario/autopilot/max_error"},
+    {"autopilot max deflection", "/scenario/autopilot/max_deflection"},
+    {"sample_time_s", "/scenario/maneuver/sample_time_s"},
+    {"noise", "/scenario/noise/variables"},
+    {"DetectorConfig.n_obsv", "/detector/n_obsv"},
+    {"DetectorConfig.alpha", "/detector/alpha"},
+    {"DetectorConfig.components.n_var", "/detector/n_var"},
+    {"DetectorConfig.components.num_matrices", "/detector/parallel_analysis/matrices"},
+    {"DetectorConfig.std_floor", "/detector/std_floor"},
+};
+
+// "faults[3].time_s" -> ("3", "time_s"); "groups[1].columns" -> ("1", "columns").
+bool SplitIndexed(const std::string& message, const std::string& prefix, std::string* index,
+                  std::string* field) {
+  if (message.rfind(prefix + "[", 0) != 0) return false;
+  const auto close = message.find(']', prefix.size());
+  if (close == std::string::npos) return false;
+  *index = message.substr(prefix.size() + 1, close - prefix.size() - 1);
+  field->clear();
+  if (close + 1 < message.size() && message[close + 1] == '.') {
+    const auto end = message.find_first_of(" :", close + 2);
+    *field = message.substr(close + 2, end == std::string::npos ? end : end - close - 2);
+  }
+  return true;
+}
+
+}  // namespace
+
+const std::vector<std::string_view>& FaultKindNames() {
+  static const std::vector<std::string_view> names = {
+      sim::FaultKindName(sim::FaultKind::kSternPlaneJam),
+      sim::FaultKindName(sim::FaultKind::kRudderJam),
+      sim::FaultKindName(sim::FaultKind::kBowPlaneJam)};
+  return names;
+}
+
+const std::vector<std::string_view>& MeasuredVariableKeys() {
+  static const std::vector<std::string_view> keys(sim::kMeasuredVariableKeys.begin(),
+                                                  sim::kMeasuredVariableKeys.end());
+  return keys;
+}
+
+std::string DomainMessagePointer(const std::string& message) {
+  std::string index, field;
+  if (SplitIndexed(message, "faults", &index, &field)) {
+    if (field == "angle_rad") field = "angle_deg";
+    return "/scenario/faults/" + index + (field.empty() ? "" : "/" + field);
+  }
+  if (SplitIndexed(message, "DetectorConfig.groups", &index, &field)) {
+    if (field == "columns") field = "variables";
+    return "/detector/groups/" + index + (field.empty() ? "" : "/" + field);
+  }
+  for (const auto& f : kDomainFields) {
+    if (message.rfind(f.message_prefix, 0) == 0) return f.pointer;
+  }
+  if (message.rfind("faults", 0) == 0) return "/scenario/faults";
+  if (message.rfind("DetectorConfig.groups", 0) == 0) return "/detector/groups";
+  if (message.rfind("DetectorConfig", 0) == 0) return "/detector";
+  return "";
+}
+
+bool ValidateDomain(const experiment::RunRequest& request, const std::string& pointer,
+                    std::vector<FieldProblem>* problems) {
+  try {
+    request.Validate();
+    return true;
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    std::string at = DomainMessagePointer(message);
+    if (at.empty()) at = message.rfind("DetectorConfig", 0) == 0 ? "/detector" : "/scenario";
+    problems->push_back({pointer + at, nullptr, message});
+    return false;
+  }
+}
+
+experiment::RunRequest ParseRunRequest(const json& doc, const std::string& pointer,
+                                       std::vector<FieldProblem>* problems) {
+  experiment::RunRequest request = experiment::PaperRunRequest();
+  const std::size_t before = problems->size();
+  {
+    FieldReader root(&doc, pointer, problems);
+    ReadScenario(root.Object("scenario"), &request.scenario);
+    ReadDetector(root.Object("detector"), &request.detector);
+  }
+  if (problems->size() == before) ValidateDomain(request, pointer, problems);
+  return request;
+}
+
+experiment::RunRequest ParseRunRequest(const json& doc) {
+  std::vector<FieldProblem> problems;
+  experiment::RunRequest request = ParseRunRequest(doc, "", &problems);
+  if (!problems.empty()) throw RequestError(std::move(problems));
+  return request;
+}
+
+namespace {
+
+json SurfacesToJson(const sim::SurfaceAngles& angles) {
+  json j = json::object();
+  for (int s = 0; s < sim::kSurfaceCount; ++s) j[kSurfaceKeys[s]] = ToWire(angles[s], kDeg);
+  return j;
+}
+
+json MeasurementToJson(const sim::Measurement& m) {
+  json j = json::object();
+  for (int v = 0; v < sim::kMeasuredVariableCount; ++v) {
+    j[VariableField(v)] = ToWire(m(v), MeasuredVariableUnit(v).factor);
+  }
+  return j;
+}
+
+}  // namespace
+
+json ScenarioToJson(const sim::Scenario& s) {
+  const auto& m = s.maneuver;
+  json faults = json::array();
+  for (const auto& f : s.faults) {
+    json fault = {{"kind", sim::FaultKindName(f.kind)}, {"time_s", f.time_s}};
+    if (f.angle_rad) fault["angle_deg"] = ToWire(*f.angle_rad, kDeg);
+    faults.push_back(std::move(fault));
+  }
+  json noise = json::array();
+  for (const auto& n : s.noise) {
+    const int v = sim::Index(n.variable);
+    noise.push_back({{"variable", sim::kMeasuredVariableKeys[v]},
+                     {"distribution",
+                      n.distribution == sim::NoiseDistribution::kUniform ? "uniform" : "gaussian"},
+                     {std::string("amplitude_") + MeasuredVariableUnit(v).suffix,
+                      ToWire(n.amplitude, MeasuredVariableUnit(v).factor)}});
+  }
+  return {
+      {"name", s.name},
+      {"vehicle",
+       {{"length_m", s.vehicle_length_m},
+        {"limits", SurfacesToJson(s.surface_limits.max_deflection_rad)},
+        {"actuator",
+         {{"time_constant_s", s.actuator_dynamics.time_constant_s},
+          {"rate_limit_deg_s", ToWire(s.actuator_dynamics.rate_limit_rad_s, kDeg)}}},
+        {"buoyancy",
+         {{"k1_per_m", s.buoyancy_k1_per_m},
+          {"k2_per_m2", s.buoyancy_k2_per_m2},
+          {"k3_per_m3", s.buoyancy_k3_per_m3}}}}},
+      {"maneuver",
+       {{"speed_kn", ToWire(m.speed_m_s, kKn)},
+        {"duration_s", m.duration_s},
+        {"sample_time_s", s.sample_time_s},
+        {"depth",
+         {{"initial_ft", ToWire(m.depth_m.initial, kFt)},
+          {"final_ft", ToWire(m.depth_m.initial, kFt) + ToWire(m.depth_m.change, kFt)},
+          {"start_s", m.depth_m.start_s},
+          {"end_s", m.depth_m.end_s}}},
+        {"heading",
+         {{"initial_deg", ToWire(m.heading_rad.initial, kDeg)},
+          {"change_deg", ToWire(m.heading_rad.change, kDeg)},
+          {"start_s", m.heading_rad.start_s},
+          {"end_s", m.heading_rad.end_s}}}}},
+      {"autopilot",
+       {{"max_error", MeasurementToJson(s.autopilot.max_error)},
+        {"max_deflection", SurfacesToJson(s.autopilot.max_deflection_rad)}}},
+      {"faults", faults},
+      {"noise", {{"seed", s.noise_seed}, {"variables", noise}}},
+      {"integrator",
+       {{"method", s.integrator.method == sim::OdeIntegrator::Method::kAdams ? "adams" : "bdf"},
+        {"relative_tolerance", s.integrator.relative_tolerance}}},
+  };
+}
+
+json DetectorToJson(const experiment::DetectorSettings& d) {
+  json j = {{"n_obsv", d.n_obsv}};
+  if (const auto* fixed = std::get_if<detect::FixedComponents>(&d.components)) {
+    j["n_var"] = fixed->n_var;
+  } else {
+    const auto& pa = std::get<detect::ParallelAnalysis>(d.components);
+    j["parallel_analysis"] = {{"matrices", pa.num_matrices}, {"seed", pa.seed}};
+  }
+  j["alpha"] = d.alpha;
+  json groups = json::array();
+  for (const auto& g : d.groups) {
+    json variables = json::array();
+    for (const auto v : g.variables) variables.push_back(sim::kMeasuredVariableKeys[sim::Index(v)]);
+    groups.push_back({{"name", g.name}, {"fault_class", g.fault_class}, {"variables", variables}});
+  }
+  j["groups"] = groups;
+  j["std_floor"] = MeasurementToJson(d.std_floor);
+  return j;
+}
+
+json ToJson(const experiment::RunRequest& request) {
+  return {{"scenario", ScenarioToJson(request.scenario)},
+          {"detector", DetectorToJson(request.detector)}};
+}
+
+}  // namespace subfdc::api
