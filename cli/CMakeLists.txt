@@ -2,7 +2,7 @@
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(CLI_SOURCES)
   add_executable(subfdc ${CLI_SOURCES})
-  target_link_libraries(subfdc PRIVATE subfdc_experiment nlohmann_json::nlohmann_json subfdc_warnings)
+  target_link_libraries(subfdc PRIVATE subfdc_api subfdc_experiment nlohmann_json::nlohmann_json subfdc_warnings)
   if(TARGET subfdc_detect)
     target_link_libraries(subfdc PRIVATE subfdc_detect)
   endif()

@@ -1,5 +1,10 @@
 #include "cli/request_flags.h"
 
+#include <fstream>
+#include <sstream>
+
+#include "api/problem.h"
+#include "api/run_request_json.h"
 #include "sim/environment.h"
 
 namespace subfdc::cli {
@@ -80,13 +85,29 @@ experiment::GroupSpec ParseGroup(const std::string& flag, const std::string& tex
   return group;
 }
 
+experiment::RunRequest LoadRequest(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw UsageError("--request " + path + ": cannot open file");
+  std::stringstream text;
+  text << in.rdbuf();
+  const nlohmann::json doc = nlohmann::json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
+  if (doc.is_discarded()) throw UsageError("--request " + path + ": not valid JSON");
+  try {
+    return api::ParseRunRequest(doc);
+  } catch (const api::RequestError& e) {
+    throw UsageError("--request " + path + ": " + api::Describe(e.problems()));
+  }
+}
+
 }  // namespace
 
 bool ApplyRequestFlag(FlagReader& r, experiment::RunRequest& request) {
   auto& s = request.scenario;
   auto& d = request.detector;
   const std::string& f = r.flag();
-  if (f == "--fault") {
+  if (f == "--request") {
+    request = LoadRequest(r.Value());
+  } else if (f == "--fault") {
     s.faults.push_back(ParseFault(f, r.Value()));
   } else if (f == "--no-faults") {
     r.NoValue();
@@ -132,6 +153,9 @@ bool ApplyRequestFlag(FlagReader& r, experiment::RunRequest& request) {
 
 std::string RequestFlagsUsage() {
   return R"(Scenario (defaults: the paper's 12-knot maneuver, 200 -> 600 ft turning 120 deg to starboard):
+  --request FILE.json              a run request document (the body of POST /v1/runs; every field
+                                   optional, see `subfdc run --print-request`); later flags
+                                   change it
   --fault KIND@TIME_S[=ANGLE_DEG]  jam a surface at TIME_S, at its current angle or ANGLE_DEG;
                                    KIND is stern_plane_jam, rudder_jam or bow_plane_jam (repeatable)
   --no-faults                      drop the faults given so far

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "api/run_request_json.h"
 #include "cli/figure_output.h"
 #include "cli/request_flags.h"
 #include "experiment/figure_inputs.h"
@@ -19,6 +20,7 @@ struct RunCommandOptions {
   std::string samples_out, blocks_out, plot_dir;
   render::RenderOptions render;
   bool help = false;
+  bool print_request = false;
 };
 
 std::string Usage() {
@@ -30,6 +32,8 @@ std::string Usage() {
   --samples-out FILE.csv           every sample of both vehicles (units in the column names)
   --blocks-out FILE.csv            T^2_sum and threshold per group and block, and the decision
   --plot-dir DIR                   write trajectory.png, statistics.png and timeseries.png
+  --print-request                  print the run request as JSON, every default spelled out, and
+                                   exit (edit it and pass it back with --request)
 )" + RenderFlagsUsage() +
          "\nExit status: 0 on success (fault detected or not), 2 on bad flags or scenario, 1 if "
          "the\n"
@@ -44,6 +48,9 @@ RunCommandOptions Parse(const std::vector<std::string>& args) {
       o.help = true;
     } else if (r.flag() == "--paper") {
       r.NoValue();
+    } else if (r.flag() == "--print-request") {
+      r.NoValue();
+      o.print_request = true;
     } else if (r.flag() == "--samples-out") {
       o.samples_out = r.Value();
     } else if (r.flag() == "--blocks-out") {
@@ -95,6 +102,10 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out, std::
       return 0;
     }
     o.request.Validate();
+    if (o.print_request) {
+      out << api::ToJson(o.request).dump(2) << '\n';
+      return 0;
+    }
   } catch (const std::invalid_argument& e) {  // UsageError and rule violations alike
     err << "subfdc run: " << e.what() << '\n';
     return 2;

@@ -130,6 +130,28 @@ class Campaigns(unittest.TestCase):
         self.assertEqual([r["noise_seed"] for r in rows], ["1"] * 3 + ["2"] * 3)
 
 
+class RequestDocuments(unittest.TestCase):
+    def test_printed_request_runs_back_the_same(self):
+        d = tempfile.mkdtemp(prefix="subfdc-cli-")
+        doc = run("run", "--print-request", "--fault", "rudder_jam@120", "--duration-s", "150").stdout
+        path = os.path.join(d, "request.json")
+        with open(path, "w") as f:
+            f.write(doc)
+        self.assertEqual(run("run", "--request", path).stdout,
+                         run("run", "--fault", "rudder_jam@120", "--duration-s", "150").stdout)
+
+    def test_bad_request_document_names_the_pointer(self):
+        d = tempfile.mkdtemp(prefix="subfdc-cli-")
+        path = os.path.join(d, "bad.json")
+        with open(path, "w") as f:
+            f.write('{"scenario": {"maneuver": {"speed_kn": -3}}}')
+        proc = run("run", "--request", path, expect=2)
+        self.assertIn("/scenario/maneuver/speed_kn", proc.stderr)
+        with open(path, "w") as f:
+            f.write('{"scenario": ')
+        self.assertIn("not valid JSON", run("run", "--request", path, expect=2).stderr)
+
+
 class BadInput(unittest.TestCase):
     def expect_usage_error(self, args, *fragments):
         proc = run(*args, expect=2)
