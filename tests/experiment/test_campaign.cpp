@@ -1,0 +1,95 @@
+// Campaign planning and running: fault-time sweeps, parameter studies, noise studies.
+
+#include <gtest/gtest.h>
+
+#include "experiment/campaign.h"
+#include "sim/environment.h"
+
+namespace subfdc::experiment {
+namespace {
+
+TEST(FaultTimeSweep, PaperSweepHas2201FaultTimesWithoutAccumulatedRoundOff) {
+  const auto times = FaultTimeSweep{}.FaultTimes();
+  ASSERT_EQ(times.size(), 2201u);
+  EXPECT_EQ(times.front(), 50.0);
+  EXPECT_EQ(times.back(), 600.0);
+  EXPECT_EQ(times[1000], 300.0);
+}
+
+TEST(FaultTimeSweep, BadRangesAreRejected) {
+  EXPECT_THROW((FaultTimeSweep{sim::FaultKind::kRudderJam, 50, 40, 1}.FaultTimes()),
+               std::invalid_argument);
+  EXPECT_THROW((FaultTimeSweep{sim::FaultKind::kRudderJam, 50, 60, 0}.FaultTimes()),
+               std::invalid_argument);
+  EXPECT_THROW((FaultTimeSweep{sim::FaultKind::kRudderJam, 0, 1e9, 1e-3}.FaultTimes()),
+               std::invalid_argument);
+}
+
+TEST(Campaign, NoiseFreeSweepsNeverDetectBeforeTheFault) {
+  // Basis and real vehicle are identical until the fault, so nothing can be detected earlier.
+  for (const auto kind : {sim::FaultKind::kSternPlaneJam, sim::FaultKind::kRudderJam}) {
+    const auto result = RunCampaign(PlanSweep(PaperRunRequest(), {kind, 60.0, 580.0, 65.0}));
+    ASSERT_EQ(result.runs.size(), 9u);
+    for (const auto& run : result.runs) {
+      ASSERT_TRUE(run.error.empty()) << run.error;
+      EXPECT_NE(run.record.outcome, detect::RunOutcome::kPremature) << *run.fault_time_s;
+      ASSERT_TRUE(run.record.detection_time_s.has_value()) << *run.fault_time_s;
+      EXPECT_GE(*run.record.detection_time_s, *run.fault_time_s);
+      EXPECT_EQ(run.record.detected_class, sim::FaultKindName(kind)) << *run.fault_time_s;
+    }
+    EXPECT_EQ(result.summary.correct, 9);
+  }
+}
+
+TEST(Campaign, ResultsDoNotDependOnTheThreadCount) {
+  const auto plan =
+      PlanSweep(PaperRunRequest(), {sim::FaultKind::kSternPlaneJam, 100.0, 103.0, 0.5});
+  const auto one = RunCampaign(plan, {1, {}, nullptr});
+  const auto two = RunCampaign(plan, {2, {}, nullptr});
+  ASSERT_EQ(one.runs.size(), two.runs.size());
+  for (std::size_t i = 0; i < one.runs.size(); ++i) {
+    EXPECT_EQ(one.runs[i].record.detection_time_s, two.runs[i].record.detection_time_s);
+    EXPECT_EQ(one.runs[i].record.detected_class, two.runs[i].record.detected_class);
+  }
+}
+
+TEST(Campaign, ParameterStudyCoversTheGrid) {
+  const auto plan = PlanParameterStudy(PaperRunRequest(), {});
+  ASSERT_EQ(plan.size(), 2u * 7u * 2u);
+  EXPECT_EQ(plan.front().run.n_var, 1);
+  EXPECT_EQ(plan.front().run.n_obsv, 11);
+  EXPECT_EQ(plan.back().run.n_var, 2);
+  EXPECT_EQ(plan.back().run.n_obsv, 62);
+  EXPECT_EQ(plan.back().run.alpha, 0.01);
+}
+
+TEST(Campaign, NoiseStudyNeedsNoiseAndVariesTheSeed) {
+  EXPECT_THROW(PlanNoiseStudy(PaperRunRequest(), {}), std::invalid_argument);
+  RunRequest noisy = PaperRunRequest();
+  noisy.scenario.noise = {{sim::MeasuredVariable::kDepth, sim::NoiseDistribution::kUniform,
+                           0.224 * sim::kFeetToMeters}};
+  const auto plan =
+      PlanNoiseStudy(noisy, {2, 5, 250.0, {sim::FaultKind::kRudderJam, std::nullopt}});
+  ASSERT_EQ(plan.size(), 4u);
+  EXPECT_EQ(*plan[0].run.noise_seed, 5u);
+  EXPECT_EQ(*plan[3].run.noise_seed, 6u);
+  EXPECT_FALSE(plan[1].run.fault_kind.has_value());
+}
+
+TEST(Campaign, CancellationStopsEarlyAndKeepsFinishedRuns) {
+  std::atomic<bool> cancel{false};
+  CampaignOptions options;
+  options.threads = 1;
+  options.cancel = &cancel;
+  options.on_progress = [&](std::size_t done, std::size_t) {
+    if (done == 2) cancel = true;
+  };
+  const auto result = RunCampaign(
+      PlanSweep(PaperRunRequest(), {sim::FaultKind::kRudderJam, 100, 200, 10}), options);
+  EXPECT_TRUE(result.cancelled);
+  EXPECT_EQ(result.runs.size(), 2u);
+  EXPECT_EQ(result.planned_runs, 11u);
+}
+
+}  // namespace
+}  // namespace subfdc::experiment
