@@ -8,6 +8,7 @@
 #include "detect/classify.h"
 #include "detect/parallel_analysis.h"
 #include "detect/pca.h"
+#include "detect/resolution_regularization.h"
 #include "detect/t2_statistic.h"
 #include "detect/threshold.h"
 
@@ -17,11 +18,14 @@ BlockEvaluator::BlockEvaluator(DetectorConfig config, int n_columns)
     : config_(std::move(config)), n_columns_(n_columns) {
   config_.Validate(n_columns_);
   const Eigen::VectorXd floor = config_.StdFloorOrZero(n_columns_);
+  const Eigen::VectorXd resolution = config_.ResolutionOrZero(n_columns_);
   const auto* pa = std::get_if<ParallelAnalysis>(&config_.components);
   for (const VariableGroup& group : config_.groups) {
     GroupContext ctx;
     const int size = static_cast<int>(group.columns.size());
     ctx.std_floor = floor(group.columns);
+    ctx.resolution = resolution(group.columns);
+    ctx.regularized = (ctx.resolution.array() > 0.0).any();
     ctx.summary_threshold.assign(size + 1, 0.0);
     for (int n_var = 1; n_var <= size; ++n_var) {
       ctx.summary_threshold[n_var] = SummaryThreshold(n_var, config_.n_obsv, config_.alpha);
@@ -46,12 +50,18 @@ GroupBlockResult BlockEvaluator::EvaluateGroup(const Eigen::MatrixXd& basis_bloc
     r.threshold = ctx.summary_threshold[r.n_var];
   }
   const Eigen::MatrixXd basis = basis_block(Eigen::all, g.columns);
-  const Scaling scaling = ComputeScaling(basis, ctx.std_floor);
+  // A group without resolution runs the paper's steps exactly (bit for bit).
+  const Scaling scaling = ctx.regularized
+                              ? ComputeRegularizedScaling(basis, ctx.std_floor, ctx.resolution)
+                              : ComputeScaling(basis, ctx.std_floor);
   if (scaling.zero_scale) {
     r.status = GroupStatus::kZeroVariance;
     return r;
   }
-  const PcaModel model = DecomposeBlock(ApplyScaling(basis, scaling));
+  const PcaModel model = ctx.regularized
+                             ? DecomposeRegularizedBlock(ApplyScaling(basis, scaling),
+                                                         ScaledResolution(ctx.resolution, scaling))
+                             : DecomposeBlock(ApplyScaling(basis, scaling));
   if (!fixed) {
     r.n_var = ParallelAnalysisComponentCount(model.singular_values, ctx.noise_singular_values);
     r.threshold = ctx.summary_threshold[r.n_var];

@@ -10,8 +10,9 @@ namespace subfdc::detect {
 
 /// The per-block pipeline of Fig. 1 for every group: autoscale the basis block (Section 2.B),
 /// decompose it (Eq. 2), retain n_var components (Eq. 3, fixed or by parallel analysis), scale the
-/// new block with the basis statistics, T²_i (Eq. 4), T²_sum (Eq. 5), threshold (Eqs. 6-7) and
-/// the decision (Section 2.E).
+/// new block with the basis statistics (with a resolution configured, the basis covariance is
+/// regularized as in resolution_regularization.h), T²_i (Eq. 4), T²_sum (Eq. 5), threshold (Eqs.
+/// 6-7) and the decision (Section 2.E).
 ///
 /// Everything that does not depend on the data is computed once at construction: the summary
 /// thresholds for every possible n_var of every group, and the parallel-analysis noise singular
@@ -37,6 +38,8 @@ class BlockEvaluator {
  private:
   struct GroupContext {
     Eigen::VectorXd std_floor;              // Floors of the group's columns.
+    Eigen::VectorXd resolution;             // Resolutions of the group's columns.
+    bool regularized = false;               // Some resolution > 0: Sigma + diag(r^2).
     std::vector<double> summary_threshold;  // Indexed by n_var; entry 0 unused.
     Eigen::VectorXd noise_singular_values;  // Parallel analysis only.
   };

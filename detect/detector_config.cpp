@@ -20,6 +20,20 @@ std::string Str(double x) {
   return s.str();
 }
 
+// An optional per-column vector: empty, or one finite, non-negative entry per column.
+void CheckPerColumn(const std::string& field, const Eigen::VectorXd& v, int n_columns) {
+  if (v.size() == 0) return;
+  if (v.size() != n_columns) {
+    Reject(field + ".size()", std::to_string(v.size()),
+           "must be 0 or the number of columns, " + std::to_string(n_columns));
+  }
+  for (Eigen::Index j = 0; j < v.size(); ++j) {
+    if (!std::isfinite(v(j)) || v(j) < 0.0) {
+      Reject(field + "[" + std::to_string(j) + "]", Str(v(j)), "must be finite, >= 0");
+    }
+  }
+}
+
 }  // namespace
 
 void DetectorConfig::Validate(int n_columns) const {
@@ -41,17 +55,8 @@ void DetectorConfig::Validate(int n_columns) const {
       Reject("components.num_matrices", std::to_string(pa.num_matrices), "must be >= 1");
     }
   }
-  if (std_floor.size() != 0) {
-    if (std_floor.size() != n_columns) {
-      Reject("std_floor.size()", std::to_string(std_floor.size()),
-             "must be 0 or the number of columns, " + std::to_string(n_columns));
-    }
-    for (Eigen::Index j = 0; j < std_floor.size(); ++j) {
-      if (!std::isfinite(std_floor(j)) || std_floor(j) < 0.0) {
-        Reject("std_floor[" + std::to_string(j) + "]", Str(std_floor(j)), "must be finite, >= 0");
-      }
-    }
-  }
+  CheckPerColumn("std_floor", std_floor, n_columns);
+  CheckPerColumn("resolution", resolution, n_columns);
   if (groups.empty()) Reject("groups", "[]", "at least one group is required");
   std::set<std::string> names;
   for (std::size_t g = 0; g < groups.size(); ++g) {
@@ -88,6 +93,10 @@ void DetectorConfig::Validate(int n_columns) const {
 
 Eigen::VectorXd DetectorConfig::StdFloorOrZero(int n_columns) const {
   return std_floor.size() == 0 ? Eigen::VectorXd::Zero(n_columns) : std_floor;
+}
+
+Eigen::VectorXd DetectorConfig::ResolutionOrZero(int n_columns) const {
+  return resolution.size() == 0 ? Eigen::VectorXd::Zero(n_columns) : resolution;
 }
 
 }  // namespace subfdc::detect

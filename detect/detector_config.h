@@ -41,6 +41,10 @@ struct DetectorConfig {
   /// Per measured column, the least standard deviation used to scale it (column units, >= 0).
   /// Empty means 0 for every column.
   Eigen::VectorXd std_floor;
+  /// Per measured column, the measurement resolution r_j (column units, >= 0): the basis block's
+  /// covariance becomes Sigma + diag(r_j^2) (see resolution_regularization.h). Empty, or 0 for
+  /// every column of a group, is the paper's algorithm exactly for that group.
+  Eigen::VectorXd resolution;
   /// Index of the first sample of the first block; earlier samples are ignored. Blocks are
   /// consecutive and do not overlap; a trailing partial block is never evaluated.
   int first_block_start = 0;
@@ -51,6 +55,8 @@ struct DetectorConfig {
 
   /// std_floor, or zeros of size n_columns when it is empty.
   Eigen::VectorXd StdFloorOrZero(int n_columns) const;
+  /// resolution, or zeros of size n_columns when it is empty.
+  Eigen::VectorXd ResolutionOrZero(int n_columns) const;
 };
 
 }  // namespace subfdc::detect

@@ -142,6 +142,20 @@ def main(argv):
     if ours["blocks"][0]["groups"][0]["status"] != "zero_variance":
         fail("noisy_three_groups: the constant opening block was not flagged zero_variance")
 
+    # Measurement-resolution regularization: the constant opening block becomes decidable, one
+    # column keeps r = 0 (mixed group), and a floor above the regularized scale acts on another.
+    resolution = ["--resolution", "depth_m=0.05", "--resolution", "pitch_rad=2e-4",
+                  "--resolution", "roll_rad=1e-3", "--std-floor", "yaw_rad=1e-3",
+                  "--std-floor", "depth_m=0.5"]
+    for n_var in ("1", "2"):
+        ours = run_case(subfdc, work, "resolution_n_var_" + n_var, basis, real,
+                        [*common, "--n-var", n_var, *resolution],
+                        [*common, "--n-var", n_var, *resolution])
+        if ours["blocks"][0]["groups"][0]["status"] != "ok":
+            fail("resolution: the constant opening block was not decided with r > 0")
+        if ours["config"]["resolution"]["depth_m"] != 0.05:
+            fail("resolution: the JSON config does not report the resolution")
+
     common = [*paper_groups, "--n-obsv", "25", "--alpha", "0.05"]
     ours = run_case(subfdc, work, "parallel_analysis", basis, real,
                     [*common, "--parallel-analysis", "--pa-matrices", "10", "--pa-seed", "7"],

@@ -8,9 +8,15 @@ Eq. (7). Reads the same CSV files as `subfdc monitor` and prints a JSON document
 Policies mirrored from detect/README.md: the sample standard deviation (ddof=1) floored per
 column, a column of identical values having exactly that mean and zero deviation; a zero divisor -> status "zero_variance"; n_var above the numerical rank (numpy's
 matrix_rank tolerance) -> "rank_deficient"; T2_i floored at the smallest normal double inside ln.
+With --resolution COL=R (the measurement-resolution regularization, detect/README.md) a group with
+some R > 0 uses the covariance Sigma + diag(R^2): scale max(sqrt(sd^2 + R^2), floor), and the
+principal components from numpy.linalg.eigh of that covariance divided by outer(scale, scale)
+(formed explicitly here; the C++ uses the SVD of an augmented matrix instead); the rank rule is
+applied to the square roots of the eigenvalues with the augmented row count n_obsv + n_meas.
 
 Usage: t2_reference.py --basis B --data D --group NAME=CLASS:c1,c2 [...] --n-obsv N --alpha A
-       (--n-var K | --n-var-from FILE.json) [--std-floor COL=V ...] [--first-block-start R]
+       (--n-var K | --n-var-from FILE.json) [--std-floor COL=V ...] [--resolution COL=V ...]
+       [--first-block-start R]
 --n-var-from takes n_var per block and group from a `subfdc monitor --format json` document
 (parallel analysis draws its random matrices from subfdc's own generator, which this script does
 not reimplement); everything else is recomputed.
@@ -33,6 +39,7 @@ def parse_args(argv):
     p.add_argument("--n-var", type=int)
     p.add_argument("--n-var-from")
     p.add_argument("--std-floor", action="append", default=[])
+    p.add_argument("--resolution", action="append", default=[])
     p.add_argument("--first-block-start", type=int, default=0)
     return p.parse_args(argv)
 
@@ -50,18 +57,39 @@ def summary_threshold(n_var, n_obsv, alpha):
     return n_obsv * np.log(t2)
 
 
-def group_block(a, x, floor, n_var, n_obsv, alpha):
+def regularized_pca(a, mean, sd, res, floor, n_obsv):
+    """Scale and eigen-decomposition of the covariance Sigma + diag(res^2); None if a scale is 0."""
+    scale = np.maximum(np.sqrt(sd ** 2 + res ** 2), floor)
+    if np.any(scale == 0.0):
+        return None
+    centred = a - mean
+    cov = centred.T @ centred / (n_obsv - 1) + np.diag(res ** 2)
+    w, vecs = np.linalg.eigh(cov / np.outer(scale, scale))
+    order = np.argsort(w)[::-1]
+    s = np.sqrt(np.maximum(w[order], 0.0))
+    return scale, s, vecs[:, order].T, a.shape[0] + a.shape[1]
+
+
+def group_block(a, x, floor, res, n_var, n_obsv, alpha):
     # n_var = 0: parallel analysis could not run (zero-variance block), threshold unknown.
     threshold = float(summary_threshold(n_var, n_obsv, alpha)) if n_var else None
     out = {"n_var": n_var, "threshold": threshold}
     constant = np.ptp(a, axis=0) == 0.0
     mean = np.where(constant, a[0], a.mean(axis=0))
-    scale = np.maximum(np.where(constant, 0.0, a.std(axis=0, ddof=1)), floor)
-    if np.any(scale == 0.0):
-        return dict(out, status="zero_variance", t2_sum=None, row_t2=[])
-    a_scaled = (a - mean) / scale
-    _, s, vt = np.linalg.svd(a_scaled / np.sqrt(n_obsv - 1), full_matrices=False)
-    tol = max(a.shape) * np.finfo(float).eps * s[0]
+    sd = np.where(constant, 0.0, a.std(axis=0, ddof=1))
+    if np.any(res > 0.0):
+        pca = regularized_pca(a, mean, sd, res, floor, n_obsv)
+        if pca is None:
+            return dict(out, status="zero_variance", t2_sum=None, row_t2=[])
+        scale, s, vt, rows = pca
+    else:
+        scale = np.maximum(sd, floor)
+        if np.any(scale == 0.0):
+            return dict(out, status="zero_variance", t2_sum=None, row_t2=[])
+        a_scaled = (a - mean) / scale
+        _, s, vt = np.linalg.svd(a_scaled / np.sqrt(n_obsv - 1), full_matrices=False)
+        rows = a.shape[0]
+    tol = max(rows, a.shape[1]) * np.finfo(float).eps * s[0]
     if n_var > int(np.sum(s > tol)):
         return dict(out, status="rank_deficient", t2_sum=None, row_t2=[])
     p = vt[:n_var].T
@@ -81,10 +109,13 @@ def main(argv):
         name, rest = spec.split("=", 1)
         _, cols = rest.split(":", 1)
         groups.append((name, cols.split(",")))
-    floors = {}
+    floors, resolutions = {}, {}
     for spec in args.std_floor:
         col, value = spec.rsplit("=", 1)
         floors[col] = float(value)
+    for spec in args.resolution:
+        col, value = spec.rsplit("=", 1)
+        resolutions[col] = float(value)
     given = None
     if args.n_var_from:
         with open(args.n_var_from) as f:
@@ -100,8 +131,9 @@ def main(argv):
             a = np.column_stack([basis[c][rows] for c in cols])
             x = np.column_stack([data[c][rows] for c in cols])
             floor = np.array([floors.get(c, 0.0) for c in cols])
+            res = np.array([resolutions.get(c, 0.0) for c in cols])
             n_var = given[len(blocks)][g] if given else args.n_var
-            result["groups"].append(dict(group_block(a, x, floor, n_var, n, args.alpha), name=name))
+            result["groups"].append(dict(group_block(a, x, floor, res, n_var, n, args.alpha), name=name))
         blocks.append(result)
         start += n
     json.dump({"blocks": blocks}, sys.stdout)
