@@ -33,6 +33,7 @@ struct Options {
   std::optional<std::uint64_t> pa_seed;
   int first_block_start = 0;
   std::vector<std::pair<std::string, double>> std_floors;
+  std::vector<std::pair<std::string, double>> resolutions;
   bool help = false;
 };
 
@@ -49,6 +50,15 @@ GroupSpec ParseGroup(const std::string& text) {
     if (c.empty()) throw UsageError("--group " + text + ": empty column name");
   }
   return g;
+}
+
+// COLUMN=VALUE; the column name may itself contain '='.
+std::pair<std::string, double> ParseColumnValue(const std::string& flag, const std::string& text) {
+  const auto eq = text.rfind('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw UsageError(flag + " " + text + ": expected COLUMN=VALUE");
+  }
+  return {text.substr(0, eq), ParseNumber<double>(flag, text.substr(eq + 1))};
 }
 
 Options ParseOptions(const std::vector<std::string>& args) {
@@ -92,13 +102,9 @@ Options ParseOptions(const std::vector<std::string>& args) {
     } else if (flag == "--first-block-start") {
       o.first_block_start = ParseNumber<int>(flag, next());
     } else if (flag == "--std-floor") {
-      const std::string v = next();
-      const auto eq = v.rfind('=');
-      if (eq == std::string::npos || eq == 0) {
-        throw UsageError("--std-floor " + v + ": expected COLUMN=VALUE");
-      }
-      o.std_floors.emplace_back(v.substr(0, eq),
-                                ParseNumber<double>("--std-floor", v.substr(eq + 1)));
+      o.std_floors.push_back(ParseColumnValue(flag, next()));
+    } else if (flag == "--resolution") {
+      o.resolutions.push_back(ParseColumnValue(flag, next()));
     } else if (flag == "--format") {
       o.format = next();
       if (o.format != "csv" && o.format != "json") {
@@ -133,6 +139,21 @@ std::string Num(double x) {
 
 std::string Opt(const std::optional<double>& x) {
   return x ? Num(*x) : "";
+}
+
+// Per-column values given by name, zero for the columns not named.
+Eigen::VectorXd PerColumn(const std::string& flag,
+                          const std::vector<std::pair<std::string, double>>& given,
+                          const std::map<std::string, int>& index) {
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(index.size()));
+  for (const auto& [column, value] : given) {
+    const auto it = index.find(column);
+    if (it == index.end()) {
+      throw UsageError(flag + " " + column + "=" + Num(value) + ": column is not in any --group");
+    }
+    v(it->second) = value;
+  }
+  return v;
 }
 
 struct Prepared {
@@ -190,15 +211,8 @@ Prepared Prepare(const Options& o) {
   } else {
     p.config.components = detect::FixedComponents{*o.n_var};
   }
-  p.config.std_floor = Eigen::VectorXd::Zero(k);
-  for (const auto& [column, value] : o.std_floors) {
-    const auto it = index.find(column);
-    if (it == index.end()) {
-      throw UsageError("--std-floor " + column + "=" + Num(value) +
-                       ": column is not in any --group");
-    }
-    p.config.std_floor(it->second) = value;
-  }
+  p.config.std_floor = PerColumn("--std-floor", o.std_floors, index);
+  p.config.resolution = PerColumn("--resolution", o.resolutions, index);
   return p;
 }
 
@@ -255,7 +269,11 @@ nlohmann::ordered_json ToJson(const detect::DetectionRun& run, const Prepared& p
         {"mode", "parallel_analysis"}, {"num_matrices", pa.num_matrices}, {"seed", pa.seed}};
   }
   json floors = json::object();
-  for (std::size_t j = 0; j < p.columns.size(); ++j) floors[p.columns[j]] = c.std_floor(j);
+  json resolution = json::object();
+  for (std::size_t j = 0; j < p.columns.size(); ++j) {
+    floors[p.columns[j]] = c.std_floor(j);
+    resolution[p.columns[j]] = c.resolution(j);
+  }
   json blocks = json::array();
   for (const auto& b : run.blocks) {
     json gs = json::array();
@@ -297,7 +315,8 @@ nlohmann::ordered_json ToJson(const detect::DetectionRun& run, const Prepared& p
             {"components", components},
             {"first_block_start", c.first_block_start},
             {"groups", groups},
-            {"std_floor", floors}}},
+            {"std_floor", floors},
+            {"resolution", resolution}}},
           {"n_rows", p.basis.rows()},
           {"blocks", blocks},
           {"detection", detection}};
@@ -309,6 +328,7 @@ std::string MonitorUsage() {
   return R"(usage: subfdc monitor --basis FILE --data FILE --group NAME=CLASS:COL[,COL...] [--group ...]
                       --n-obsv N (--n-var N | --parallel-analysis [--pa-matrices M] [--pa-seed S])
                       --alpha A [--time-column NAME] [--std-floor COL=VALUE ...]
+                      [--resolution COL=VALUE ...]
                       [--first-block-start ROW] [--format csv|json] [--rows-out FILE]
 
 Runs the block T^2 detector of the paper (Eqs. 1-7, Section 2.E) on data you bring: the basis
@@ -330,6 +350,10 @@ position; both files must have the same number of rows and every column named in
                           increasing); without it t_s is the row index
   --std-floor COL=VALUE   least standard deviation used to scale COL, in its units (default 0; a
                           basis block whose column has zero spread and a zero floor is undecidable)
+  --resolution COL=VALUE  measurement resolution r of COL, in its units (default 0 = the paper's
+                          algorithm): each basis block's covariance becomes Sigma + diag(r^2) and
+                          COL is scaled by sqrt(sd^2 + r^2), so differences well below r give a
+                          small T^2 and a zero-spread column with r > 0 is decidable
   --first-block-start ROW first row (0-based) of the first block; default 0. Blocks are
                           consecutive; a trailing partial block is not evaluated.
   --format csv|json       csv (default): the blocks table on stdout, the detection on stderr;

@@ -80,6 +80,14 @@ experiment::GroupSpec ParseGroup(const std::string& flag, const std::string& tex
   return group;
 }
 
+// VARIABLE=VALUE (in the variable's API unit) into the variable's entry of `target`, in SI.
+void SetPerVariable(const std::string& flag, const std::string& text, sim::Measurement& target) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) throw UsageError(flag + " " + text + ": expected VARIABLE=VALUE");
+  const MeasuredVariable var = ParseVariable(flag, text.substr(0, eq));
+  target(sim::Index(var)) = ToSi(var, ParseNumber<double>(flag, text.substr(eq + 1)));
+}
+
 }  // namespace
 
 bool ApplyRequestFlag(FlagReader& r, experiment::RunRequest& request) {
@@ -119,11 +127,9 @@ bool ApplyRequestFlag(FlagReader& r, experiment::RunRequest& request) {
     r.NoValue();
     d.groups.clear();
   } else if (f == "--std-floor") {
-    const std::string v = r.Value();
-    const auto eq = v.find('=');
-    if (eq == std::string::npos) throw UsageError(f + " " + v + ": expected VARIABLE=VALUE");
-    const MeasuredVariable var = ParseVariable(f, v.substr(0, eq));
-    d.std_floor(sim::Index(var)) = ToSi(var, ParseNumber<double>(f, v.substr(eq + 1)));
+    SetPerVariable(f, r.Value(), d.std_floor);
+  } else if (f == "--resolution") {
+    SetPerVariable(f, r.Value(), d.resolution);
   } else {
     return false;
   }
@@ -151,6 +157,10 @@ vertical=stern_plane_jam:depth,pitch and horizontal=rudder_jam:roll,yaw):
   --clear-groups                   drop the default groups (then give --group)
   --group NAME=CLASS:VAR[,VAR...]  a variable group and the fault class it indicates
   --std-floor VAR=VALUE            least standard deviation of VAR in a basis block (ft or deg)
+  --resolution VAR=VALUE           measurement resolution of VAR (ft or deg, default 0): each basis
+                                   block's covariance becomes Sigma + diag(r^2), so differences far
+                                   below the resolution are not detected (repeatable; an extension,
+                                   see detect/README.md)
 )";
 }
 

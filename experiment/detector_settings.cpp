@@ -16,6 +16,7 @@ detect::DetectorConfig DetectorSettings::ToDetectorConfig() const {
     config.groups.push_back(std::move(group));
   }
   config.std_floor = std_floor;
+  config.resolution = resolution;
   return config;
 }
 

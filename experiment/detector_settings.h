@@ -24,6 +24,10 @@ struct DetectorSettings {
   std::vector<GroupSpec> groups;
   /// Least standard deviation per measured variable when a basis block is scaled (SI units).
   sim::Measurement std_floor = sim::Measurement::Zero();
+  /// Measurement resolution per measured variable (SI units, >= 0): regularizes each basis
+  /// block's covariance to Sigma + diag(r^2) (detect/resolution_regularization.h). All zero, the
+  /// default, is the paper's algorithm.
+  sim::Measurement resolution = sim::Measurement::Zero();
 
   /// The column-index form the detector takes; columns are Index(MeasuredVariable).
   detect::DetectorConfig ToDetectorConfig() const;
@@ -33,7 +37,7 @@ struct DetectorSettings {
 
 /// The paper's B.1/B.2 settings: n_var = 2, n_obsv = 17, alpha = 0.05, groups
 /// vertical {depth, pitch} -> stern_plane_jam and horizontal {roll, yaw} -> rudder_jam,
-/// and no standard-deviation floor.
+/// and no standard-deviation floor or resolution.
 DetectorSettings PaperDetectorSettings();
 
 }  // namespace subfdc::experiment
