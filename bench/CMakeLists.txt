@@ -11,3 +11,12 @@ target_link_libraries(render_bench PRIVATE subfdc_render benchmark::benchmark su
 # Numerical building blocks of sim/: one CVODE sample (Restart + AdvanceTo 0.125 s), DARE / LQR.
 add_executable(numerics_bench numerics_bench.cpp)
 target_link_libraries(numerics_bench PRIVATE subfdc_sim benchmark::benchmark subfdc_warnings)
+
+# Issue 6: the experiment's costs (rhs, one sample per integrator, one run, sweeps naive vs branching).
+add_executable(campaign_bench campaign_bench.cpp)
+target_link_libraries(campaign_bench PRIVATE subfdc_experiment benchmark::benchmark subfdc_warnings)
+
+# subfdc-bench-sweeps: B.1 + B.2 by the branching path, medians of repetitions, and the naive path
+# on a subset for the speed-up ratio (docs/performance.md).
+add_executable(subfdc-bench-sweeps sweeps_bench.cpp)
+target_link_libraries(subfdc-bench-sweeps PRIVATE subfdc_experiment subfdc_warnings)

@@ -5,6 +5,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include "experiment/branching_sweep.h"
+#include "experiment/sweep_shape.h"
+
 namespace subfdc::experiment {
 
 namespace {
@@ -117,6 +120,14 @@ std::vector<PlannedRun> PlanNoiseStudy(const RunRequest& base, const NoiseStudy&
 }
 
 CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& options) {
+  // Hook (issue 6): fault-time sweeps branch from one no-fault trajectory.
+  if (plan.size() <= kMaxCampaignRuns && IsFaultTimeSweep(plan)) {
+    return RunBranchingSweep(plan, options);
+  }
+  return RunCampaignNaive(std::move(plan), options);
+}
+
+CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOptions& options) {
   if (plan.empty()) throw std::invalid_argument("campaign has no runs");
   if (plan.size() > kMaxCampaignRuns) {
     throw std::invalid_argument("campaign has " + std::to_string(plan.size()) +

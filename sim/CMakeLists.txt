@@ -11,5 +11,5 @@ add_library(subfdc_sim STATIC ${SIM_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/npsauv2
 target_include_directories(subfdc_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(subfdc_sim
   PUBLIC Eigen3::Eigen
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
+  PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared ${SLICOT_LIBRARY} subfdc_warnings)

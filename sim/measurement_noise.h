@@ -30,6 +30,11 @@ class MeasurementNoise {
   /// The noise to add at the next sample.
   Measurement Next();
 
+  /// Hook (issue 6): the stream's position, so a vehicle loop can be snapshotted at a sample and
+  /// resumed from it (sim/vehicle_loop.h). Restoring a stream replays the same draws from there.
+  const RandomStream& stream() const { return stream_; }
+  void set_stream(const RandomStream& stream) { stream_ = stream; }
+
  private:
   std::vector<NoiseSpec> specs_;
   RandomStream stream_;

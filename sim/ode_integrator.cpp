@@ -16,6 +16,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "sim/explicit_runge_kutta.h"
+
 namespace subfdc::sim {
 namespace {
 
@@ -104,6 +106,8 @@ struct OdeIntegrator::Impl {
   Owned<SUNNonlinearSolver, NonlinearSolverDeleter> nonlinear_solver;
   Owned<void*, CvodeDeleter> cvode;
   Method method = Method::kAdams;
+  // Hook (issue 6): set for kRungeKutta23/45, which then replaces every CVODE object above.
+  std::unique_ptr<ExplicitRungeKutta> erk;
 
   double t_s = 0.0;
   bool started = false;
@@ -179,6 +183,10 @@ OdeIntegrator::OdeIntegrator(int state_size, RightHandSide rhs, Options options)
   impl.n = state_size;
   impl.rhs = std::move(rhs);
   impl.method = options.method;
+  if (options.method == Method::kRungeKutta23 || options.method == Method::kRungeKutta45) {
+    impl.erk = std::make_unique<ExplicitRungeKutta>(state_size, impl.rhs, options);
+    return;
+  }
 
   SUNContext context = nullptr;
   if (SUNContext_Create(nullptr, &context) != 0 || context == nullptr) {
@@ -249,6 +257,13 @@ void OdeIntegrator::Restart(double t_s, const double* x) {
       throw std::invalid_argument(out.str());
     }
   }
+  if (impl.erk) {  // Hook (issue 6): ARKODE ERKStep.
+    impl.erk->Restart(t_s, x);
+    impl.t_s = t_s;
+    impl.started = true;
+    impl.failed = false;
+    return;
+  }
   if (impl.started) {
     const Statistics s = impl.SinceLastInit();
     impl.totals.steps += s.steps;
@@ -284,6 +299,16 @@ void OdeIntegrator::AdvanceTo(double t_end_s, double* x) {
     out << "OdeIntegrator::AdvanceTo: t_end_s = " << t_end_s
         << ", must be finite and not before the current time " << impl.t_s;
     throw std::invalid_argument(out.str());
+  }
+  if (impl.erk) {  // Hook (issue 6): ARKODE ERKStep.
+    try {
+      impl.erk->AdvanceTo(t_end_s, x);
+    } catch (...) {
+      impl.failed = true;
+      throw;
+    }
+    impl.t_s = t_end_s;
+    return;
   }
   double* state = N_VGetArrayPointer(impl.state.get());
   if (t_end_s > impl.t_s) {
@@ -325,6 +350,7 @@ int OdeIntegrator::state_size() const {
 }
 
 OdeIntegrator::Statistics OdeIntegrator::statistics() const {
+  if (impl_->erk) return impl_->erk->statistics();  // Hook (issue 6).
   Statistics s = impl_->totals;
   if (impl_->started) {
     const Statistics current = impl_->SinceLastInit();

@@ -33,6 +33,11 @@ class OdeIntegrator {
   enum class Method {
     kAdams,  ///< Adams-Moulton orders 1-12, fixed-point corrector: non-stiff, no Jacobian.
     kBdf,    ///< BDF orders 1-5, Newton corrector with a dense difference-quotient Jacobian.
+    // Hook (issue 6, docs/performance.md): one-step methods by ARKODE ERKStep
+    // (sim/explicit_runge_kutta.h). A restart costs them nothing, which suits a sampled loop
+    // restarted at every sample; with initial_step_s = 0 the first trial step is the whole interval.
+    kRungeKutta23,  ///< Adaptive explicit Bogacki-Shampine 3(2), 4 stages: non-stiff.
+    kRungeKutta45,  ///< Adaptive explicit Dormand-Prince 5(4), 7 stages: non-stiff.
   };
 
   struct Options {
@@ -47,7 +52,8 @@ class OdeIntegrator {
     long max_steps_per_call = 100000;
     /// Largest internal step [s]; 0 lets CVODE choose.
     double max_step_s = 0.0;
-    /// First internal step after each Restart [s]; 0 lets CVODE estimate it (costs rhs calls).
+    /// First internal step after each Restart [s]; 0 lets CVODE estimate it (costs rhs calls),
+    /// or, for the Runge-Kutta methods, tries the whole interval of each AdvanceTo first.
     double initial_step_s = 0.0;
   };
 

@@ -47,8 +47,10 @@ struct Scenario {
   void Validate() const;
 };
 
-/// Integrator settings of the default scenario: Adams with relative tolerance 1e-7 and absolute
-/// tolerances scaled to each state (tests/sim checks convergence against 1e-10).
+/// Integrator settings of the default scenario: adaptive explicit Bogacki-Shampine 3(2) (ARKODE
+/// ERKStep; issue 6 measured it ~3x cheaper than CVODE Adams, which restarts at order 1 every
+/// sample, and more accurate: docs/performance.md) with relative tolerance 1e-7 and absolute
+/// tolerances scaled to each state (tests/sim checks convergence against 1e-11).
 OdeIntegrator::Options DefaultIntegratorOptions();
 
 /// The paper's 12-knot maneuver (Section 3.A) on the default vehicle (README.md, "Vehicle

@@ -16,18 +16,9 @@
 #include "sim/autopilot.h"
 #include "sim/constant_speed_vehicle.h"
 #include "sim/scenario.h"
+#include "sim/vehicle_loop.h"
 
 namespace subfdc::sim {
-
-/// One vehicle at one sample time.
-struct VehicleSample {
-  Measurement measured;       ///< What the sensors report (noise included) and the autopilot uses.
-  Measurement true_measured;  ///< The same variables without noise.
-  Vector6 nu;                 ///< Body velocity [u v w p q r].
-  Vector6 eta;                ///< Position and attitude [x y z phi theta psi].
-  SurfaceAngles commanded_rad;  ///< Autopilot command after saturation.
-  SurfaceAngles applied_rad;    ///< Deflection acting at t_s (a jammed surface holds its angle).
-};
 
 struct Sample {
   std::size_t index = 0;
@@ -36,8 +27,6 @@ struct Sample {
   VehicleSample basis;
   VehicleSample real;
 };
-
-class VehicleLoop;
 
 class TwinSimulation {
  public:
@@ -49,6 +38,8 @@ class TwinSimulation {
 
   const Scenario& scenario() const { return scenario_; }
   const AutopilotDesign& autopilot() const { return autopilot_; }
+  /// Hook (issue 6): the vehicle both loops fly, for loops resumed from a snapshot.
+  const ConstantSpeedVehicle& vehicle() const { return vehicle_; }
   std::size_t sample_count() const { return sample_count_; }
   bool done() const { return next_index_ >= sample_count_; }
 

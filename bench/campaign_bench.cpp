@@ -1,0 +1,133 @@
+// Cost of the paper's experiment piece by piece (issue 6, docs/performance.md): the vehicle's
+// right-hand side, one 0.125 s sample of the vehicle under each integrator, one full 1000 s run
+// with both vehicles and detection, and fault-time sweeps by the naive and the branching path.
+//   build/bin/campaign_bench --benchmark_filter=. --benchmark_repetitions=5
+// The whole B.1 + B.2 figure with speed-up ratios is bench/sweeps_bench.cpp (subfdc-bench-sweeps).
+
+#include <benchmark/benchmark.h>
+
+#include "experiment/branching_sweep.h"
+#include "experiment/campaign.h"
+#include "sim/twin_simulation.h"
+#include "sim/vehicle_definition.h"
+
+namespace subfdc {
+namespace {
+
+sim::OdeIntegrator::Method MethodArg(std::int64_t i) {
+  switch (i) {
+    case 0:
+      return sim::OdeIntegrator::Method::kAdams;
+    case 1:
+      return sim::OdeIntegrator::Method::kRungeKutta23;
+    default:
+      return sim::OdeIntegrator::Method::kRungeKutta45;
+  }
+}
+
+// A state in mid-maneuver: the basis vehicle of the paper scenario at 200 s.
+struct MidManeuver {
+  MidManeuver() : twin(sim::PaperScenario()) {
+    for (int k = 0; k < 1600; ++k) sample = twin.Step();
+  }
+  sim::TwinSimulation twin;
+  sim::Sample sample;
+};
+
+const MidManeuver& Mid() {
+  static const MidManeuver* mid = new MidManeuver();
+  return *mid;
+}
+
+void BM_VehicleRhs(benchmark::State& state) {
+  const MidManeuver& mid = Mid();
+  sim::ConstantSpeedState x = sim::ConstantSpeedVehicle::Level(0.0, 0.0);
+  x.segment<5>(sim::kSway) = mid.sample.basis.nu.tail<5>();
+  x.segment<6>(sim::kNorth) = mid.sample.basis.eta;
+  for (int s = 0; s < sim::kSurfaceCount; ++s) {
+    x(sim::kRudderState + s) = mid.sample.basis.applied_rad[s];
+  }
+  const sim::ActuatorInput input{};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(x);
+    benchmark::DoNotOptimize(mid.twin.vehicle().Derivative(x, input));
+  }
+}
+BENCHMARK(BM_VehicleRhs);
+
+// One sample of the vehicle loop (measure, autopilot, restart, integrate 0.125 s), repeatedly from
+// the same mid-maneuver state. Arg: 0 CVODE Adams (the former default), 1 RK 3(2) (the default),
+// 2 RK 5(4). Counters: integrator steps and rhs calls per sample.
+void BM_VehicleLoopSample(benchmark::State& state) {
+  const MidManeuver& mid = Mid();
+  sim::Scenario scenario = mid.twin.scenario();
+  scenario.integrator.method = MethodArg(state.range(0));
+  sim::VehicleLoop source(mid.twin.vehicle(), mid.twin.autopilot(), scenario, {}, {});
+  const sim::VehicleLoopState start = source.Snapshot();
+  sim::VehicleLoop loop(mid.twin.vehicle(), mid.twin.autopilot(), scenario, {}, {});
+  sim::VehicleLoopState at_200;
+  {
+    // Fly to 200 s with this integrator so the state is mid-maneuver.
+    loop.Restore(start, 0.0, {});
+    for (int k = 0; k < 1600; ++k) {
+      const double t = k * scenario.sample_time_s;
+      loop.Step(t, scenario.maneuver.At(t));
+    }
+    at_200 = loop.Snapshot();
+  }
+  const double t = 1600 * scenario.sample_time_s;
+  const sim::Measurement reference = scenario.maneuver.At(t);
+  const auto before = loop.integrator().statistics();
+  for (auto _ : state) {
+    loop.Restore(at_200, t, {});
+    benchmark::DoNotOptimize(loop.Step(t, reference));
+  }
+  const auto after = loop.integrator().statistics();
+  const double samples = static_cast<double>(after.restarts - before.restarts);
+  state.counters["steps/sample"] = static_cast<double>(after.steps - before.steps) / samples;
+  state.counters["rhs/sample"] =
+      static_cast<double>(after.rhs_evaluations - before.rhs_evaluations) / samples;
+}
+BENCHMARK(BM_VehicleLoopSample)->ArgName("method")->Arg(0)->Arg(1)->Arg(2);
+
+// One full 1000 s run, both vehicles and detection, no early stop (a single run as the server
+// makes it). Arg: integrator as above.
+void BM_FullRun(benchmark::State& state) {
+  experiment::RunRequest request = experiment::PaperRunRequest();
+  request.scenario.faults = {{sim::FaultKind::kSternPlaneJam, 250.0, std::nullopt}};
+  request.scenario.integrator.method = MethodArg(state.range(0));
+  experiment::RunOptions options;
+  options.keep_samples = false;
+  for (auto _ : state) benchmark::DoNotOptimize(experiment::RunExperiment(request, options));
+  state.counters["sim_s/s"] =
+      benchmark::Counter(2000.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_FullRun)->ArgName("method")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// A fault-time sweep of stern-plane jams, 50 s to 600 s; Arg 0 = step 0.25 s (B.1, 2,201 runs),
+// otherwise the step in seconds. Second arg: 0 naive, 1 branching. Two threads.
+void BM_Sweep(benchmark::State& state) {
+  experiment::FaultTimeSweep sweep;
+  sweep.step_s = state.range(0) == 0 ? 0.25 : static_cast<double>(state.range(0));
+  const auto plan = experiment::PlanSweep(experiment::PaperRunRequest(), sweep);
+  experiment::CampaignOptions options;
+  options.threads = 2;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(state.range(1) == 0 ? experiment::RunCampaignNaive(plan, options)
+                                                 : experiment::RunBranchingSweep(plan, options));
+  }
+  state.counters["runs/s"] = benchmark::Counter(static_cast<double>(plan.size()),
+                                                benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Sweep)
+    ->ArgNames({"step_s", "branch"})
+    ->Args({25, 0})
+    ->Args({25, 1})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace subfdc
+
+BENCHMARK_MAIN();

@@ -1,0 +1,44 @@
+#pragma once
+// Adaptive explicit Runge-Kutta integration by SUNDIALS ARKODE (ERKStep, v6), the engine behind
+// OdeIntegrator::Method::kRungeKutta23 / kRungeKutta45. Internal to sim/: use OdeIntegrator.
+//
+// Why it exists (docs/performance.md): the vehicle is non-stiff and smooth within a sample, but the
+// sampled autopilot makes every 0.125 s boundary a discontinuity. CVODE's multistep Adams method
+// restarts there at order 1 and rebuilds its history every sample (~12 rhs calls a sample); a
+// one-step method loses nothing at a restart, and with the whole sample as its first trial step it
+// usually covers the sample in one embedded step that passes the error test.
+//
+// Each Restart is an ERKStepReInit: no step size or error history survives it, so the result of an
+// AdvanceTo is a function of (t, x, t_end) alone. Snapshots of a vehicle loop at sample boundaries
+// (sim/vehicle_loop.h) rely on that.
+
+#include <memory>
+
+#include "sim/ode_integrator.h"
+
+namespace subfdc::sim {
+
+class ExplicitRungeKutta {
+ public:
+  /// `options` must already be valid (OdeIntegrator validates them). The embedded pair is
+  /// Bogacki-Shampine 3(2) (4 stages) for kRungeKutta23, Dormand-Prince 5(4) (7 stages) for
+  /// kRungeKutta45. initial_step_s = 0 means: try the whole interval to t_end first.
+  ExplicitRungeKutta(int state_size, OdeIntegrator::RightHandSide rhs,
+                     const OdeIntegrator::Options& options);
+  ~ExplicitRungeKutta();
+  ExplicitRungeKutta(const ExplicitRungeKutta&) = delete;
+  ExplicitRungeKutta& operator=(const ExplicitRungeKutta&) = delete;
+
+  /// x has state_size finite entries (checked by OdeIntegrator).
+  void Restart(double t_s, const double* x);
+  /// Integrates to exactly t_end_s (>= the current time). Throws OdeIntegrationError on an ARKODE
+  /// failure, or whatever the rhs threw.
+  void AdvanceTo(double t_end_s, double* x);
+  OdeIntegrator::Statistics statistics() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace subfdc::sim

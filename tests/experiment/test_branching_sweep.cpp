@@ -1,0 +1,111 @@
+// The branching fast path of fault-time sweeps gives the naive path's records, run by run.
+
+#include <gtest/gtest.h>
+
+#include "experiment/branching_sweep.h"
+#include "experiment/campaign.h"
+#include "experiment/sweep_shape.h"
+
+namespace subfdc::experiment {
+namespace {
+
+void ExpectSameRecords(const CampaignResult& naive, const CampaignResult& fast) {
+  ASSERT_EQ(naive.runs.size(), fast.runs.size());
+  int detected = 0;
+  for (std::size_t i = 0; i < naive.runs.size(); ++i) {
+    const CampaignRun& a = naive.runs[i];
+    const CampaignRun& b = fast.runs[i];
+    SCOPED_TRACE("run " + std::to_string(i) + ", fault at " + std::to_string(*a.fault_time_s));
+    EXPECT_EQ(a.index, b.index);
+    EXPECT_EQ(a.fault_time_s, b.fault_time_s);
+    EXPECT_EQ(a.error, b.error);
+    // Exactly equal: the fast path repeats the naive path's arithmetic (see branching_sweep.h).
+    EXPECT_EQ(a.record.detection_time_s, b.record.detection_time_s);
+    EXPECT_EQ(a.record.detected_class, b.record.detected_class);
+    EXPECT_EQ(a.record.outcome, b.record.outcome);
+    EXPECT_EQ(a.record.run_end_s, b.record.run_end_s);
+    EXPECT_EQ(a.record.expected_class, b.record.expected_class);
+    detected += a.record.detection_time_s.has_value();
+  }
+  EXPECT_GT(detected, 0);  // The comparison covers detections, not only misses.
+  EXPECT_EQ(naive.summary.correct, fast.summary.correct);
+  EXPECT_EQ(naive.summary.missed, fast.summary.missed);
+  EXPECT_EQ(naive.summary.correct_delay.mean_s, fast.summary.correct_delay.mean_s);
+}
+
+// Fault times on and between samples (0.125 s) and blocks (17 samples), before the references
+// start (10 s) and after the surfaces settle (~600 s).
+FaultTimeSweep Irregular(sim::FaultKind kind, double first_s, double step_s,
+                         double last_s = 640.0) {
+  FaultTimeSweep sweep;
+  sweep.kind = kind;
+  sweep.first_fault_s = first_s;
+  sweep.last_fault_s = last_s;
+  sweep.step_s = step_s;
+  return sweep;
+}
+
+TEST(BranchingSweep, NoiseFreeSweepsGiveTheNaiveRecords) {
+  for (const auto& sweep : {Irregular(sim::FaultKind::kSternPlaneJam, 3.0625, 27.1),
+                            Irregular(sim::FaultKind::kRudderJam, 50.0, 36.125)}) {
+    const auto plan = PlanSweep(PaperRunRequest(), sweep);
+    ASSERT_TRUE(IsFaultTimeSweep(plan));
+    ExpectSameRecords(RunCampaignNaive(plan), RunBranchingSweep(plan));
+  }
+}
+
+TEST(BranchingSweep, NoisySweepFromOneSeedGivesTheNaiveRecords) {
+  RunRequest base = PaperRunRequest();
+  base.scenario.noise = {{sim::MeasuredVariable::kDepth, sim::NoiseDistribution::kUniform,
+                          0.224 * sim::kFeetToMeters}};
+  base.scenario.noise_seed = 7;
+  const auto plan = PlanSweep(base, Irregular(sim::FaultKind::kSternPlaneJam, 20.0625, 47.5));
+  ASSERT_TRUE(IsFaultTimeSweep(plan));
+  ExpectSameRecords(RunCampaignNaive(plan), RunBranchingSweep(plan));
+}
+
+TEST(BranchingSweep, JamAtAGivenAngleGivesTheNaiveRecords) {
+  RunRequest base = PaperRunRequest();
+  base.scenario.maneuver.duration_s = 300.0;
+  auto plan = PlanSweep(base, Irregular(sim::FaultKind::kRudderJam, 30.1, 45.0, 290.0));
+  for (auto& p : plan) p.request.scenario.faults.front().angle_rad = 1.0 * sim::kDegToRad;
+  ASSERT_TRUE(IsFaultTimeSweep(plan));
+  ExpectSameRecords(RunCampaignNaive(plan), RunBranchingSweep(plan));
+}
+
+TEST(BranchingSweep, RunCampaignBranchesOnlyFaultTimeSweeps) {
+  const RunRequest base = PaperRunRequest();
+  EXPECT_TRUE(IsFaultTimeSweep(PlanSweep(base, FaultTimeSweep{})));
+  EXPECT_FALSE(IsFaultTimeSweep(PlanParameterStudy(base, ParameterStudy{})));
+  RunRequest noisy = base;
+  noisy.scenario.noise = {{sim::MeasuredVariable::kDepth, sim::NoiseDistribution::kUniform, 0.05}};
+  EXPECT_FALSE(IsFaultTimeSweep(PlanNoiseStudy(noisy, NoiseStudy{})));
+
+  auto plan = PlanSweep(base, Irregular(sim::FaultKind::kSternPlaneJam, 100.0, 200.0));
+  plan.back().request.detector.alpha = 0.01;  // One run differs in more than its fault time.
+  EXPECT_FALSE(IsFaultTimeSweep(plan));
+  plan.back().request.detector.alpha = base.detector.alpha;
+  plan.back().request.scenario.integrator.relative_tolerance *= 2.0;
+  EXPECT_FALSE(IsFaultTimeSweep(plan));
+  plan.back().request.scenario.integrator = base.scenario.integrator;
+  plan.back().request.scenario.faults.front().kind = sim::FaultKind::kRudderJam;
+  EXPECT_FALSE(IsFaultTimeSweep(plan));
+  EXPECT_THROW(RunBranchingSweep(plan), std::invalid_argument);
+  // RunCampaign falls back to the naive path for it, with the same records as naive.
+  ExpectSameRecords(RunCampaignNaive(plan), RunCampaign(plan));
+}
+
+TEST(BranchingSweep, CancelledSweepKeepsOnlyFinishedRuns) {
+  std::atomic<bool> cancel{true};
+  CampaignOptions options;
+  options.cancel = &cancel;
+  const auto plan =
+      PlanSweep(PaperRunRequest(), Irregular(sim::FaultKind::kRudderJam, 100.0, 100.0));
+  const CampaignResult r = RunBranchingSweep(plan, options);
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_TRUE(r.runs.empty());
+  EXPECT_EQ(r.planned_runs, plan.size());
+}
+
+}  // namespace
+}  // namespace subfdc::experiment
