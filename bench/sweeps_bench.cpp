@@ -5,6 +5,10 @@
 // path on the same subset, a check that their records agree, and the speed-up ratio.
 //
 //   build/bin/subfdc-bench-sweeps [--repetitions 5] [--threads 2] [--subset-step-s 25]
+//                                 [--step-s 0.25] [--no-naive]
+// --step-s coarsens the main sweeps and --no-naive skips the comparison (for a profiler run, e.g.
+// valgrind --tool=callgrind build/bin/subfdc-bench-sweeps --repetitions 1 --threads 1
+//   --step-s 2.5 --no-naive).
 //
 // "Simulated s per wall s" counts what the sweep stands for -- every run's 1000 s record -- not
 // what the fast path integrates. Figures are in docs/performance.md.
@@ -68,7 +72,8 @@ int CountMismatches(const CampaignResult& a, const CampaignResult& b) {
 
 int main(int argc, char** argv) {
   int repetitions = 5, threads = 2;
-  double subset_step_s = 25.0;
+  double subset_step_s = 25.0, step_s = 0.25;
+  bool naive_too = true;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const bool has_value = i + 1 < argc;
@@ -78,21 +83,26 @@ int main(int argc, char** argv) {
       threads = std::atoi(argv[++i]);
     } else if (arg == "--subset-step-s" && has_value) {
       subset_step_s = std::atof(argv[++i]);
+    } else if (arg == "--step-s" && has_value) {
+      step_s = std::atof(argv[++i]);
+    } else if (arg == "--no-naive") {
+      naive_too = false;
     } else {
       std::fprintf(stderr,
-                   "usage: %s [--repetitions N >= 1] [--threads N >= 1] [--subset-step-s S > 0]\n",
+                   "usage: %s [--repetitions N >= 1] [--threads N >= 1] [--subset-step-s S > 0]\n"
+                   "       [--step-s S > 0] [--no-naive]\n",
                    argv[0]);
       return 2;
     }
   }
-  if (repetitions < 1 || threads < 1 || !(subset_step_s > 0.0)) {
-    std::fprintf(stderr, "repetitions and threads must be >= 1, subset-step-s > 0\n");
+  if (repetitions < 1 || threads < 1 || !(subset_step_s > 0.0) || !(step_s > 0.0)) {
+    std::fprintf(stderr, "repetitions and threads must be >= 1, subset-step-s and step-s > 0\n");
     return 2;
   }
   CampaignOptions options;
   options.threads = threads;
-  const auto b1 = Plan(subfdc::sim::FaultKind::kSternPlaneJam, 0.25);
-  const auto b2 = Plan(subfdc::sim::FaultKind::kRudderJam, 0.25);
+  const auto b1 = Plan(subfdc::sim::FaultKind::kSternPlaneJam, step_s);
+  const auto b2 = Plan(subfdc::sim::FaultKind::kRudderJam, step_s);
   const double runs = static_cast<double>(b1.size() + b2.size());
   const double duration_s = b1.front().request.scenario.maneuver.duration_s;
 
@@ -120,6 +130,7 @@ int main(int argc, char** argv) {
       wall, *std::min_element(total.begin(), total.end()),
       *std::max_element(total.begin(), total.end()), runs / wall, runs * duration_s / wall);
 
+  if (!naive_too) return 0;
   // The naive path on a subset of both sweeps, and the fast path on the same subset.
   auto s1 = Plan(subfdc::sim::FaultKind::kSternPlaneJam, subset_step_s);
   const auto s2 = Plan(subfdc::sim::FaultKind::kRudderJam, subset_step_s);

@@ -37,11 +37,11 @@ void ExpectSameAsBlockEvaluator(const DetectorConfig& config) {
   BlockWorkspace workspace = prepared.MakeWorkspace();
   Decision decision;
   std::mt19937_64 rng(5);
-  int faults = 0, none = 0;
+  int faults = 0, none = 0, undecidable = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const Eigen::MatrixXd basis = Block(rng, 0.01, 0.0);
     const BasisBlockModel model = prepared.Prepare(basis);
-    for (const double shift : {0.0, 0.002, 0.05, 1.0}) {
+    for (const double shift : {0.0, 0.002, 0.05, 1.0, 10.0}) {
       const Eigen::MatrixXd other = Block(rng, 0.01, shift);
       const BlockResult r = reference.Evaluate(basis, other);
       prepared.Evaluate(model, other, workspace, decision);
@@ -56,9 +56,10 @@ void ExpectSameAsBlockEvaluator(const DetectorConfig& config) {
       }
       faults += decision.kind == DecisionKind::kFault;
       none += decision.kind == DecisionKind::kNone;
+      undecidable += decision.kind == DecisionKind::kUndecidable;
     }
   }
-  EXPECT_GT(faults, 0);
+  EXPECT_GT(faults, 0) << none << " none, " << undecidable << " undecidable";
   EXPECT_GT(none, 0);
 }
 
