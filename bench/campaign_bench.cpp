@@ -62,6 +62,7 @@ void BM_VehicleLoopSample(benchmark::State& state) {
   const MidManeuver& mid = Mid();
   sim::Scenario scenario = mid.twin.scenario();
   scenario.integrator.method = MethodArg(state.range(0));
+  if (state.range(0) == 0) scenario.integrator.initial_step_s = 0.0;  // As the former default.
   sim::VehicleLoop source(mid.twin.vehicle(), mid.twin.autopilot(), scenario, {}, {});
   const sim::VehicleLoopState start = source.Snapshot();
   sim::VehicleLoop loop(mid.twin.vehicle(), mid.twin.autopilot(), scenario, {}, {});
@@ -96,6 +97,7 @@ void BM_FullRun(benchmark::State& state) {
   experiment::RunRequest request = experiment::PaperRunRequest();
   request.scenario.faults = {{sim::FaultKind::kSternPlaneJam, 250.0, std::nullopt}};
   request.scenario.integrator.method = MethodArg(state.range(0));
+  if (state.range(0) == 0) request.scenario.integrator.initial_step_s = 0.0;
   experiment::RunOptions options;
   options.keep_samples = false;
   for (auto _ : state) benchmark::DoNotOptimize(experiment::RunExperiment(request, options));

@@ -149,9 +149,8 @@ void ExplicitRungeKutta::AdvanceTo(double t_end_s, double* x) {
     void* mem = impl.arkode;
     impl.last_error_message.clear();
     impl.nonfinite_derivatives = 0;
-    double first_step = impl.initial_step_s > 0.0 ? impl.initial_step_s : t_end_s - impl.t_s;
-    if (impl.max_step_s > 0.0) first_step = std::min(first_step, impl.max_step_s);
-    impl.Check(ERKStepSetInitStep(mem, first_step), "ERKStepSetInitStep");
+    // 0 keeps ARKODE's own estimate. A given first step is clamped to the interval by tstop.
+    impl.Check(ERKStepSetInitStep(mem, impl.initial_step_s), "ERKStepSetInitStep");
     impl.Check(ERKStepSetStopTime(mem, t_end_s), "ERKStepSetStopTime");
     realtype t_reached = impl.t_s;
     const int flag = ERKStepEvolve(mem, t_end_s, impl.state, &t_reached, ARK_NORMAL);

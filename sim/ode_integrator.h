@@ -35,7 +35,9 @@ class OdeIntegrator {
     kBdf,    ///< BDF orders 1-5, Newton corrector with a dense difference-quotient Jacobian.
     // Hook (issue 6, docs/performance.md): one-step methods by ARKODE ERKStep
     // (sim/explicit_runge_kutta.h). A restart costs them nothing, which suits a sampled loop
-    // restarted at every sample; with initial_step_s = 0 the first trial step is the whole interval.
+    // restarted at every sample; set initial_step_s to the sample time so that one step can cover
+    // a sample.
+    // Unlike CVODE, ERKStep does not retry a non-finite derivative: AdvanceTo throws at once.
     kRungeKutta23,  ///< Adaptive explicit Bogacki-Shampine 3(2), 4 stages: non-stiff.
     kRungeKutta45,  ///< Adaptive explicit Dormand-Prince 5(4), 7 stages: non-stiff.
   };
@@ -52,8 +54,8 @@ class OdeIntegrator {
     long max_steps_per_call = 100000;
     /// Largest internal step [s]; 0 lets CVODE choose.
     double max_step_s = 0.0;
-    /// First internal step after each Restart [s]; 0 lets CVODE estimate it (costs rhs calls),
-    /// or, for the Runge-Kutta methods, tries the whole interval of each AdvanceTo first.
+    /// First internal step after each Restart [s]; 0 lets CVODE (or ARKODE for the Runge-Kutta
+    /// methods) estimate it, which costs rhs calls.
     double initial_step_s = 0.0;
   };
 

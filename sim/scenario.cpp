@@ -82,6 +82,8 @@ OdeIntegrator::Options DefaultIntegratorOptions() {
   // v w p q r | x y z phi theta psi | surfaces
   atol << 1e-8, 1e-8, 1e-10, 1e-10, 1e-10, 1e-6, 1e-6, 1e-6, 1e-9, 1e-9, 1e-9, 1e-9, 1e-9, 1e-9;
   options.absolute_tolerances = atol;
+  // The paper's sample time: one RK step then usually covers a sample (docs/performance.md).
+  options.initial_step_s = 0.125;
   return options;
 }
 

@@ -29,10 +29,22 @@ OdeIntegrator::Options Tolerances(Method method, double tolerance) {
 }
 
 std::string MethodName(const ::testing::TestParamInfo<Method>& info) {
-  return info.param == Method::kAdams ? "Adams" : "Bdf";
+  switch (info.param) {
+    case Method::kAdams:
+      return "Adams";
+    case Method::kBdf:
+      return "Bdf";
+    case Method::kRungeKutta23:
+      return "RungeKutta23";
+    case Method::kRungeKutta45:
+      return "RungeKutta45";
+  }
+  return "Unknown";
 }
 
 class OdeIntegratorTest : public ::testing::TestWithParam<Method> {};
+
+bool IsCvode(Method method) { return method == Method::kAdams || method == Method::kBdf; }
 
 // Integrates from (0, x0) to t_end_s in one AdvanceTo and returns the max-norm error against the
 // exact solution at t_end_s.
@@ -219,7 +231,10 @@ TEST_P(OdeIntegratorTest, NonFiniteDerivativeGivesIntegrationError) {
     ADD_FAILURE() << "no exception";
   } catch (const OdeIntegrationError& e) {
     const std::string message = e.what();
-    EXPECT_NE(message.find("CV_FIRST_RHSFUNC_ERR"), std::string::npos) << message;
+    // Issue 6: the Runge-Kutta methods report ARKODE's flag (ERKStep does not retry a failed rhs).
+    EXPECT_NE(message.find(IsCvode(GetParam()) ? "CV_FIRST_RHSFUNC_ERR" : "ARK_RHSFUNC_FAIL"),
+              std::string::npos)
+        << message;
     EXPECT_NE(message.find("at t = 2"), std::string::npos) << message;
     EXPECT_NE(message.find("non-finite derivative"), std::string::npos) << message;
   }
@@ -239,8 +254,10 @@ TEST_P(OdeIntegratorTest, StepLimitGivesTooMuchWorkWithCvodeMessage) {
     ADD_FAILURE() << "no exception";
   } catch (const OdeIntegrationError& e) {
     const std::string message = e.what();
-    EXPECT_NE(message.find("CV_TOO_MUCH_WORK"), std::string::npos) << message;
-    EXPECT_NE(message.find("mxstep"), std::string::npos) << message;  // CVODE's own text.
+    EXPECT_NE(message.find(IsCvode(GetParam()) ? "CV_TOO_MUCH_WORK" : "ARK_TOO_MUCH_WORK"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("mxstep"), std::string::npos) << message;  // CVODE's (ARKODE's) text.
   }
   EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
 }
@@ -278,7 +295,10 @@ TEST_P(OdeIntegratorTest, PerComponentAbsoluteTolerances) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, OdeIntegratorTest,
-                         ::testing::Values(Method::kAdams, Method::kBdf), MethodName);
+                         // RK 3(2) and 5(4) (ARKODE ERKStep) added for issue 6.
+                         ::testing::Values(Method::kAdams, Method::kBdf, Method::kRungeKutta23,
+                                           Method::kRungeKutta45),
+                         MethodName);
 
 // A stiff linear system (eigenvalues -1 and -1e4): BDF with Newton steps over the fast mode,
 // Adams with functional iteration is held to h ~ 1e-4 by stability. Both must stay accurate.

@@ -58,6 +58,7 @@ TEST(VehicleLoop, EveryIntegratorMatchesATightCvodeReference) {
     Scenario s = reference;
     s.integrator = DefaultIntegratorOptions();
     s.integrator.method = method;
+    if (method == OdeIntegrator::Method::kAdams) s.integrator.initial_step_s = 0.0;  // Former default.
     const auto samples = SimulateScenario(s);
     ASSERT_EQ(samples.size(), exact.size());
     double depth_error = 0.0, angle_error = 0.0;
