@@ -106,6 +106,19 @@ void BM_FullRun(benchmark::State& state) {
 }
 BENCHMARK(BM_FullRun)->ArgName("method")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// What a server request costs before its first block and for a small run, HTTP aside: a run of
+// Arg samples of the paper scenario (17 = exactly the first block of n_obsv = 17; 481 = 60 s),
+// both vehicles and detection, including the scenario check and the autopilot design.
+void BM_ShortRun(benchmark::State& state) {
+  experiment::RunRequest request = experiment::PaperRunRequest();
+  request.scenario.maneuver.duration_s =
+      static_cast<double>(state.range(0) - 1) * request.scenario.sample_time_s;
+  experiment::RunOptions options;
+  options.keep_samples = true;
+  for (auto _ : state) benchmark::DoNotOptimize(experiment::RunExperiment(request, options));
+}
+BENCHMARK(BM_ShortRun)->ArgName("samples")->Arg(17)->Arg(481)->Unit(benchmark::kMillisecond);
+
 // A fault-time sweep of stern-plane jams, 50 s to 600 s; Arg 0 = step 0.25 s (B.1, 2,201 runs),
 // otherwise the step in seconds. Second arg: 0 naive, 1 branching. Two threads.
 void BM_Sweep(benchmark::State& state) {

@@ -13,6 +13,8 @@
 // "Simulated s per wall s" counts what the sweep stands for -- every run's 1000 s record -- not
 // what the fast path integrates. Figures are in docs/performance.md.
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -38,10 +40,23 @@ double Median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// CPU seconds of the whole process (all threads), user + system: less sensitive than wall time
+// to other jobs on a shared machine.
+double ProcessCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+double last_cpu_s = 0.0;  // CPU seconds of the last WallSeconds call.
+
 template <typename F>
 double WallSeconds(F&& f) {
+  const double cpu = ProcessCpuSeconds();
   const auto start = std::chrono::steady_clock::now();
   f();
+  last_cpu_s = ProcessCpuSeconds() - cpu;
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -106,14 +121,29 @@ int main(int argc, char** argv) {
   const double runs = static_cast<double>(b1.size() + b2.size());
   const double duration_s = b1.front().request.scenario.maneuver.duration_s;
 
-  std::vector<double> t1, t2, total;
+  std::vector<double> t1, t2, total, cpu;
   CampaignResult r1, r2;
   for (int rep = 0; rep < repetitions; ++rep) {
     const double a = WallSeconds([&] { r1 = subfdc::experiment::RunBranchingSweep(b1, options); });
+    double cpu_s = last_cpu_s;
     const double b = WallSeconds([&] { r2 = subfdc::experiment::RunBranchingSweep(b2, options); });
+    cpu_s += last_cpu_s;
     t1.push_back(a);
     t2.push_back(b);
     total.push_back(a + b);
+    cpu.push_back(cpu_s);
+  }
+  // The part every sweep pays once (autopilot design, no-fault trajectory, basis blocks): a
+  // two-run sweep of late faults, which are detected within a few blocks.
+  std::vector<double> fixed;
+  {
+    FaultTimeSweep two;
+    two.first_fault_s = 599.75;
+    two.last_fault_s = 600.0;
+    const auto plan = subfdc::experiment::PlanSweep(subfdc::experiment::PaperRunRequest(), two);
+    for (int rep = 0; rep < repetitions; ++rep) {
+      fixed.push_back(WallSeconds([&] { subfdc::experiment::RunBranchingSweep(plan, options); }));
+    }
   }
   const double wall = Median(total);
   std::printf("B.1 + B.2 by the branching path: %d threads, %d repetitions, %zu + %zu runs\n",
@@ -129,6 +159,10 @@ int main(int argc, char** argv) {
       "per wall s\n",
       wall, *std::min_element(total.begin(), total.end()),
       *std::max_element(total.begin(), total.end()), runs / wall, runs * duration_s / wall);
+  std::printf(
+      "  CPU (user + system, all threads) median %.3f s = %.3f ms per run; the fixed part of "
+      "one sweep (a 2-run sweep) median %.3f s wall\n",
+      Median(cpu), 1e3 * Median(cpu) / runs, Median(fixed));
 
   if (!naive_too) return 0;
   // The naive path on a subset of both sweeps, and the fast path on the same subset.
@@ -140,6 +174,7 @@ int main(int argc, char** argv) {
     n1 = subfdc::experiment::RunCampaignNaive(s1, options);
     n2 = subfdc::experiment::RunCampaignNaive(s2, options);
   });
+  const double naive_cpu = last_cpu_s;
   std::vector<double> fast_times;
   for (int rep = 0; rep < repetitions; ++rep) {
     fast_times.push_back(WallSeconds([&] {
@@ -151,12 +186,36 @@ int main(int argc, char** argv) {
   const int mismatches = CountMismatches(n1, f1) + CountMismatches(n2, f2);
   std::printf("Subset (every %.4g s, %.0f runs), naive path once vs branching path (median):\n",
               subset_step_s, subset_runs);
-  std::printf("  naive %.3f s (%.1f runs/s, %.2f ms/run)  branching %.3f s (%.1f runs/s)\n", naive,
-              subset_runs / naive, 1e3 * naive / subset_runs, fast, subset_runs / fast);
+  std::printf(
+      "  naive %.3f s (%.1f runs/s, %.2f ms/run, CPU %.2f ms/run)  branching %.3f s (%.1f "
+      "runs/s)\n",
+      naive, subset_runs / naive, 1e3 * naive / subset_runs, 1e3 * naive_cpu / subset_runs, fast,
+      subset_runs / fast);
   std::printf("  records that differ: %d of %.0f\n", mismatches, subset_runs);
   std::printf("  speed-up, same subset: %.1fx\n", naive / fast);
   std::printf("  speed-up, per run (naive subset ms/run vs full B.1 + B.2 ms/run): %.1fx\n",
               (naive / subset_runs) / (wall / runs));
   std::printf("  naive B.1 + B.2 extrapolated: %.1f s\n", naive / subset_runs * runs);
+
+  // The naive path as it was before issue 6: CVODE Adams, first step estimated by CVODE.
+  auto former = [](std::vector<PlannedRun> plan) {
+    for (auto& p : plan) {
+      p.request.scenario.integrator.method = subfdc::sim::OdeIntegrator::Method::kAdams;
+      p.request.scenario.integrator.initial_step_s = 0.0;
+    }
+    return plan;
+  };
+  const auto c1 = former(s1), c2 = former(s2);
+  const double before = WallSeconds([&] {
+    subfdc::experiment::RunCampaignNaive(c1, options);
+    subfdc::experiment::RunCampaignNaive(c2, options);
+  });
+  std::printf(
+      "Former default (naive path, CVODE Adams) on the subset: %.3f s (%.2f ms/run, CPU %.2f "
+      "ms/run)\n",
+      before, 1e3 * before / subset_runs, 1e3 * last_cpu_s / subset_runs);
+  std::printf(
+      "  speed-up of B.1 + B.2 over the former code, per run: %.0fx (extrapolated %.1f s)\n",
+      (before / subset_runs) / (wall / runs), before / subset_runs * runs);
   return mismatches == 0 ? 0 : 1;
 }
