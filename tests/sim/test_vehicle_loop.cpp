@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <string>
+
 #include "sim/twin_simulation.h"
 #include "sim/vehicle_loop.h"
 
@@ -58,7 +61,8 @@ TEST(VehicleLoop, EveryIntegratorMatchesATightCvodeReference) {
     Scenario s = reference;
     s.integrator = DefaultIntegratorOptions();
     s.integrator.method = method;
-    if (method == OdeIntegrator::Method::kAdams) s.integrator.initial_step_s = 0.0;  // Former default.
+    if (method == OdeIntegrator::Method::kAdams)
+      s.integrator.initial_step_s = 0.0;  // Former default.
     const auto samples = SimulateScenario(s);
     ASSERT_EQ(samples.size(), exact.size());
     double depth_error = 0.0, angle_error = 0.0;
@@ -72,6 +76,11 @@ TEST(VehicleLoop, EveryIntegratorMatchesATightCvodeReference) {
     // The bounds of IntegrationConvergesToATighterTolerance (README.md, "Integration").
     EXPECT_LT(depth_error, 1e-4) << static_cast<int>(method);
     EXPECT_LT(angle_error, 1e-6) << static_cast<int>(method);
+    // The figures of docs/performance.md: --gtest_output=json shows them.
+    char figures[96];
+    std::snprintf(figures, sizeof figures, "depth %.2e m, angle %.2e rad", depth_error,
+                  angle_error);
+    RecordProperty("errors_method_" + std::to_string(static_cast<int>(method)), figures);
   }
 }
 
