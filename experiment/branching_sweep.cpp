@@ -90,7 +90,7 @@ struct Shared {
 
 /// Per thread: one loop, one block, one workspace, sized once.
 struct Workspace {
-  Workspace(const Shared& shared)
+  explicit Workspace(const Shared& shared)
       : loop(shared.twin->vehicle(), shared.twin->autopilot(), shared.twin->scenario(), {},
              shared.twin->scenario().noise),
         block(shared.n_obsv, kColumns),
