@@ -34,6 +34,8 @@ const Bounds kAmplitude{0.0, 1e6};
 const Bounds kRelativeTolerance{1e-12, 1e-3};
 const Bounds kAlpha{0.0, 1.0, true, true};
 const Bounds kStdFloor{0.0, 1e6};
+const Bounds kInitialStep{0.0, 1.0};
+constexpr const char* kIntegratorMethodNames[] = {"adams", "bdf", "rk23", "rk45"};
 
 constexpr const char* kSurfaceKeys[] = {"rudder_deg", "stern_plane_deg", "bow_plane_deg"};
 
@@ -169,10 +171,12 @@ void ReadNoise(FieldReader r, sim::Scenario* s) {
 }
 
 void ReadIntegrator(FieldReader r, sim::Scenario* s) {
-  if (const auto method = r.Enum("method", {"adams", "bdf"})) {
+  // In the order of sim::OdeIntegrator::Method.
+  if (const auto method = r.Enum("method", {"adams", "bdf", "rk23", "rk45"})) {
     s->integrator.method = static_cast<sim::OdeIntegrator::Method>(*method);
   }
   r.Number("relative_tolerance", kOne, kRelativeTolerance, &s->integrator.relative_tolerance);
+  r.Number("initial_step_s", kOne, kInitialStep, &s->integrator.initial_step_s);
 }
 
 void ReadScenario(FieldReader r, sim::Scenario* s) {
@@ -246,6 +250,8 @@ void ReadDetector(FieldReader r, experiment::DetectorSettings* d) {
   ReadGroups(r, d);
   FieldReader floor = r.Object("std_floor");
   ReadMeasurement(floor, kStdFloor, &d->std_floor);
+  FieldReader resolution = r.Object("resolution");
+  ReadMeasurement(resolution, kStdFloor, &d->resolution);
 }
 
 struct DomainField {
@@ -281,6 +287,7 @@ constexpr DomainField kDomainFields[] = {
     {"DetectorConfig.components.n_var", "/detector/n_var"},
     {"DetectorConfig.components.num_matrices", "/detector/parallel_analysis/matrices"},
     {"DetectorConfig.std_floor", "/detector/std_floor"},
+    {"DetectorConfig.resolution", "/detector/resolution"},
 };
 
 // "faults[3].time_s" -> ("3", "time_s"); "groups[1].columns" -> ("1", "columns").
@@ -434,8 +441,9 @@ json ScenarioToJson(const sim::Scenario& s) {
       {"faults", faults},
       {"noise", {{"seed", s.noise_seed}, {"variables", noise}}},
       {"integrator",
-       {{"method", s.integrator.method == sim::OdeIntegrator::Method::kAdams ? "adams" : "bdf"},
-        {"relative_tolerance", s.integrator.relative_tolerance}}},
+       {{"method", kIntegratorMethodNames[static_cast<int>(s.integrator.method)]},
+        {"relative_tolerance", s.integrator.relative_tolerance},
+        {"initial_step_s", s.integrator.initial_step_s}}},
   };
 }
 
@@ -456,6 +464,7 @@ json DetectorToJson(const experiment::DetectorSettings& d) {
   }
   j["groups"] = groups;
   j["std_floor"] = MeasurementToJson(d.std_floor);
+  j["resolution"] = MeasurementToJson(d.resolution);
   return j;
 }
 

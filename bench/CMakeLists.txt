@@ -15,3 +15,12 @@ target_link_libraries(numerics_bench PRIVATE subfdc_sim benchmark::benchmark sub
 # sim: one 1000 s paper run with both vehicles, with and without detection.
 add_executable(sim_bench sim_bench.cpp)
 target_link_libraries(sim_bench PRIVATE subfdc_experiment benchmark::benchmark subfdc_warnings)
+
+# Issue 6: the experiment's costs (rhs, one sample per integrator, one run, sweeps naive vs branching).
+add_executable(campaign_bench campaign_bench.cpp)
+target_link_libraries(campaign_bench PRIVATE subfdc_experiment benchmark::benchmark subfdc_warnings)
+
+# subfdc-bench-sweeps: B.1 + B.2 by the branching path, medians of repetitions, and the naive path
+# on a subset for the speed-up ratio (docs/performance.md).
+add_executable(subfdc-bench-sweeps sweeps_bench.cpp)
+target_link_libraries(subfdc-bench-sweeps PRIVATE subfdc_experiment subfdc_warnings)

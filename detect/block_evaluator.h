@@ -5,6 +5,7 @@
 
 #include "detect/block_result.h"
 #include "detect/detector_config.h"
+#include "detect/group_basis.h"
 
 namespace subfdc::detect {
 
@@ -36,14 +37,6 @@ class BlockEvaluator {
   int n_columns() const { return n_columns_; }
 
  private:
-  struct GroupContext {
-    Eigen::VectorXd std_floor;              // Floors of the group's columns.
-    Eigen::VectorXd resolution;             // Resolutions of the group's columns.
-    bool regularized = false;               // Some resolution > 0: Sigma + diag(r^2).
-    std::vector<double> summary_threshold;  // Indexed by n_var; entry 0 unused.
-    Eigen::VectorXd noise_singular_values;  // Parallel analysis only.
-  };
-
   DetectorConfig config_;
   int n_columns_;
   std::vector<GroupContext> contexts_;

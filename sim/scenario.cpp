@@ -76,12 +76,14 @@ void Scenario::Validate() const {
 
 OdeIntegrator::Options DefaultIntegratorOptions() {
   OdeIntegrator::Options options;
-  options.method = OdeIntegrator::Method::kAdams;
+  options.method = OdeIntegrator::Method::kRungeKutta23;  // Was kAdams before issue 6.
   options.relative_tolerance = 1e-7;
   Eigen::VectorXd atol(kConstantSpeedStateSize);
   // v w p q r | x y z phi theta psi | surfaces
   atol << 1e-8, 1e-8, 1e-10, 1e-10, 1e-10, 1e-6, 1e-6, 1e-6, 1e-9, 1e-9, 1e-9, 1e-9, 1e-9, 1e-9;
   options.absolute_tolerances = atol;
+  // The paper's sample time: one RK step then usually covers a sample (docs/performance.md).
+  options.initial_step_s = 0.125;
   return options;
 }
 
