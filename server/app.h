@@ -1,0 +1,56 @@
+#pragma once
+// Everything the routes share: options and limits, metrics, the job store, the worker pool, the
+// renderers, and the stop flag. One App per process; its parts are thread-safe.
+
+// Eigen before httplib: httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen headers
+// included after it.
+#include <httplib.h>
+
+#include <Eigen/Dense>
+#include <atomic>
+
+#include "server/artifacts.h"
+#include "server/jobs.h"
+#include "server/metrics.h"
+#include "server/options.h"
+#include "server/renderer_pool.h"
+#include "server/worker_pool.h"
+
+namespace subfdc::server {
+
+/// Seconds a client should wait before retrying a request refused for load.
+inline constexpr int kRetryAfterS = 5;
+
+struct App {
+  explicit App(ServerOptions options);
+
+  ServerOptions options;
+  Metrics metrics;
+  JobStore store;
+  WorkerPool pool;
+  RendererPool renderers;
+  std::atomic<bool> stopping{false};
+  std::atomic<std::size_t> open_streams{0};
+};
+
+/// Registers every route of the API (routes_*.cpp) and the shared handlers (CORS, errors, 405,
+/// logging, metrics) on `server`.
+void RegisterRoutes(httplib::Server& server, App& app);
+void RegisterServiceRoutes(httplib::Server& server, App& app);
+void RegisterRunRoutes(httplib::Server& server, App& app);
+void RegisterCampaignRoutes(httplib::Server& server, App& app);
+
+/// The block stream of a run (NDJSON, or SSE when asked for), or 429 when max_streams are open.
+void ServeBlockStream(const httplib::Request& req, httplib::Response& res,
+                      std::shared_ptr<RunJob> job, App& app);
+
+/// Answers a plot request: the PNG, 404 for a figure the job does not have, 409 before it
+/// succeeded, 503 without a GL context.
+void ServePlot(const httplib::Request& req, httplib::Response& res, App& app,
+               const std::function<PlotResult()>& make);
+
+/// The stop sequence after SIGTERM: refuse new work, drop queued jobs, let running ones finish
+/// within the grace time and then cancel them (streams end with the final state).
+void DrainJobs(App& app);
+
+}  // namespace subfdc::server

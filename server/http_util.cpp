@@ -1,0 +1,113 @@
+#include "server/http_util.h"
+
+namespace subfdc::server {
+
+namespace {
+
+const char* Title(int status) {
+  switch (status) {
+    case 400:
+      return "Bad Request";
+    case 404:
+      return "Not Found";
+    case 405:
+      return "Method Not Allowed";
+    case 406:
+      return "Not Acceptable";
+    case 409:
+      return "Conflict";
+    case 413:
+      return "Content Too Large";
+    case 415:
+      return "Unsupported Media Type";
+    case 422:
+      return "Unprocessable Content";
+    case 429:
+      return "Too Many Requests";
+    case 500:
+      return "Internal Server Error";
+    case 503:
+      return "Service Unavailable";
+    case 504:
+      return "Gateway Timeout";
+    default:
+      return "Error";
+  }
+}
+
+}  // namespace
+
+void SendProblem(httplib::Response& res, int status, const std::string& detail,
+                 const std::vector<api::FieldProblem>& problems, int retry_after_s,
+                 const std::string& instance) {
+  res.status = status;
+  if (retry_after_s > 0) res.set_header("Retry-After", std::to_string(retry_after_s));
+  res.set_content(api::ProblemJson(status, Title(status), detail, problems, instance)
+                      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                  "application/problem+json");
+}
+
+void SendJson(httplib::Response& res, int status, const nlohmann::json& body) {
+  res.status = status;
+  res.set_content(body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                  "application/json");
+}
+
+std::optional<nlohmann::json> ReadJsonBody(const httplib::Request& req, httplib::Response& res) {
+  const std::string type = req.get_header_value("Content-Type");
+  const std::string media = type.substr(0, type.find(';'));
+  if (!type.empty() && media != "application/json" &&
+      !(media.size() > 5 && media.compare(media.size() - 5, 5, "+json") == 0)) {
+    SendProblem(res, 415,
+                "the body must be application/json (got '" + type +
+                    "'); with curl use --json or -H 'Content-Type: application/json'",
+                {}, 0, req.path);
+    return std::nullopt;
+  }
+  try {
+    return nlohmann::json::parse(req.body);
+  } catch (const nlohmann::json::parse_error& e) {
+    SendProblem(res, 400, std::string("malformed JSON: ") + e.what(), {}, 0, req.path);
+    return std::nullopt;
+  }
+}
+
+void SendRequestError(httplib::Response& res, const api::RequestError& e,
+                      const std::string& instance) {
+  SendProblem(res, 422, api::Describe(e.problems()), e.problems(), 0, instance);
+}
+
+bool WantsCsv(const httplib::Request& req, bool* bad) {
+  *bad = false;
+  if (req.has_param("format")) {
+    const std::string format = req.get_param_value("format");
+    if (format != "csv" && format != "json") *bad = true;
+    return format == "csv";
+  }
+  return req.get_header_value("Accept").find("text/csv") != std::string::npos;
+}
+
+std::string RouteOf(const std::string& path) {
+  std::string route;
+  std::size_t i = 0;
+  while (i < path.size()) {
+    const std::size_t next = path.find('/', i + 1);
+    const std::string segment = path.substr(i, next == std::string::npos ? next : next - i);
+    // Job ids are r-<n> and c-<n>.
+    if (segment.size() > 3 && (segment.rfind("/r-", 0) == 0 || segment.rfind("/c-", 0) == 0)) {
+      route += "/{id}";
+    } else {
+      route += segment;
+    }
+    if (next == std::string::npos) break;
+    i = next;
+  }
+  return route.size() > 100 ? route.substr(0, 100) : route;
+}
+
+httplib::Headers CorsHeaders() {
+  return {{"Access-Control-Allow-Origin", "*"},
+          {"Access-Control-Expose-Headers", "Location, Retry-After, Content-Type"}};
+}
+
+}  // namespace subfdc::server

@@ -1,0 +1,42 @@
+#pragma once
+// Small pieces every route uses: problem+json answers, JSON answers, reading a JSON body
+// (400 / 415 / 422 as documented), content negotiation and CORS.
+
+// Eigen before httplib: httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen headers
+// included after it.
+#include <httplib.h>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "api/problem.h"
+
+namespace subfdc::server {
+
+/// An RFC 9457 answer; `retry_after_s` > 0 adds Retry-After.
+void SendProblem(httplib::Response& res, int status, const std::string& detail,
+                 const std::vector<api::FieldProblem>& problems = {}, int retry_after_s = 0,
+                 const std::string& instance = "");
+void SendJson(httplib::Response& res, int status, const nlohmann::json& body);
+
+/// The parsed body, or nullopt after answering 415 (not JSON) or 400 (malformed JSON).
+std::optional<nlohmann::json> ReadJsonBody(const httplib::Request& req, httplib::Response& res);
+
+/// Answers 422 with the problems of a RequestError.
+void SendRequestError(httplib::Response& res, const api::RequestError& e,
+                      const std::string& instance);
+
+/// Whether the client asked for CSV: ?format=csv, or Accept naming text/csv (and format absent).
+/// Sets *bad when format is neither json nor csv.
+bool WantsCsv(const httplib::Request& req, bool* bad);
+
+/// The route pattern of a path for logs and metrics: ids become {id}.
+std::string RouteOf(const std::string& path);
+
+/// Access-Control-* headers every answer carries.
+httplib::Headers CorsHeaders();
+
+}  // namespace subfdc::server

@@ -1,0 +1,92 @@
+#include "server/job_runner.h"
+
+#include "api/results_json.h"
+
+namespace subfdc::server {
+
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+void ExecuteRun(RunJob& job, JobStore& store, Metrics& metrics) {
+  if (job.cancel) {
+    store.Transition(job, JobState::kCancelled, "cancelled before it started");
+    return;
+  }
+  store.Transition(job, JobState::kRunning);
+  const auto start = std::chrono::steady_clock::now();
+  experiment::RunOptions options;
+  options.keep_samples = true;
+  options.cancel = &job.cancel;
+  options.on_sample = [&job](const sim::Sample&) { ++job.samples_done; };
+  options.on_block = [&job](const detect::BlockResult& block) {
+    {
+      std::lock_guard<std::mutex> lock(job.mutex);
+      // The first block that decided a fault is the detection (detect::BlockDetector's rule).
+      if (!job.detection && block.decision.kind == detect::DecisionKind::kFault) {
+        job.detection = detect::Detection{block.index, block.t_end_s, block.decision.group,
+                                          block.decision.fault_class};
+      }
+      nlohmann::json line = api::BlockToJson(block, job.group_names, job.detection);
+      line["type"] = "block";
+      job.block_lines.push_back(line.dump());
+    }
+    job.changed.notify_all();
+  };
+  try {
+    auto result =
+        std::make_shared<experiment::RunResult>(experiment::RunExperiment(job.request, options));
+    const bool cancelled = result->cancelled;
+    {
+      std::lock_guard<std::mutex> lock(job.mutex);
+      job.detection = result->detection;
+      if (!cancelled) job.result = std::move(result);
+    }
+    metrics.ObserveRunSeconds(SecondsSince(start));
+    store.Transition(job, cancelled ? JobState::kCancelled : JobState::kSucceeded,
+                     cancelled ? "cancelled" : "");
+  } catch (const std::exception& e) {
+    store.Transition(job, JobState::kFailed, e.what());
+  }
+}
+
+void ExecuteCampaign(CampaignJob& job, int threads, JobStore& store, Metrics& metrics) {
+  if (job.cancel) {
+    store.Transition(job, JobState::kCancelled, "cancelled before it started");
+    return;
+  }
+  store.Transition(job, JobState::kRunning);
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<experiment::PlannedRun> plan;
+  {
+    std::lock_guard<std::mutex> lock(job.mutex);
+    plan.swap(job.plan);
+  }
+  experiment::CampaignOptions options;
+  options.threads = threads;
+  options.cancel = &job.cancel;
+  options.on_progress = [&job](std::size_t done, std::size_t) {
+    job.runs_done = done;
+    job.changed.notify_all();
+  };
+  try {
+    auto result = std::make_shared<experiment::CampaignResult>(
+        experiment::RunCampaign(std::move(plan), options));
+    const bool cancelled = result->cancelled;
+    {
+      std::lock_guard<std::mutex> lock(job.mutex);
+      job.result = std::move(result);
+    }
+    metrics.ObserveRunSeconds(SecondsSince(start));
+    store.Transition(job, cancelled ? JobState::kCancelled : JobState::kSucceeded,
+                     cancelled ? "cancelled" : "");
+  } catch (const std::exception& e) {
+    store.Transition(job, JobState::kFailed, e.what());
+  }
+}
+
+}  // namespace subfdc::server

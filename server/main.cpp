@@ -1,0 +1,110 @@
+// subfdc-server: the HTTP/JSON API of subfdc (see docs/api.md and GET /openapi.json).
+// SIGTERM/SIGINT: stop accepting work, let running jobs finish within --shutdown-grace-s, cancel
+// the rest, close the listener, exit 0. --healthcheck probes a running server (for containers).
+
+#include <signal.h>
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "server/app.h"  // includes httplib.h after Eigen
+#include "server/log.h"
+
+namespace {
+
+using subfdc::server::LogEvent;
+using subfdc::server::ServerOptions;
+
+int HealthCheck(const ServerOptions& o) {
+  const std::string host = o.host == "0.0.0.0" || o.host == "::" ? "127.0.0.1" : o.host;
+  httplib::Client client(host, o.port);
+  client.set_connection_timeout(2, 0);
+  client.set_read_timeout(3, 0);
+  const auto res = client.Get("/healthz");
+  if (res && res->status == 200) return 0;
+  std::cerr << "subfdc-server --healthcheck: no healthy answer from " << host << ":" << o.port
+            << "\n";
+  return 1;
+}
+
+// The Mesa shader cache wants a writable folder (render/README.md); the default may not be one
+// in a container.
+void PrepareDataDir(ServerOptions& o) {
+  if (o.data_dir.empty()) {
+    const char* tmp = std::getenv("TMPDIR");
+    o.data_dir = std::string(tmp && *tmp ? tmp : "/tmp") + "/subfdc-server";
+  }
+  const std::filesystem::path cache = std::filesystem::path(o.data_dir) / "mesa-shader-cache";
+  std::error_code ec;
+  std::filesystem::create_directories(cache, ec);
+  if (ec) {
+    LogEvent("warning", {{"what", "cannot create " + cache.string() + ": " + ec.message()}});
+    return;
+  }
+  setenv("MESA_SHADER_CACHE_DIR", cache.c_str(), 0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ServerOptions options;
+  try {
+    options = subfdc::server::ParseOptions(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "subfdc-server: " << e.what() << "\n";
+    return 2;
+  }
+  if (options.help) {
+    std::cout << subfdc::server::Usage();
+    return 0;
+  }
+  if (options.healthcheck) return HealthCheck(options);
+  PrepareDataDir(options);
+
+  // Every thread created from here on inherits the blocked signals; only sigwait sees them.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  subfdc::server::App app(options);
+  httplib::Server server;
+  const int http_threads = options.http_threads;
+  server.new_task_queue = [http_threads] { return new httplib::ThreadPool(http_threads); };
+  server.set_keep_alive_timeout(2);
+  server.set_read_timeout(10, 0);
+  server.set_write_timeout(10, 0);
+  subfdc::server::RegisterRoutes(server, app);
+
+  if (!server.bind_to_port(options.host, options.port)) {
+    LogEvent("error", {{"what", "cannot listen on " + options.host + ":" +
+                                    std::to_string(options.port) + ": " + std::strerror(errno)}});
+    return 1;
+  }
+  std::thread listener([&server] { server.listen_after_bind(); });
+  LogEvent("listening", {{"host", options.host},
+                         {"port", options.port},
+                         {"workers", options.workers},
+                         {"http_threads", options.http_threads},
+                         {"max_streams", options.max_streams},
+                         {"max_queued_jobs", options.max_queued_jobs},
+                         {"max_body_bytes", options.max_body_bytes},
+                         {"max_run_duration_s", options.max_run_duration_s},
+                         {"max_campaign_runs", options.max_campaign_runs},
+                         {"max_retained_jobs", options.max_retained_jobs},
+                         {"max_retained_bytes", options.max_retained_bytes}});
+
+  int signal_number = 0;
+  sigwait(&stop_signals, &signal_number);
+  LogEvent("signal", {{"signal", signal_number == SIGTERM ? "SIGTERM" : "SIGINT"}});
+  subfdc::server::DrainJobs(app);  // streams see the final states and end
+  server.stop();
+  listener.join();
+  LogEvent("stopped", nlohmann::json::object());
+  return 0;
+}

@@ -1,0 +1,68 @@
+#include "server/metrics.h"
+
+#include <prometheus/text_serializer.h>
+
+namespace subfdc::server {
+
+Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
+  requests_ = &prometheus::BuildCounter()
+                   .Name("subfdc_http_requests_total")
+                   .Help("HTTP requests by method, route and status")
+                   .Register(*registry_);
+  request_seconds_ = &prometheus::BuildHistogram()
+                          .Name("subfdc_http_request_duration_seconds")
+                          .Help("Time to answer a request (streams: until the stream ends)")
+                          .Register(*registry_);
+  jobs_ = &prometheus::BuildGauge()
+               .Name("subfdc_jobs")
+               .Help("Jobs retained by the server, by kind and state")
+               .Register(*registry_);
+  run_seconds_ = &prometheus::BuildHistogram()
+                      .Name("subfdc_run_duration_seconds")
+                      .Help("Wall time of finished runs and campaigns")
+                      .Register(*registry_)
+                      .Add({}, prometheus::Histogram::BucketBoundaries{0.1, 0.25, 0.5, 1, 2.5, 5,
+                                                                       10, 30, 60, 300, 1800});
+  queue_length_ = &prometheus::BuildGauge()
+                       .Name("subfdc_queue_length")
+                       .Help("Jobs waiting for a worker")
+                       .Register(*registry_)
+                       .Add({});
+  open_streams_ = &prometheus::BuildGauge()
+                       .Name("subfdc_open_streams")
+                       .Help("Block streams open now")
+                       .Register(*registry_)
+                       .Add({});
+}
+
+void Metrics::CountRequest(const std::string& method, const std::string& route, int status,
+                           double seconds) {
+  requests_->Add({{"method", method}, {"route", route}, {"status", std::to_string(status)}})
+      .Increment();
+  request_seconds_
+      ->Add({{"route", route}},
+            prometheus::Histogram::BucketBoundaries{0.001, 0.005, 0.01, 0.05, 0.1, 0.5, 1, 5, 30})
+      .Observe(seconds);
+}
+
+void Metrics::JobTransition(const std::string& kind, const std::string& from,
+                            const std::string& to) {
+  if (!from.empty()) jobs_->Add({{"kind", kind}, {"state", from}}).Decrement();
+  if (!to.empty()) jobs_->Add({{"kind", kind}, {"state", to}}).Increment();
+}
+
+void Metrics::ObserveRunSeconds(double seconds) {
+  run_seconds_->Observe(seconds);
+}
+void Metrics::SetQueueLength(double n) {
+  queue_length_->Set(n);
+}
+void Metrics::SetOpenStreams(double n) {
+  open_streams_->Set(n);
+}
+
+std::string Metrics::Serialize() const {
+  return prometheus::TextSerializer().Serialize(registry_->Collect());
+}
+
+}  // namespace subfdc::server

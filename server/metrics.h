@@ -1,0 +1,42 @@
+#pragma once
+// Prometheus metrics of the service (prometheus-cpp core; /metrics serializes them as text).
+// Route labels are the route patterns (/v1/runs/{id}), never raw paths, so label sets stay few.
+
+#include <prometheus/counter.h>
+#include <prometheus/family.h>
+#include <prometheus/gauge.h>
+#include <prometheus/histogram.h>
+#include <prometheus/registry.h>
+
+#include <memory>
+#include <string>
+
+namespace subfdc::server {
+
+class Metrics {
+ public:
+  Metrics();
+
+  void CountRequest(const std::string& method, const std::string& route, int status,
+                    double seconds);
+  /// Moves one job of `kind` ("run", "campaign", "monitor") from state `from` ("" for a new one)
+  /// to `to` ("" when it is removed).
+  void JobTransition(const std::string& kind, const std::string& from, const std::string& to);
+  void ObserveRunSeconds(double seconds);
+  void SetQueueLength(double n);
+  void SetOpenStreams(double n);
+
+  /// The text exposition format.
+  std::string Serialize() const;
+
+ private:
+  std::shared_ptr<prometheus::Registry> registry_;
+  prometheus::Family<prometheus::Counter>* requests_;
+  prometheus::Family<prometheus::Histogram>* request_seconds_;
+  prometheus::Family<prometheus::Gauge>* jobs_;
+  prometheus::Histogram* run_seconds_;
+  prometheus::Gauge* queue_length_;
+  prometheus::Gauge* open_streams_;
+};
+
+}  // namespace subfdc::server

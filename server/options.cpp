@@ -1,0 +1,161 @@
+#include "server/options.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <stdexcept>
+
+namespace subfdc::server {
+
+namespace {
+
+struct Option {
+  const char* name;  // --name; environment SUBFDC_NAME
+  const char* help;
+  std::function<void(ServerOptions&, const std::string&)> set;
+};
+
+[[noreturn]] void Bad(const std::string& name, const std::string& value, const std::string& rule) {
+  throw std::invalid_argument("--" + name + " = '" + value + "': " + rule);
+}
+
+long long Integer(const std::string& name, const std::string& value, long long lo, long long hi) {
+  std::size_t used = 0;
+  long long v = 0;
+  try {
+    v = std::stoll(value, &used);
+  } catch (const std::exception&) {
+    Bad(name, value, "must be an integer");
+  }
+  if (used != value.size()) Bad(name, value, "must be an integer");
+  if (v < lo || v > hi) {
+    Bad(name, value, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return v;
+}
+
+double Number(const std::string& name, const std::string& value, double lo, double hi) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(value, &used);
+  } catch (const std::exception&) {
+    Bad(name, value, "must be a number");
+  }
+  if (used != value.size() || !std::isfinite(v)) Bad(name, value, "must be a finite number");
+  if (v < lo || v > hi) {
+    Bad(name, value, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return v;
+}
+
+#define SUBFDC_INT(field, lo, hi)                                         \
+  [](ServerOptions& o, const std::string& v) {                            \
+    o.field = static_cast<decltype(o.field)>(Integer(#field, v, lo, hi)); \
+  }
+#define SUBFDC_NUM(field, lo, hi) \
+  [](ServerOptions& o, const std::string& v) { o.field = Number(#field, v, lo, hi); }
+
+const std::vector<Option>& Options() {
+  static const std::vector<Option> options = {
+      {"host", "address to listen on (127.0.0.1)",
+       [](ServerOptions& o, const std::string& v) {
+         if (v.empty()) Bad("host", v, "must not be empty");
+         o.host = v;
+       }},
+      {"port", "TCP port (8080)", SUBFDC_INT(port, 1, 65535)},
+      {"workers", "simulation worker threads (2)", SUBFDC_INT(workers, 1, 256)},
+      {"campaign-threads", "threads of one running campaign (2)",
+       SUBFDC_INT(campaign_threads, 1, 256)},
+      {"http-threads", "HTTP connection threads; 0 = max-streams + 8 (0)",
+       SUBFDC_INT(http_threads, 0, 1024)},
+      {"max-body-bytes", "largest request body; larger gets 413 (8388608)",
+       SUBFDC_INT(max_body_bytes, 1024, 1LL << 32)},
+      {"max-run-duration-s", "longest simulated run, s (2000)",
+       SUBFDC_NUM(max_run_duration_s, 1.0, 20000.0)},
+      {"max-campaign-runs", "most runs in one campaign (2500)",
+       SUBFDC_INT(max_campaign_runs, 1, 100000)},
+      {"max-queued-jobs", "jobs waiting for a worker; more gets 429 (16)",
+       SUBFDC_INT(max_queued_jobs, 0, 100000)},
+      {"max-retained-jobs", "finished jobs kept, oldest removed first (64)",
+       SUBFDC_INT(max_retained_jobs, 1, 1000000)},
+      {"max-retained-bytes", "estimated memory of finished jobs kept (1073741824)",
+       SUBFDC_INT(max_retained_bytes, 1 << 20, 1LL << 40)},
+      {"max-streams", "open block streams; more gets 429 (8)", SUBFDC_INT(max_streams, 1, 1000)},
+      {"shutdown-grace-s", "on SIGTERM, how long running jobs may finish, s (10)",
+       SUBFDC_NUM(shutdown_grace_s, 0.0, 3600.0)},
+      {"monitor-timeout-s", "longest /v1/monitor computation, s (60)",
+       SUBFDC_NUM(monitor_timeout_s, 0.1, 3600.0)},
+      {"data-dir", "scratch directory ($TMPDIR/subfdc-server)",
+       [](ServerOptions& o, const std::string& v) { o.data_dir = v; }},
+  };
+  return options;
+}
+
+#undef SUBFDC_INT
+#undef SUBFDC_NUM
+
+std::string EnvName(const std::string& option) {
+  std::string env = "SUBFDC_";
+  for (const char c : option) env += c == '-' ? '_' : static_cast<char>(std::toupper(c));
+  return env;
+}
+
+}  // namespace
+
+ServerOptions ParseOptions(const std::vector<std::string>& args) {
+  ServerOptions o;
+  for (const auto& option : Options()) {
+    if (const char* value = std::getenv(EnvName(option.name).c_str())) option.set(o, value);
+  }
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "--help" || arg == "-h") {
+      o.help = true;
+      continue;
+    }
+    if (arg == "--healthcheck") {
+      o.healthcheck = true;
+      continue;
+    }
+    if (arg.rfind("--", 0) != 0) throw std::invalid_argument("unexpected argument '" + arg + "'");
+    std::string name = arg.substr(2), value;
+    const auto eq = name.find('=');
+    if (eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+    } else {
+      if (i + 1 >= args.size()) throw std::invalid_argument("--" + name + " needs a value");
+      value = args[++i];
+    }
+    bool known = false;
+    for (const auto& option : Options()) {
+      if (name == option.name) {
+        option.set(o, value);
+        known = true;
+      }
+    }
+    if (!known) throw std::invalid_argument("unknown option --" + name + " (see --help)");
+  }
+  if (o.http_threads == 0) o.http_threads = static_cast<int>(o.max_streams) + 8;
+  if (static_cast<std::size_t>(o.http_threads) <= o.max_streams) {
+    throw std::invalid_argument(
+        "--http-threads must exceed --max-streams, or streams starve the API");
+  }
+  return o;
+}
+
+std::string Usage() {
+  std::string text =
+      "usage: subfdc-server [options]\n"
+      "       subfdc-server --healthcheck [--host H] [--port N]   exit 0 when the server answers\n"
+      "Serves the subfdc HTTP/JSON API (GET /openapi.json). SIGTERM or SIGINT stops it.\n"
+      "Every option can also be set as an environment variable (--max-streams: "
+      "SUBFDC_MAX_STREAMS).\n\n";
+  for (const auto& option : Options()) {
+    text += "  --" + std::string(option.name) + " V\t" + option.help + "\n";
+  }
+  return text;
+}
+
+}  // namespace subfdc::server

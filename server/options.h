@@ -1,0 +1,39 @@
+#pragma once
+// Command-line and environment settings of subfdc-server, with the limits that keep one client
+// from exhausting the machine. Every limit has a documented default (docs/api.md), an option
+// --name-with-dashes and an environment variable SUBFDC_NAME_IN_CAPITALS; the option wins.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace subfdc::server {
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";  ///< Loopback by default; --host 0.0.0.0 to serve a network.
+  int port = 8080;
+  int workers = 2;           ///< Simulation threads (the bounded worker pool).
+  int campaign_threads = 2;  ///< Threads one campaign uses while it runs.
+  int http_threads = 0;      ///< 0: max_streams + 8 (each connection holds one thread).
+  std::size_t max_body_bytes = 8u << 20;
+  double max_run_duration_s = 2000.0;    ///< Simulated seconds per run (the paper's run is 1000 s).
+  std::size_t max_campaign_runs = 2500;  ///< The paper's sweep (50..600 s by 0.25 s) has 2201.
+  std::size_t max_queued_jobs = 16;
+  std::size_t max_retained_jobs = 64;            ///< Finished jobs kept; the oldest go first.
+  std::size_t max_retained_bytes = 1024u << 20;  ///< Estimated memory of the finished jobs kept.
+  std::size_t max_streams = 8;                   ///< Open block streams at once.
+  double shutdown_grace_s = 10.0;   ///< After SIGTERM, running jobs may finish this long.
+  double monitor_timeout_s = 60.0;  ///< Longest wait for a /v1/monitor computation.
+  std::string data_dir;      ///< Scratch (the Mesa shader cache); default $TMPDIR/subfdc-server.
+  bool healthcheck = false;  ///< --healthcheck: probe a running server's /healthz and exit.
+  bool help = false;
+};
+
+/// Reads the environment first, then `args` (argv without the program name). Throws
+/// std::invalid_argument naming the option, its value and the rule.
+ServerOptions ParseOptions(const std::vector<std::string>& args);
+
+/// The --help text, with every option and its default.
+std::string Usage();
+
+}  // namespace subfdc::server

@@ -1,0 +1,133 @@
+// The handlers every request passes: CORS preflight, problem+json for errors that have no body
+// yet (404, 405 with Allow, 413 from the body limit), exceptions -> 500, and one log line plus
+// metrics per request.
+
+#include <chrono>
+#include <regex>
+
+#include "server/app.h"
+#include "server/http_util.h"
+#include "server/log.h"
+
+namespace subfdc::server {
+
+namespace {
+
+struct Route {
+  std::regex pattern;
+  std::string name;  ///< The OpenAPI path.
+  std::string allow;
+};
+
+const std::vector<Route>& Routes() {
+  static const std::vector<Route> routes = [] {
+    const std::vector<std::tuple<const char*, const char*, const char*>> table = {
+        {"/healthz", "/healthz", "GET"},
+        {"/readyz", "/readyz", "GET"},
+        {"/metrics", "/metrics", "GET"},
+        {"/openapi\\.json", "/openapi.json", "GET"},
+        {"/v1/scenarios/paper", "/v1/scenarios/paper", "GET"},
+        {"/v1/runs", "/v1/runs", "GET, POST"},
+        {"/v1/runs/[^/]+", "/v1/runs/{id}", "GET, DELETE"},
+        {"/v1/runs/[^/]+/blocks", "/v1/runs/{id}/blocks", "GET"},
+        {"/v1/runs/[^/]+/samples", "/v1/runs/{id}/samples", "GET"},
+        {"/v1/runs/[^/]+/plots/[^/]+", "/v1/runs/{id}/plots/{figure}", "GET"},
+        {"/v1/campaigns", "/v1/campaigns", "GET, POST"},
+        {"/v1/campaigns/[^/]+", "/v1/campaigns/{id}", "GET, DELETE"},
+        {"/v1/campaigns/[^/]+/records", "/v1/campaigns/{id}/records", "GET"},
+        {"/v1/campaigns/[^/]+/summary", "/v1/campaigns/{id}/summary", "GET"},
+        {"/v1/campaigns/[^/]+/plots/[^/]+", "/v1/campaigns/{id}/plots/{figure}", "GET"},
+        {"/v1/monitor", "/v1/monitor", "POST"},
+    };
+    std::vector<Route> out;
+    for (const auto& [pattern, name, allow] : table)
+      out.push_back({std::regex(pattern), name, allow});
+    return out;
+  }();
+  return routes;
+}
+
+const Route* FindRoute(const std::string& path) {
+  for (const auto& r : Routes()) {
+    if (std::regex_match(path, r.pattern)) return &r;
+  }
+  return nullptr;
+}
+
+thread_local std::chrono::steady_clock::time_point request_start;
+
+}  // namespace
+
+void RegisterRoutes(httplib::Server& server, App& app) {
+  server.set_default_headers(CorsHeaders());
+  server.set_payload_max_length(app.options.max_body_bytes);
+  server.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
+    request_start = std::chrono::steady_clock::now();
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  server.Options(R"(/.*)", [](const httplib::Request& req, httplib::Response& res) {
+    const Route* route = FindRoute(req.path);
+    res.status = 204;
+    res.set_header("Allow", route ? route->allow + ", OPTIONS" : "OPTIONS");
+    res.set_header("Access-Control-Allow-Methods", "GET, POST, DELETE, OPTIONS");
+    res.set_header("Access-Control-Allow-Headers", "Content-Type, Accept, Last-Event-ID");
+    res.set_header("Access-Control-Max-Age", "600");
+  });
+  RegisterServiceRoutes(server, app);
+  RegisterRunRoutes(server, app);
+  RegisterCampaignRoutes(server, app);
+
+  server.set_error_handler(httplib::Server::HandlerWithResponse([&app](const httplib::Request& req,
+                                                                       httplib::Response& res) {
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    const Route* route = FindRoute(req.path);
+    // A method the route does not have: httplib answers 404 (or 400 when it expected a body).
+    const bool allowed = route && route->allow.find(req.method) != std::string::npos;
+    if ((res.status == 404 || res.status == 400) && route && !allowed) {
+      res.set_header("Allow", route->allow + ", OPTIONS");
+      SendProblem(
+          res, 405,
+          req.method + " is not allowed on " + route->name + " (allowed: " + route->allow + ")", {},
+          0, req.path);
+    } else if (res.status == 404) {
+      SendProblem(res, 404, "no such resource: " + req.path + " (see /openapi.json)", {}, 0,
+                  req.path);
+    } else if (res.status == 413) {
+      SendProblem(
+          res, 413,
+          "the body is larger than max_body_bytes = " + std::to_string(app.options.max_body_bytes),
+          {}, 0, req.path);
+    } else {
+      SendProblem(res, res.status, "the request could not be served", {}, 0, req.path);
+    }
+    return httplib::Server::HandlerResponse::Handled;
+  }));
+  server.set_exception_handler(
+      [](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+        std::string what = "unknown error";
+        try {
+          std::rethrow_exception(ep);
+        } catch (const std::exception& e) {
+          what = e.what();
+        } catch (...) {
+        }
+        LogEvent("error", {{"path", req.path}, {"what", what}});
+        SendProblem(res, 500, "internal error: " + what, {}, 0, req.path);
+      });
+  server.set_logger([&app](const httplib::Request& req, const httplib::Response& res) {
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - request_start).count();
+    const Route* route = FindRoute(req.path);
+    const std::string name = route ? route->name : "(unmatched)";
+    app.metrics.CountRequest(req.method, name, res.status, seconds);
+    LogEvent("request", {{"method", req.method},
+                         {"path", req.path},
+                         {"route", name},
+                         {"status", res.status},
+                         {"duration_ms", seconds * 1000.0},
+                         {"bytes", res.body.size()},
+                         {"remote", req.remote_addr}});
+  });
+}
+
+}  // namespace subfdc::server

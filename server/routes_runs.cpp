@@ -1,0 +1,164 @@
+// /v1/runs: create (201 + Location, queued on the worker pool), list, status, cancel/remove,
+// block streams, samples and plots.
+
+#include "api/results_json.h"
+#include "api/run_request_json.h"
+#include "render/render_error.h"
+#include "server/app.h"
+#include "server/artifacts.h"
+#include "server/http_util.h"
+#include "server/job_runner.h"
+
+namespace subfdc::server {
+
+namespace {
+
+std::shared_ptr<RunJob> FindRun(App& app, const httplib::Request& req, httplib::Response& res) {
+  auto job = std::dynamic_pointer_cast<RunJob>(app.store.Find(req.matches[1]));
+  if (!job) SendProblem(res, 404, "no run '" + std::string(req.matches[1]) + "'", {}, 0, req.path);
+  return job;
+}
+
+nlohmann::json Status(const Job& job) {
+  std::lock_guard<std::mutex> lock(job.mutex);
+  return job.StatusJson();
+}
+
+void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
+  if (app.stopping) {
+    SendProblem(res, 503, "the server is stopping", {}, kRetryAfterS, req.path);
+    return;
+  }
+  const auto body = ReadJsonBody(req, res);
+  if (!body) return;
+  experiment::RunRequest request;
+  try {
+    request = api::ParseRunRequest(*body);
+  } catch (const api::RequestError& e) {
+    SendRequestError(res, e, req.path);
+    return;
+  }
+  if (request.scenario.maneuver.duration_s > app.options.max_run_duration_s) {
+    SendRequestError(
+        res,
+        api::RequestError(
+            {{"/scenario/maneuver/duration_s", request.scenario.maneuver.duration_s,
+              "must be at most max_run_duration_s = " +
+                  api::FormatNumber(app.options.max_run_duration_s) + " on this server"}}),
+        req.path);
+    return;
+  }
+  auto job = app.store.AddRun(std::move(request));
+  const bool queued = app.pool.TrySubmit(
+      {[job, &app] { ExecuteRun(*job, app.store, app.metrics); },
+       [job, &app] { app.store.Transition(*job, JobState::kCancelled, "the server stopped"); }});
+  if (!queued) {
+    app.store.Discard(job->id);
+    SendProblem(res, 429,
+                "the job queue is full (max_queued_jobs = " +
+                    std::to_string(app.options.max_queued_jobs) + "); retry later",
+                {}, kRetryAfterS, req.path);
+    return;
+  }
+  app.metrics.SetQueueLength(static_cast<double>(app.pool.queued()));
+  res.set_header("Location", "/v1/runs/" + job->id);
+  SendJson(res, 201, Status(*job));
+}
+
+void DeleteJob(const std::shared_ptr<Job>& job, httplib::Response& res, App& app) {
+  bool active = false;
+  {
+    std::lock_guard<std::mutex> lock(job->mutex);
+    active = !IsFinal(job->state);
+    if (active) job->cancel = true;
+  }
+  job->changed.notify_all();
+  if (active) {
+    SendJson(res, 202, Status(*job));
+  } else {
+    app.store.Remove(job->id);
+    res.status = 204;
+  }
+}
+
+void Samples(const httplib::Request& req, httplib::Response& res, RunJob& job) {
+  bool bad = false;
+  const bool csv = WantsCsv(req, &bad);
+  if (bad) {
+    SendProblem(res, 422, "format must be json or csv",
+                {{"/format", req.get_param_value("format"), "must be one of json, csv"}}, 0,
+                req.path);
+    return;
+  }
+  std::shared_ptr<const experiment::RunResult> result;
+  {
+    std::lock_guard<std::mutex> lock(job.mutex);
+    result = job.result;
+  }
+  if (!result) {
+    SendProblem(res, 409, "the run has not succeeded (yet); samples exist once it has", {}, 0,
+                req.path);
+    return;
+  }
+  if (csv) {
+    res.set_content(api::SamplesToCsv(result->samples), "text/csv; charset=utf-8");
+  } else {
+    SendJson(res, 200, api::SamplesToJson(result->samples));
+  }
+}
+
+}  // namespace
+
+void ServePlot(const httplib::Request& req, httplib::Response& res, App& app,
+               const std::function<PlotResult()>& make) {
+  try {
+    const PlotResult plot = make();
+    if (plot.error == PlotError::kUnknownFigure) {
+      SendProblem(res, 404, "no figure '" + std::string(req.matches[2]) + "' for this job", {}, 0,
+                  req.path);
+    } else if (plot.error == PlotError::kNotFinished) {
+      SendProblem(res, 409, "the job has not succeeded (yet); its plots exist once it has", {}, 0,
+                  req.path);
+    } else {
+      app.store.Enforce();  // the cached PNG counts towards the retained memory
+      res.set_content(reinterpret_cast<const char*>(plot.png->data()), plot.png->size(),
+                      "image/png");
+    }
+  } catch (const render::ContextError& e) {
+    SendProblem(res, 503, std::string("no OpenGL context for rendering: ") + e.what(), {},
+                kRetryAfterS, req.path);
+  }
+}
+
+void RegisterRunRoutes(httplib::Server& server, App& app) {
+  server.Post("/v1/runs", [&app](const httplib::Request& req, httplib::Response& res) {
+    CreateRun(req, res, app);
+  });
+  server.Get("/v1/runs", [&app](const httplib::Request&, httplib::Response& res) {
+    nlohmann::json runs = nlohmann::json::array();
+    for (const auto& job : app.store.List("run")) runs.push_back(Status(*job));
+    SendJson(res, 200, {{"runs", runs}});
+  });
+  server.Get(R"(/v1/runs/([^/]+))", [&app](const httplib::Request& req, httplib::Response& res) {
+    if (auto job = FindRun(app, req, res)) SendJson(res, 200, Status(*job));
+  });
+  server.Delete(R"(/v1/runs/([^/]+))", [&app](const httplib::Request& req, httplib::Response& res) {
+    if (auto job = FindRun(app, req, res)) DeleteJob(job, res, app);
+  });
+  server.Get(R"(/v1/runs/([^/]+)/blocks)",
+             [&app](const httplib::Request& req, httplib::Response& res) {
+               if (auto job = FindRun(app, req, res)) ServeBlockStream(req, res, job, app);
+             });
+  server.Get(R"(/v1/runs/([^/]+)/samples)",
+             [&app](const httplib::Request& req, httplib::Response& res) {
+               if (auto job = FindRun(app, req, res)) Samples(req, res, *job);
+             });
+  server.Get(R"(/v1/runs/([^/]+)/plots/([^/]+))", [&app](const httplib::Request& req,
+                                                         httplib::Response& res) {
+    if (auto job = FindRun(app, req, res)) {
+      ServePlot(req, res, app, [&] { return RunPlot(*job, req.matches[2], app.renderers); });
+    }
+  });
+}
+
+}  // namespace subfdc::server

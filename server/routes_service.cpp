@@ -1,0 +1,93 @@
+// Service routes: health, readiness, metrics, the OpenAPI document, the paper's scenario, and
+// the monitor (the detector on client data, computed on the worker pool).
+
+#include <future>
+
+#include "api/monitor_json.h"
+#include "api/openapi.h"
+#include "api/run_request_json.h"
+#include "server/app.h"
+#include "server/http_util.h"
+
+namespace subfdc::server {
+
+namespace {
+
+void Monitor(const httplib::Request& req, httplib::Response& res, App& app) {
+  if (app.stopping) {
+    SendProblem(res, 503, "the server is stopping", {}, kRetryAfterS, req.path);
+    return;
+  }
+  const auto body = ReadJsonBody(req, res);
+  if (!body) return;
+  std::shared_ptr<api::MonitorRequest> request;
+  try {
+    request = std::make_shared<api::MonitorRequest>(api::ParseMonitorRequest(*body));
+  } catch (const api::RequestError& e) {
+    SendRequestError(res, e, req.path);
+    return;
+  }
+  auto promise = std::make_shared<std::promise<nlohmann::json>>();
+  auto future = promise->get_future();
+  const bool queued = app.pool.TrySubmit(
+      {[request, promise] {
+         try {
+           const auto run =
+               detect::DetectAll(request->basis, request->real, request->t_s, request->config);
+           promise->set_value(api::MonitorResultToJson(*request, run));
+         } catch (...) {
+           promise->set_exception(std::current_exception());
+         }
+       },
+       [promise] {
+         promise->set_exception(std::make_exception_ptr(std::runtime_error("server stopping")));
+       }});
+  if (!queued) {
+    SendProblem(res, 429, "the job queue is full; retry later", {}, kRetryAfterS, req.path);
+    return;
+  }
+  const auto timeout = std::chrono::duration<double>(app.options.monitor_timeout_s);
+  if (future.wait_for(timeout) != std::future_status::ready) {
+    SendProblem(res, 503, "the computation took longer than monitor_timeout_s", {}, kRetryAfterS,
+                req.path);
+    return;
+  }
+  try {
+    SendJson(res, 200, future.get());
+  } catch (const std::invalid_argument& e) {
+    SendProblem(res, 422, e.what(), {{"/detector", nullptr, e.what()}}, 0, req.path);
+  } catch (const std::exception& e) {
+    SendProblem(res, 503, e.what(), {}, kRetryAfterS, req.path);
+  }
+}
+
+}  // namespace
+
+void RegisterServiceRoutes(httplib::Server& server, App& app) {
+  server.Get("/healthz", [](const httplib::Request&, httplib::Response& res) {
+    SendJson(res, 200, {{"status", "ok"}});
+  });
+  server.Get("/readyz", [&app](const httplib::Request&, httplib::Response& res) {
+    const bool ready = !app.stopping;
+    SendJson(res, ready ? 200 : 503,
+             {{"status", ready ? "ready" : "not_ready"},
+              {"queued_jobs", app.pool.queued()},
+              {"running_jobs", app.pool.running()},
+              {"workers", app.pool.threads() > 0 ? app.pool.threads() : 1}});
+  });
+  server.Get("/metrics", [&app](const httplib::Request&, httplib::Response& res) {
+    app.metrics.SetQueueLength(static_cast<double>(app.pool.queued()));
+    res.set_content(app.metrics.Serialize(), "text/plain; version=0.0.4; charset=utf-8");
+  });
+  server.Get("/openapi.json", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content(std::string(api::OpenApiText()), "application/json");
+  });
+  server.Get("/v1/scenarios/paper", [](const httplib::Request&, httplib::Response& res) {
+    SendJson(res, 200, api::ToJson(experiment::PaperRunRequest()));
+  });
+  server.Post("/v1/monitor", [&app](const httplib::Request& req, httplib::Response& res) {
+    Monitor(req, res, app);
+  });
+}
+
+}  // namespace subfdc::server
