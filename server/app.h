@@ -4,9 +4,11 @@
 
 // Eigen before httplib: httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen headers
 // included after it.
-#include <httplib.h>
-
+// clang-format off
 #include <Eigen/Dense>
+#include <httplib.h>
+// clang-format on
+
 #include <atomic>
 
 #include "server/artifacts.h"
