@@ -7,4 +7,6 @@ bash scripts/install-deps.sh
 jobs="${SUBFDC_JOBS:-2}"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSUBFDC_WERROR=ON
 cmake --build build -j"$jobs"
+# The API contract tests' npm packages, exactly as locked in tests/contract/package-lock.json.
+(cd tests/contract && npm ci --no-audit --no-fund --loglevel=error)
 ctest --test-dir build --output-on-failure -j"$jobs"

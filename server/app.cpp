@@ -25,7 +25,7 @@ App::App(ServerOptions o)
       store(options.max_retained_jobs, options.max_retained_bytes, Listener(&metrics)),
       pool(options.workers, options.max_queued_jobs),
       // One renderer per HTTP thread could be 16 GL contexts; two are plenty on two cores.
-      renderers(2) {}
+      renderers(2, options.render) {}
 
 void DrainJobs(App& app) {
   app.stopping = true;

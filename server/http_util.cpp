@@ -69,6 +69,10 @@ std::optional<nlohmann::json> ReadJsonBody(const httplib::Request& req, httplib:
   } catch (const nlohmann::json::parse_error& e) {
     SendProblem(res, 400, std::string("malformed JSON: ") + e.what(), {}, 0, req.path);
     return std::nullopt;
+  } catch (const nlohmann::json::out_of_range& e) {
+    // Valid JSON text with a number no double holds (1e999): unreadable, like malformed JSON.
+    SendProblem(res, 400, std::string("unreadable JSON: ") + e.what(), {}, 0, req.path);
+    return std::nullopt;
   }
 }
 

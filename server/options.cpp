@@ -86,6 +86,11 @@ const std::vector<Option>& Options() {
        SUBFDC_NUM(shutdown_grace_s, 0.0, 3600.0)},
       {"monitor-timeout-s", "longest /v1/monitor computation, s (60)",
        SUBFDC_NUM(monitor_timeout_s, 0.1, 3600.0)},
+      {"render", "on or off; off answers plot requests with 503 (on)",
+       [](ServerOptions& o, const std::string& v) {
+         if (v != "on" && v != "off") Bad("render", v, "must be on or off");
+         o.render = v == "on";
+       }},
       {"data-dir", "scratch directory ($TMPDIR/subfdc-server)",
        [](ServerOptions& o, const std::string& v) { o.data_dir = v; }},
   };

@@ -1,12 +1,16 @@
 #include "server/renderer_pool.h"
 
+#include "render/render_error.h"
+
 namespace subfdc::server {
 
-RendererPool::RendererPool(std::size_t max_renderers) : max_renderers_(max_renderers) {}
+RendererPool::RendererPool(std::size_t max_renderers, bool enabled)
+    : max_renderers_(max_renderers), enabled_(enabled) {}
 
 RendererPool::~RendererPool() = default;
 
 void RendererPool::With(const std::function<void(render::Renderer&)>& draw) {
+  if (!enabled_) throw render::ContextError("rendering is switched off (--render off)");
   std::unique_ptr<render::Renderer> renderer;
   {
     std::unique_lock<std::mutex> lock(mutex_);

@@ -15,7 +15,8 @@ namespace subfdc::server {
 
 class RendererPool {
  public:
-  explicit RendererPool(std::size_t max_renderers);
+  /// `enabled` false: every With throws render::ContextError (rendering switched off).
+  RendererPool(std::size_t max_renderers, bool enabled);
   ~RendererPool();
 
   /// Runs `draw` with a renderer of its own. Throws render::ContextError when no GL context can
@@ -28,6 +29,7 @@ class RendererPool {
   std::vector<std::unique_ptr<render::Renderer>> idle_;
   std::size_t created_ = 0;
   std::size_t max_renderers_;
+  bool enabled_;
 };
 
 }  // namespace subfdc::server
