@@ -1,0 +1,54 @@
+# subfdc-server in a container: a build stage that compiles and tests on Debian 12 (bookworm), and
+# a slim runtime stage with only the shared libraries the binaries load.
+#   docker build -f docker/Dockerfile -t subfdc .
+#   docker run --rm -p 127.0.0.1:8080:8080 subfdc
+# The build-stage package list is scripts/install-deps.sh's (tests/contract/docker.test.js checks
+# that they stay in step).
+
+FROM debian:bookworm AS build
+ARG DEBIAN_FRONTEND=noninteractive
+RUN apt-get update \
+ && apt-get install -y -q --no-install-recommends \
+      build-essential cmake pkg-config git clang-format curl ca-certificates \
+      libeigen3-dev libsundials-dev libslicot-dev \
+      libboost-dev \
+      libosmesa6-dev libfreetype-dev fonts-dejavu-core libpng-dev \
+      libcpp-httplib-dev nlohmann-json3-dev prometheus-cpp-dev libsqlite3-dev \
+      googletest libgtest-dev libgmock-dev libbenchmark-dev \
+      python3 python3-numpy python3-scipy \
+      nodejs npm \
+ && rm -rf /var/lib/apt/lists/*
+WORKDIR /src
+COPY . .
+# Build with warnings as errors, run every test (the contract tests start the built server),
+# and install the binaries into a prefix the runtime stage copies.
+RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSUBFDC_WERROR=ON -DSUBFDC_BUILD_BENCHMARKS=OFF \
+ && cmake --build build -j"$(nproc)" \
+ && (cd tests/contract && npm ci --no-audit --no-fund) \
+ && ctest --test-dir build --output-on-failure \
+ && cmake --install build --prefix /opt/subfdc
+
+FROM debian:bookworm-slim AS runtime
+ARG DEBIAN_FRONTEND=noninteractive
+# The shared libraries the binaries link (see `ldd`), from the build packages above.
+RUN apt-get update \
+ && apt-get install -y -q --no-install-recommends \
+      libcpp-httplib0.11 libprometheus-cpp-core1.0 \
+      libsundials-cvode6 libslicot0 \
+      libosmesa6 libfreetype6 libpng16-16 fonts-dejavu-core \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --uid 10001 --create-home --home-dir /var/lib/subfdc subfdc
+COPY --from=build /opt/subfdc/bin/subfdc-server /opt/subfdc/bin/subfdc /usr/local/bin/
+USER subfdc
+WORKDIR /var/lib/subfdc
+# Inside the container the server listens on every interface; publish the port to loopback
+# (docker run -p 127.0.0.1:8080:8080) unless you mean to expose it.
+ENV SUBFDC_HOST=0.0.0.0 \
+    SUBFDC_PORT=8080 \
+    SUBFDC_DATA_DIR=/tmp/subfdc-server
+EXPOSE 8080
+HEALTHCHECK --interval=30s --timeout=5s --start-period=5s --retries=3 \
+  CMD ["subfdc-server", "--healthcheck"]
+# SIGTERM drains: running jobs get --shutdown-grace-s (10 s) before they are cancelled.
+STOPSIGNAL SIGTERM
+ENTRYPOINT ["subfdc-server"]

@@ -1,0 +1,19 @@
+# docker compose -f docker/compose.yaml up --build
+services:
+  subfdc:
+    build:
+      context: ..
+      dockerfile: docker/Dockerfile
+    image: subfdc:latest
+    ports:
+      - "127.0.0.1:8080:8080"
+    environment:
+      SUBFDC_WORKERS: "2"
+      SUBFDC_MAX_QUEUED_JOBS: "16"
+      SUBFDC_MAX_STREAMS: "8"
+    read_only: true
+    tmpfs:
+      - /tmp
+    stop_signal: SIGTERM
+    stop_grace_period: 20s
+    restart: unless-stopped
