@@ -51,6 +51,10 @@ void ServeBlockStream(const httplib::Request& req, httplib::Response& res,
 void ServePlot(const httplib::Request& req, httplib::Response& res, App& app,
                const std::function<PlotResult()>& make);
 
+/// DELETE of a job: an active one is cancelled (202; a queued one at once), a finished one is
+/// removed (204).
+void DeleteJob(const std::shared_ptr<Job>& job, httplib::Response& res, App& app);
+
 /// The stop sequence after SIGTERM: refuse new work, drop queued jobs, let running ones finish
 /// within the grace time and then cancel them (streams end with the final state).
 void DrainJobs(App& app);

@@ -13,11 +13,8 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 void ExecuteRun(RunJob& job, JobStore& store, Metrics& metrics) {
-  if (job.cancel) {
-    store.Transition(job, JobState::kCancelled, "cancelled before it started");
-    return;
-  }
-  store.Transition(job, JobState::kRunning);
+  // A job cancelled while it waited is final already.
+  if (!store.TransitionFrom(job, JobState::kQueued, JobState::kRunning)) return;
   const auto start = std::chrono::steady_clock::now();
   experiment::RunOptions options;
   options.keep_samples = true;
@@ -55,11 +52,8 @@ void ExecuteRun(RunJob& job, JobStore& store, Metrics& metrics) {
 }
 
 void ExecuteCampaign(CampaignJob& job, int threads, JobStore& store, Metrics& metrics) {
-  if (job.cancel) {
-    store.Transition(job, JobState::kCancelled, "cancelled before it started");
-    return;
-  }
-  store.Transition(job, JobState::kRunning);
+  // A job cancelled while it waited is final already.
+  if (!store.TransitionFrom(job, JobState::kQueued, JobState::kRunning)) return;
   const auto start = std::chrono::steady_clock::now();
   std::vector<experiment::PlannedRun> plan;
   {

@@ -218,9 +218,19 @@ void JobStore::Discard(const std::string& id) {
 }
 
 void JobStore::Transition(Job& job, JobState to, const std::string& error) {
+  JobState from;
+  {
+    std::lock_guard<std::mutex> lock(job.mutex);
+    from = job.state;
+  }
+  TransitionFrom(job, from, to, error);
+}
+
+bool JobStore::TransitionFrom(Job& job, JobState expected, JobState to, const std::string& error) {
   std::string from;
   {
     std::lock_guard<std::mutex> lock(job.mutex);
+    if (job.state != expected) return false;
     from = ToString(job.state);
     job.state = to;
     if (to == JobState::kRunning) job.started_at = Clock::now();
@@ -230,6 +240,7 @@ void JobStore::Transition(Job& job, JobState to, const std::string& error) {
   job.changed.notify_all();
   listener_(job, from, ToString(to));
   if (IsFinal(to)) Enforce();
+  return true;
 }
 
 void JobStore::Enforce() {

@@ -110,6 +110,8 @@ class JobStore {
   /// Sets the state (and times), notifies waiters and the listener, and on a final state applies
   /// the retention limits.
   void Transition(Job& job, JobState to, const std::string& error = "");
+  /// Transition only if the job is in state `from` (atomically); returns whether it was.
+  bool TransitionFrom(Job& job, JobState from, JobState to, const std::string& error = "");
   /// Re-applies the retention limits (after a job grew, e.g. a cached plot).
   void Enforce();
 

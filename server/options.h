@@ -24,7 +24,7 @@ struct ServerOptions {
   std::size_t max_streams = 8;                   ///< Open block streams at once.
   double shutdown_grace_s = 10.0;   ///< After SIGTERM, running jobs may finish this long.
   double monitor_timeout_s = 60.0;  ///< Longest wait for a /v1/monitor computation.
-  bool render = true;  ///< --render off: plots answer 503 (e.g. a host without OSMesa).
+  bool render = true;        ///< --render off: plots answer 503 (e.g. a host without OSMesa).
   std::string data_dir;      ///< Scratch (the Mesa shader cache); default $TMPDIR/subfdc-server.
   bool healthcheck = false;  ///< --healthcheck: probe a running server's /healthz and exit.
   bool help = false;

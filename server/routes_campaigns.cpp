@@ -52,7 +52,10 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
   const int threads = app.options.campaign_threads;
   const bool queued = app.pool.TrySubmit(
       {[job, threads, &app] { ExecuteCampaign(*job, threads, app.store, app.metrics); },
-       [job, &app] { app.store.Transition(*job, JobState::kCancelled, "the server stopped"); }});
+       [job, &app] {
+         app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
+                                  "the server stopped");
+       }});
   if (!queued) {
     app.store.Discard(job->id);
     SendProblem(res, 429,
@@ -88,20 +91,7 @@ void RegisterCampaignRoutes(httplib::Server& server, App& app) {
              });
   server.Delete(R"(/v1/campaigns/([^/]+))",
                 [&app](const httplib::Request& req, httplib::Response& res) {
-                  auto job = FindCampaign(app, req, res);
-                  if (!job) return;
-                  bool active = false;
-                  {
-                    std::lock_guard<std::mutex> lock(job->mutex);
-                    active = !IsFinal(job->state);
-                    if (active) job->cancel = true;
-                  }
-                  if (active) {
-                    SendJson(res, 202, Status(*job));
-                  } else {
-                    app.store.Remove(job->id);
-                    res.status = 204;
-                  }
+                  if (auto job = FindCampaign(app, req, res)) DeleteJob(job, res, app);
                 });
   server.Get(R"(/v1/campaigns/([^/]+)/records)", [&app](const httplib::Request& req,
                                                         httplib::Response& res) {

@@ -49,9 +49,12 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
     return;
   }
   auto job = app.store.AddRun(std::move(request));
-  const bool queued = app.pool.TrySubmit(
-      {[job, &app] { ExecuteRun(*job, app.store, app.metrics); },
-       [job, &app] { app.store.Transition(*job, JobState::kCancelled, "the server stopped"); }});
+  const bool queued =
+      app.pool.TrySubmit({[job, &app] { ExecuteRun(*job, app.store, app.metrics); },
+                          [job, &app] {
+                            app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
+                                                     "the server stopped");
+                          }});
   if (!queued) {
     app.store.Discard(job->id);
     SendProblem(res, 429,
@@ -65,6 +68,8 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
   SendJson(res, 201, Status(*job));
 }
 
+}  // namespace
+
 void DeleteJob(const std::shared_ptr<Job>& job, httplib::Response& res, App& app) {
   bool active = false;
   {
@@ -74,12 +79,17 @@ void DeleteJob(const std::shared_ptr<Job>& job, httplib::Response& res, App& app
   }
   job->changed.notify_all();
   if (active) {
+    // Waiting jobs end now; running ones stop at their next sample.
+    app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
+                             "cancelled before it started");
     SendJson(res, 202, Status(*job));
   } else {
     app.store.Remove(job->id);
     res.status = 204;
   }
 }
+
+namespace {
 
 void Samples(const httplib::Request& req, httplib::Response& res, RunJob& job) {
   bool bad = false;

@@ -478,7 +478,7 @@ describe('limits, conflicts and the stop sequence (tiny limits)', () => {
     assert.equal(second.status, 429);
     assert.match(second.headers.get('retry-after'), /^[0-9]+$/);
     const c = await call(contract, L.base, 'DELETE', `/v1/campaigns/${queuedCampaign}`, { template: '/v1/campaigns/{id}', expect: 202 });
-    assert.equal(c.json.state, 'queued');
+    assert.equal(c.json.state, 'cancelled', 'a queued job is cancelled at once');
     const d = await call(contract, L.base, 'DELETE', `/v1/runs/${longRun}`, { template: '/v1/runs/{id}', expect: 202 });
     assert.ok(['running', 'cancelled'].includes(d.json.state));
     const s = await first;
