@@ -49,12 +49,13 @@ double Number(const std::string& name, const std::string& value, double lo, doub
   return v;
 }
 
-#define SUBFDC_INT(field, lo, hi)                                         \
-  [](ServerOptions& o, const std::string& v) {                            \
-    o.field = static_cast<decltype(o.field)>(Integer(#field, v, lo, hi)); \
+// Option setters; `name` is the option as the user writes it (for messages).
+#define SUBFDC_INT(name, field, lo, hi)                                 \
+  [](ServerOptions& o, const std::string& v) {                          \
+    o.field = static_cast<decltype(o.field)>(Integer(name, v, lo, hi)); \
   }
-#define SUBFDC_NUM(field, lo, hi) \
-  [](ServerOptions& o, const std::string& v) { o.field = Number(#field, v, lo, hi); }
+#define SUBFDC_NUM(name, field, lo, hi) \
+  [](ServerOptions& o, const std::string& v) { o.field = Number(name, v, lo, hi); }
 
 const std::vector<Option>& Options() {
   static const std::vector<Option> options = {
@@ -63,29 +64,30 @@ const std::vector<Option>& Options() {
          if (v.empty()) Bad("host", v, "must not be empty");
          o.host = v;
        }},
-      {"port", "TCP port (8080)", SUBFDC_INT(port, 1, 65535)},
-      {"workers", "simulation worker threads (2)", SUBFDC_INT(workers, 1, 256)},
+      {"port", "TCP port (8080)", SUBFDC_INT("port", port, 1, 65535)},
+      {"workers", "simulation worker threads (2)", SUBFDC_INT("workers", workers, 1, 256)},
       {"campaign-threads", "threads of one running campaign (2)",
-       SUBFDC_INT(campaign_threads, 1, 256)},
+       SUBFDC_INT("campaign-threads", campaign_threads, 1, 256)},
       {"http-threads", "HTTP connection threads; 0 = max-streams + 8 (0)",
-       SUBFDC_INT(http_threads, 0, 1024)},
+       SUBFDC_INT("http-threads", http_threads, 0, 1024)},
       {"max-body-bytes", "largest request body; larger gets 413 (8388608)",
-       SUBFDC_INT(max_body_bytes, 1024, 1LL << 32)},
+       SUBFDC_INT("max-body-bytes", max_body_bytes, 1024, 1LL << 32)},
       {"max-run-duration-s", "longest simulated run, s (2000)",
-       SUBFDC_NUM(max_run_duration_s, 1.0, 20000.0)},
+       SUBFDC_NUM("max-run-duration-s", max_run_duration_s, 1.0, 20000.0)},
       {"max-campaign-runs", "most runs in one campaign (2500)",
-       SUBFDC_INT(max_campaign_runs, 1, 100000)},
+       SUBFDC_INT("max-campaign-runs", max_campaign_runs, 1, 100000)},
       {"max-queued-jobs", "jobs waiting for a worker; more gets 429 (16)",
-       SUBFDC_INT(max_queued_jobs, 0, 100000)},
+       SUBFDC_INT("max-queued-jobs", max_queued_jobs, 0, 100000)},
       {"max-retained-jobs", "finished jobs kept, oldest removed first (64)",
-       SUBFDC_INT(max_retained_jobs, 1, 1000000)},
+       SUBFDC_INT("max-retained-jobs", max_retained_jobs, 1, 1000000)},
       {"max-retained-bytes", "estimated memory of finished jobs kept (1073741824)",
-       SUBFDC_INT(max_retained_bytes, 1 << 20, 1LL << 40)},
-      {"max-streams", "open block streams; more gets 429 (8)", SUBFDC_INT(max_streams, 1, 1000)},
+       SUBFDC_INT("max-retained-bytes", max_retained_bytes, 1 << 20, 1LL << 40)},
+      {"max-streams", "open block streams; more gets 429 (8)",
+       SUBFDC_INT("max-streams", max_streams, 1, 1000)},
       {"shutdown-grace-s", "on SIGTERM, how long running jobs may finish, s (10)",
-       SUBFDC_NUM(shutdown_grace_s, 0.0, 3600.0)},
+       SUBFDC_NUM("shutdown-grace-s", shutdown_grace_s, 0.0, 3600.0)},
       {"monitor-timeout-s", "longest /v1/monitor computation, s (60)",
-       SUBFDC_NUM(monitor_timeout_s, 0.1, 3600.0)},
+       SUBFDC_NUM("monitor-timeout-s", monitor_timeout_s, 0.1, 3600.0)},
       {"render", "on or off; off answers plot requests with 503 (on)",
        [](ServerOptions& o, const std::string& v) {
          if (v != "on" && v != "off") Bad("render", v, "must be on or off");
@@ -111,7 +113,13 @@ std::string EnvName(const std::string& option) {
 ServerOptions ParseOptions(const std::vector<std::string>& args) {
   ServerOptions o;
   for (const auto& option : Options()) {
-    if (const char* value = std::getenv(EnvName(option.name).c_str())) option.set(o, value);
+    if (const char* value = std::getenv(EnvName(option.name).c_str())) {
+      try {
+        option.set(o, value);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(EnvName(option.name) + " (environment): " + e.what());
+      }
+    }
   }
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
