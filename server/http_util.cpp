@@ -91,24 +91,6 @@ bool WantsCsv(const httplib::Request& req, bool* bad) {
   return req.get_header_value("Accept").find("text/csv") != std::string::npos;
 }
 
-std::string RouteOf(const std::string& path) {
-  std::string route;
-  std::size_t i = 0;
-  while (i < path.size()) {
-    const std::size_t next = path.find('/', i + 1);
-    const std::string segment = path.substr(i, next == std::string::npos ? next : next - i);
-    // Job ids are r-<n> and c-<n>.
-    if (segment.size() > 3 && (segment.rfind("/r-", 0) == 0 || segment.rfind("/c-", 0) == 0)) {
-      route += "/{id}";
-    } else {
-      route += segment;
-    }
-    if (next == std::string::npos) break;
-    i = next;
-  }
-  return route.size() > 100 ? route.substr(0, 100) : route;
-}
-
 httplib::Headers CorsHeaders() {
   return {{"Access-Control-Allow-Origin", "*"},
           {"Access-Control-Expose-Headers", "Location, Retry-After, Content-Type"}};

@@ -35,9 +35,6 @@ void SendRequestError(httplib::Response& res, const api::RequestError& e,
 /// Sets *bad when format is neither json nor csv.
 bool WantsCsv(const httplib::Request& req, bool* bad);
 
-/// The route pattern of a path for logs and metrics: ids become {id}.
-std::string RouteOf(const std::string& path);
-
 /// Access-Control-* headers every answer carries.
 httplib::Headers CorsHeaders();
 

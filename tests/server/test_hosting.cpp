@@ -1,0 +1,137 @@
+// The server's hosting pieces: options and their environment variables, the bounded worker pool,
+// and retention of finished jobs.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <future>
+#include <thread>
+
+#include "server/jobs.h"
+#include "server/options.h"
+#include "server/worker_pool.h"
+
+namespace subfdc::server {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(Options, DefaultsAreTheDocumentedOnes) {
+  const auto o = ParseOptions({});
+  EXPECT_EQ(o.host, "127.0.0.1");
+  EXPECT_EQ(o.port, 8080);
+  EXPECT_EQ(o.max_streams, 8u);
+  EXPECT_EQ(o.http_threads, 16);  // max_streams + 8
+  EXPECT_EQ(o.max_body_bytes, 8u << 20);
+  EXPECT_EQ(o.max_queued_jobs, 16u);
+  EXPECT_EQ(o.max_campaign_runs, 2500u);
+  EXPECT_TRUE(o.render);
+}
+
+TEST(Options, OptionBeatsEnvironmentAndBadValuesAreNamed) {
+  setenv("SUBFDC_MAX_STREAMS", "3", 1);
+  EXPECT_EQ(ParseOptions({}).max_streams, 3u);
+  EXPECT_EQ(ParseOptions({"--max-streams", "5"}).max_streams, 5u);
+  EXPECT_EQ(ParseOptions({"--max-streams=6"}).max_streams, 6u);
+  unsetenv("SUBFDC_MAX_STREAMS");
+  const auto message = [](const std::vector<std::string>& args) {
+    try {
+      ParseOptions(args);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_NE(message({"--port", "70000"}).find("--port"), std::string::npos);
+  EXPECT_NE(message({"--port", "80x"}).find("integer"), std::string::npos);
+  EXPECT_NE(message({"--shutdown-grace-s", "nan"}).find("finite"), std::string::npos);
+  EXPECT_NE(message({"--render", "maybe"}).find("on or off"), std::string::npos);
+  EXPECT_NE(message({"--frobnicate", "1"}).find("unknown option"), std::string::npos);
+  EXPECT_NE(message({"--port"}).find("needs a value"), std::string::npos);
+  EXPECT_NE(message({"--max-streams", "8", "--http-threads", "8"}).find("exceed"),
+            std::string::npos);
+}
+
+TEST(WorkerPool, RefusesBeyondItsQueueAndDropsQueuedTasksOnShutdown) {
+  WorkerPool pool(1, 1);
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  std::atomic<int> ran{0}, dropped{0};
+  ASSERT_TRUE(pool.TrySubmit({[&] {
+                                released.wait();
+                                ++ran;
+                              },
+                              [&] { ++dropped; }}));
+  // Wait until the worker holds the first task; then one may queue, the next is refused.
+  for (int i = 0; i < 200 && pool.running() == 0; ++i) std::this_thread::sleep_for(5ms);
+  ASSERT_EQ(pool.running(), 1u);
+  EXPECT_TRUE(pool.TrySubmit({[&] { ++ran; }, [&] { ++dropped; }}));
+  EXPECT_FALSE(pool.TrySubmit({[&] { ++ran; }, [&] { ++dropped; }}));
+  EXPECT_EQ(pool.queued(), 1u);
+  std::atomic<bool> cancel_called{false};
+  std::thread releaser([&] {
+    std::this_thread::sleep_for(50ms);
+    release.set_value();
+  });
+  pool.Shutdown(2s, [&] { cancel_called = true; });
+  releaser.join();
+  EXPECT_EQ(ran, 1);
+  EXPECT_EQ(dropped, 1);
+  EXPECT_FALSE(cancel_called);  // the running task finished within the grace time
+  EXPECT_FALSE(pool.TrySubmit({[] {}, [] {}}));
+}
+
+TEST(WorkerPool, CancelsRunningTasksAfterTheGraceTime) {
+  WorkerPool pool(1, 0);
+  std::atomic<bool> cancel{false};
+  ASSERT_TRUE(pool.TrySubmit({[&] {
+                                while (!cancel) std::this_thread::sleep_for(1ms);
+                              },
+                              {}}));
+  for (int i = 0; i < 200 && pool.running() == 0; ++i) std::this_thread::sleep_for(5ms);
+  const auto start = std::chrono::steady_clock::now();
+  pool.Shutdown(100ms, [&] { cancel = true; });
+  const auto waited = std::chrono::steady_clock::now() - start;
+  EXPECT_TRUE(cancel);
+  EXPECT_GE(waited, 100ms);
+  EXPECT_LT(waited, 2s);
+}
+
+TEST(JobStore, KeepsAtMostTheRetainedFinishedJobsOldestFirst) {
+  std::vector<std::string> removed;
+  JobStore store(2, std::size_t{1} << 30,
+                 [&](const Job& job, const std::string&, const std::string& to) {
+                   if (to.empty()) removed.push_back(job.id);
+                 });
+  auto a = store.AddRun(experiment::PaperRunRequest());
+  auto b = store.AddRun(experiment::PaperRunRequest());
+  auto c = store.AddRun(experiment::PaperRunRequest());
+  auto d = store.AddRun(experiment::PaperRunRequest());
+  store.Transition(*a, JobState::kRunning);  // active: never evicted
+  store.Transition(*b, JobState::kSucceeded);
+  store.Transition(*c, JobState::kFailed, "boom");
+  EXPECT_TRUE(removed.empty());
+  store.Transition(*d, JobState::kCancelled);
+  EXPECT_EQ(removed, std::vector<std::string>{b->id});
+  EXPECT_NE(store.Find(a->id), nullptr);
+  EXPECT_EQ(store.Find(b->id), nullptr);
+  EXPECT_FALSE(store.Remove(a->id));  // still running
+  EXPECT_TRUE(store.Remove(c->id));
+  EXPECT_EQ(store.List("run").front()->id, d->id);  // newest first
+  EXPECT_FALSE(store.TransitionFrom(*d, JobState::kQueued, JobState::kRunning));
+}
+
+TEST(JobStore, EvictsFinishedJobsBeyondTheRetainedBytes) {
+  std::vector<std::string> removed;
+  JobStore store(100, 1, [&](const Job& job, const std::string&, const std::string& to) {
+    if (to.empty()) removed.push_back(job.id);
+  });
+  auto a = store.AddRun(experiment::PaperRunRequest());
+  store.Transition(*a, JobState::kSucceeded);
+  EXPECT_EQ(removed, std::vector<std::string>{a->id});  // any job is more than 1 byte
+}
+
+}  // namespace
+}  // namespace subfdc::server
