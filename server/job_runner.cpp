@@ -10,16 +10,46 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// Cancels the job once it has run longer than the wall-time limit, and remembers that it did.
+struct WallClockLimit {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  double max_s;
+  std::atomic<bool> exceeded{false};
+
+  void Check(Job& job) {
+    if (!exceeded && SecondsSince(start) > max_s) {
+      exceeded = true;
+      job.cancel = true;
+    }
+  }
+  std::string Error() const {
+    return "took longer than max_job_wall_s = " + api::FormatNumber(max_s) + " s";
+  }
+};
+
+// The final state of a job that RunExperiment/RunCampaign returned from.
+void Finish(Job& job, bool cancelled, const WallClockLimit& limit, JobStore& store) {
+  if (cancelled && limit.exceeded) {
+    store.Transition(job, JobState::kFailed, limit.Error());
+  } else {
+    store.Transition(job, cancelled ? JobState::kCancelled : JobState::kSucceeded,
+                     cancelled ? "cancelled" : "");
+  }
+}
+
 }  // namespace
 
-void ExecuteRun(RunJob& job, JobStore& store, Metrics& metrics) {
+void ExecuteRun(RunJob& job, double max_wall_s, JobStore& store, Metrics& metrics) {
   // A job cancelled while it waited is final already.
   if (!store.TransitionFrom(job, JobState::kQueued, JobState::kRunning)) return;
-  const auto start = std::chrono::steady_clock::now();
+  WallClockLimit limit{std::chrono::steady_clock::now(), max_wall_s};
   experiment::RunOptions options;
   options.keep_samples = true;
   options.cancel = &job.cancel;
-  options.on_sample = [&job](const sim::Sample&) { ++job.samples_done; };
+  options.on_sample = [&job, &limit](const sim::Sample&) {
+    ++job.samples_done;
+    limit.Check(job);
+  };
   options.on_block = [&job](const detect::BlockResult& block) {
     {
       std::lock_guard<std::mutex> lock(job.mutex);
@@ -43,18 +73,18 @@ void ExecuteRun(RunJob& job, JobStore& store, Metrics& metrics) {
       job.detection = result->detection;
       if (!cancelled) job.result = std::move(result);
     }
-    metrics.ObserveRunSeconds(SecondsSince(start));
-    store.Transition(job, cancelled ? JobState::kCancelled : JobState::kSucceeded,
-                     cancelled ? "cancelled" : "");
+    metrics.ObserveRunSeconds(SecondsSince(limit.start));
+    Finish(job, cancelled, limit, store);
   } catch (const std::exception& e) {
     store.Transition(job, JobState::kFailed, e.what());
   }
 }
 
-void ExecuteCampaign(CampaignJob& job, int threads, JobStore& store, Metrics& metrics) {
+void ExecuteCampaign(CampaignJob& job, int threads, double max_wall_s, JobStore& store,
+                     Metrics& metrics) {
   // A job cancelled while it waited is final already.
   if (!store.TransitionFrom(job, JobState::kQueued, JobState::kRunning)) return;
-  const auto start = std::chrono::steady_clock::now();
+  WallClockLimit limit{std::chrono::steady_clock::now(), max_wall_s};
   std::vector<experiment::PlannedRun> plan;
   {
     std::lock_guard<std::mutex> lock(job.mutex);
@@ -63,8 +93,9 @@ void ExecuteCampaign(CampaignJob& job, int threads, JobStore& store, Metrics& me
   experiment::CampaignOptions options;
   options.threads = threads;
   options.cancel = &job.cancel;
-  options.on_progress = [&job](std::size_t done, std::size_t) {
+  options.on_progress = [&job, &limit](std::size_t done, std::size_t) {
     job.runs_done = done;
+    limit.Check(job);
     job.changed.notify_all();
   };
   try {
@@ -75,9 +106,8 @@ void ExecuteCampaign(CampaignJob& job, int threads, JobStore& store, Metrics& me
       std::lock_guard<std::mutex> lock(job.mutex);
       job.result = std::move(result);
     }
-    metrics.ObserveRunSeconds(SecondsSince(start));
-    store.Transition(job, cancelled ? JobState::kCancelled : JobState::kSucceeded,
-                     cancelled ? "cancelled" : "");
+    metrics.ObserveRunSeconds(SecondsSince(limit.start));
+    Finish(job, cancelled, limit, store);
   } catch (const std::exception& e) {
     store.Transition(job, JobState::kFailed, e.what());
   }

@@ -7,10 +7,12 @@
 
 namespace subfdc::server {
 
-/// Runs a queued run to its final state (succeeded, failed, or cancelled when job.cancel is set).
-void ExecuteRun(RunJob& job, JobStore& store, Metrics& metrics);
+/// Runs a queued run to its final state: succeeded, cancelled when job.cancel is set, failed on
+/// an error or when it takes more than `max_wall_s` seconds.
+void ExecuteRun(RunJob& job, double max_wall_s, JobStore& store, Metrics& metrics);
 
-/// Runs a queued campaign on `threads` threads to its final state.
-void ExecuteCampaign(CampaignJob& job, int threads, JobStore& store, Metrics& metrics);
+/// Runs a queued campaign on `threads` threads to its final state (the same rules).
+void ExecuteCampaign(CampaignJob& job, int threads, double max_wall_s, JobStore& store,
+                     Metrics& metrics);
 
 }  // namespace subfdc::server

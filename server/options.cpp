@@ -84,6 +84,8 @@ const std::vector<Option>& Options() {
        SUBFDC_INT("max-retained-bytes", max_retained_bytes, 1 << 20, 1LL << 40)},
       {"max-streams", "open block streams; more gets 429 (8)",
        SUBFDC_INT("max-streams", max_streams, 1, 1000)},
+      {"max-job-wall-s", "wall time a run or campaign may take; then it fails, s (600)",
+       SUBFDC_NUM("max-job-wall-s", max_job_wall_s, 0.1, 86400.0)},
       {"shutdown-grace-s", "on SIGTERM, how long running jobs may finish, s (10)",
        SUBFDC_NUM("shutdown-grace-s", shutdown_grace_s, 0.0, 3600.0)},
       {"monitor-timeout-s", "longest /v1/monitor computation, s (60)",

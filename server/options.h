@@ -22,6 +22,7 @@ struct ServerOptions {
   std::size_t max_retained_jobs = 64;            ///< Finished jobs kept; the oldest go first.
   std::size_t max_retained_bytes = 1024u << 20;  ///< Estimated memory of the finished jobs kept.
   std::size_t max_streams = 8;                   ///< Open block streams at once.
+  double max_job_wall_s = 600.0;    ///< Wall time a run or campaign may take before it fails.
   double shutdown_grace_s = 10.0;   ///< After SIGTERM, running jobs may finish this long.
   double monitor_timeout_s = 60.0;  ///< Longest wait for a /v1/monitor computation.
   bool render = true;        ///< --render off: plots answer 503 (e.g. a host without OSMesa).

@@ -51,7 +51,9 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
   auto job = app.store.AddCampaign(std::move(spec), std::move(plan));
   const int threads = app.options.campaign_threads;
   const bool queued = app.pool.TrySubmit(
-      {[job, threads, &app] { ExecuteCampaign(*job, threads, app.store, app.metrics); },
+      {[job, threads, &app] {
+         ExecuteCampaign(*job, threads, app.options.max_job_wall_s, app.store, app.metrics);
+       },
        [job, &app] {
          app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
                                   "the server stopped");

@@ -49,12 +49,12 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
     return;
   }
   auto job = app.store.AddRun(std::move(request));
-  const bool queued =
-      app.pool.TrySubmit({[job, &app] { ExecuteRun(*job, app.store, app.metrics); },
-                          [job, &app] {
-                            app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
-                                                     "the server stopped");
-                          }});
+  const bool queued = app.pool.TrySubmit(
+      {[job, &app] { ExecuteRun(*job, app.options.max_job_wall_s, app.store, app.metrics); },
+       [job, &app] {
+         app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
+                                  "the server stopped");
+       }});
   if (!queued) {
     app.store.Discard(job->id);
     SendProblem(res, 429,

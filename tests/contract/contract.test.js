@@ -498,6 +498,19 @@ describe('limits, conflicts and the stop sequence (tiny limits)', () => {
     await call(contract, L.base, 'GET', `/v1/campaigns/${c.json.id}/plots/sweep.png`, { template: '/v1/campaigns/{id}/plots/{figure}', expect: 503 });
   });
 
+  test('a job over max_job_wall_s fails with that reason', async () => {
+    const W = await startServer(['--max-run-duration-s', '20000', '--max-job-wall-s', '0.5']);
+    try {
+      const r = await call(contract, W.base, 'POST', '/v1/runs', { body: sternJamRun(20000, 19000), expect: 201 });
+      const done = await waitFinal(W, 'run', r.json.id);
+      assert.equal(done.state, 'failed');
+      assert.match(done.error, /max_job_wall_s/);
+      assert.ok(done.progress.samples_done < done.progress.samples_total);
+    } finally {
+      assert.equal((await W.stop()).code, 0);
+    }
+  });
+
   test('SIGTERM: not ready, refuses new work (503), cancels the running job, exits 0 in time', async () => {
     const r = await call(contract, L.base, 'POST', '/v1/runs', { body: sternJamRun(20000, 19000), expect: 201 });
     await waitState(L, 'run', r.json.id, 'running');
