@@ -1,0 +1,116 @@
+#include "server/job_runner.h"
+
+#include "api/results_json.h"
+
+namespace subfdc::server {
+
+namespace {
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Cancels the job once it has run longer than the wall-time limit, and remembers that it did.
+struct WallClockLimit {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  double max_s;
+  std::atomic<bool> exceeded{false};
+
+  void Check(Job& job) {
+    if (!exceeded && SecondsSince(start) > max_s) {
+      exceeded = true;
+      job.cancel = true;
+    }
+  }
+  std::string Error() const {
+    return "took longer than max_job_wall_s = " + api::FormatNumber(max_s) + " s";
+  }
+};
+
+// The final state of a job that RunExperiment/RunCampaign returned from.
+void Finish(Job& job, bool cancelled, const WallClockLimit& limit, JobStore& store) {
+  if (cancelled && limit.exceeded) {
+    store.Transition(job, JobState::kFailed, limit.Error());
+  } else {
+    store.Transition(job, cancelled ? JobState::kCancelled : JobState::kSucceeded,
+                     cancelled ? "cancelled" : "");
+  }
+}
+
+}  // namespace
+
+void ExecuteRun(RunJob& job, double max_wall_s, JobStore& store, Metrics& metrics) {
+  // A job cancelled while it waited is final already.
+  if (!store.TransitionFrom(job, JobState::kQueued, JobState::kRunning)) return;
+  WallClockLimit limit{std::chrono::steady_clock::now(), max_wall_s};
+  experiment::RunOptions options;
+  options.keep_samples = true;
+  options.cancel = &job.cancel;
+  options.on_sample = [&job, &limit](const sim::Sample&) {
+    ++job.samples_done;
+    limit.Check(job);
+  };
+  options.on_block = [&job](const detect::BlockResult& block) {
+    {
+      std::lock_guard<std::mutex> lock(job.mutex);
+      // The first block that decided a fault is the detection (detect::BlockDetector's rule).
+      if (!job.detection && block.decision.kind == detect::DecisionKind::kFault) {
+        job.detection = detect::Detection{block.index, block.t_end_s, block.decision.group,
+                                          block.decision.fault_class};
+      }
+      nlohmann::json line = api::BlockToJson(block, job.group_names, job.detection);
+      line["type"] = "block";
+      job.block_lines.push_back(line.dump());
+    }
+    job.changed.notify_all();
+  };
+  try {
+    auto result =
+        std::make_shared<experiment::RunResult>(experiment::RunExperiment(job.request, options));
+    const bool cancelled = result->cancelled;
+    {
+      std::lock_guard<std::mutex> lock(job.mutex);
+      job.detection = result->detection;
+      if (!cancelled) job.result = std::move(result);
+    }
+    metrics.ObserveRunSeconds(SecondsSince(limit.start));
+    Finish(job, cancelled, limit, store);
+  } catch (const std::exception& e) {
+    store.Transition(job, JobState::kFailed, e.what());
+  }
+}
+
+void ExecuteCampaign(CampaignJob& job, int threads, double max_wall_s, JobStore& store,
+                     Metrics& metrics) {
+  // A job cancelled while it waited is final already.
+  if (!store.TransitionFrom(job, JobState::kQueued, JobState::kRunning)) return;
+  WallClockLimit limit{std::chrono::steady_clock::now(), max_wall_s};
+  std::vector<experiment::PlannedRun> plan;
+  {
+    std::lock_guard<std::mutex> lock(job.mutex);
+    plan.swap(job.plan);
+  }
+  experiment::CampaignOptions options;
+  options.threads = threads;
+  options.cancel = &job.cancel;
+  options.on_progress = [&job, &limit](std::size_t done, std::size_t) {
+    job.runs_done = done;
+    limit.Check(job);
+    job.changed.notify_all();
+  };
+  try {
+    auto result = std::make_shared<experiment::CampaignResult>(
+        experiment::RunCampaign(std::move(plan), options));
+    const bool cancelled = result->cancelled;
+    {
+      std::lock_guard<std::mutex> lock(job.mutex);
+      job.result = std::move(result);
+    }
+    metrics.ObserveRunSeconds(SecondsSince(limit.start));
+    Finish(job, cancelled, limit, store);
+  } catch (const std::exception& e) {
+    store.Transition(job, JobState::kFailed, e.what());
+  }
+}
+
+}  // namespace subfdc::server

@@ -1,0 +1,18 @@
+#pragma once
+// What a worker thread does with a job: run the experiment (experiment::RunExperiment or
+// RunCampaign) and publish its progress, blocks and result into the job as they come.
+
+#include "server/jobs.h"
+#include "server/metrics.h"
+
+namespace subfdc::server {
+
+/// Runs a queued run to its final state: succeeded, cancelled when job.cancel is set, failed on
+/// an error or when it takes more than `max_wall_s` seconds.
+void ExecuteRun(RunJob& job, double max_wall_s, JobStore& store, Metrics& metrics);
+
+/// Runs a queued campaign on `threads` threads to its final state (the same rules).
+void ExecuteCampaign(CampaignJob& job, int threads, double max_wall_s, JobStore& store,
+                     Metrics& metrics);
+
+}  // namespace subfdc::server
