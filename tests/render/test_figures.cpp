@@ -300,7 +300,7 @@ TEST(Renderer, NoContextIsAContextErrorNotAnAbort) {
   EXPECT_THROW(Renderer(MakeOsMesaContext, "/nonexistent/font.ttf"), RenderError);
 }
 
-// Writes every demo figure as PNG into $SUBFDC_RENDER_DEMO_DIR (docs/figures in the README).
+// Writes every demo figure as PNG into $SUBFDC_RENDER_DEMO_DIR (render/README.md).
 TEST(Demo, WritesFigures) {
   const char* dir = std::getenv("SUBFDC_RENDER_DEMO_DIR");
   if (dir == nullptr) GTEST_SKIP() << "set SUBFDC_RENDER_DEMO_DIR to write the demo figures";
