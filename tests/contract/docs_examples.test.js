@@ -1,4 +1,4 @@
-// The curl walkthrough of docs/api.md: every ```sh block, in order, in one bash, against a freshly
+// The curl walkthrough of README.md ("The HTTP server"): every ```sh block, in order, in one bash, against a freshly
 // started server (its URL substituted for http://127.0.0.1:8080), so the examples cannot rot.
 import assert from 'node:assert/strict';
 import { execFile } from 'node:child_process';
@@ -18,8 +18,8 @@ after(async () => {
   assert.equal((await server.stop()).code, 0);
 });
 
-test('the docs/api.md curl examples run and give what the text says', async () => {
-  const markdown = fs.readFileSync(path.join(repoRoot, 'docs', 'api.md'), 'utf8');
+test('the README curl examples run and give what the text says', async () => {
+  const markdown = fs.readFileSync(path.join(repoRoot, 'README.md'), 'utf8');
   const blocks = [...markdown.matchAll(/```sh\n([\s\S]*?)```/g)].map((m) => m[1]);
   assert.ok(blocks.length >= 5, 'the walkthrough has its blocks');
   const script = ['set -euo pipefail', ...blocks].join('\n').replaceAll('http://127.0.0.1:8080', server.base);

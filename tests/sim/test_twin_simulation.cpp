@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 
 #include "sim/twin_simulation.h"
 
@@ -158,8 +159,9 @@ TEST(TwinSimulation, IntegrationConvergesToATighterTolerance) {
   // Documented accuracy of the default tolerances (README.md, "Integration").
   EXPECT_LT(depth_error, 1e-4);
   EXPECT_LT(angle_error, 1e-6);
-  RecordProperty("depth_error_m", std::to_string(depth_error));
-  RecordProperty("angle_error_rad", std::to_string(angle_error));
+  std::ostringstream errors;
+  errors << std::scientific << depth_error << " m, " << angle_error << " rad";
+  RecordProperty("max_depth_and_angle_error", errors.str());
 }
 
 TEST(TwinSimulation, BadScenariosAreRejectedWithTheField) {
