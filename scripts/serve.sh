@@ -4,6 +4,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo
 cmake --build build -j"${SUBFDC_JOBS:-2}" --target subfdc-server
 exec build/bin/subfdc-server --port "${SUBFDC_PORT:-8080}" "$@"
