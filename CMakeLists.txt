@@ -37,6 +37,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 
+add_subdirectory(rng)
 add_subdirectory(sim)
 add_subdirectory(detect)
 add_subdirectory(render)

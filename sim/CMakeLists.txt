@@ -10,6 +10,6 @@ configure_file(npsauv2_vehicle_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/npsauv2_v
 add_library(subfdc_sim STATIC ${SIM_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/npsauv2_vehicle_text.cpp)
 target_include_directories(subfdc_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(subfdc_sim
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen subfdc_rng
   PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared ${SLICOT_LIBRARY} subfdc_warnings)

@@ -36,7 +36,7 @@ Measurement MeasurementNoise::Next() {
   for (const auto& spec : specs_) {
     const double draw = spec.distribution == NoiseDistribution::kUniform
                             ? 2.0 * stream_.NextUniform() - 1.0
-                            : stream_.NextGaussian();
+                            : rng::StandardNormal(stream_);
     noise(Index(spec.variable)) = spec.amplitude * draw;
   }
   return noise;

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "rng/xoshiro256.h"
 #include "sim/measured_variables.h"
-#include "sim/random.h"
 
 namespace subfdc::sim {
 
@@ -32,12 +32,12 @@ class MeasurementNoise {
 
   /// Hook (issue 6): the stream's position, so a vehicle loop can be snapshotted at a sample and
   /// resumed from it (sim/vehicle_loop.h). Restoring a stream replays the same draws from there.
-  const RandomStream& stream() const { return stream_; }
-  void set_stream(const RandomStream& stream) { stream_ = stream; }
+  const rng::Xoshiro256StarStar& stream() const { return stream_; }
+  void set_stream(const rng::Xoshiro256StarStar& stream) { stream_ = stream; }
 
  private:
   std::vector<NoiseSpec> specs_;
-  RandomStream stream_;
+  rng::Xoshiro256StarStar stream_;
 };
 
 }  // namespace subfdc::sim

@@ -28,9 +28,9 @@ struct VehicleSample {
 /// (before Step(t_s)). It holds no integrator state: every sample starts with an integrator
 /// restart, so the next samples are a function of this state, the loop's faults and t_s alone.
 struct VehicleLoopState {
-  ConstantSpeedState state;  ///< Vehicle and surface states at t_s.
-  ActuatorInput input;       ///< Last command and which surfaces are jammed.
-  RandomStream noise{0};     ///< Position of the measurement-noise stream.
+  ConstantSpeedState state;          ///< Vehicle and surface states at t_s.
+  ActuatorInput input;               ///< Last command and which surfaces are jammed.
+  rng::Xoshiro256StarStar noise{0};  ///< Position of the measurement-noise stream.
 };
 
 class VehicleLoop {

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
+#include "rng/xoshiro256.h"
 #include "sim/constant_speed_vehicle.h"
 #include "sim/linearization.h"
-#include "sim/random.h"
 #include "sim/scenario.h"
 
 namespace subfdc::sim {
@@ -18,7 +18,7 @@ class ConstantSpeedVehicleTest : public ::testing::Test {
   BuoyancyErrorModel buoyancy_{60.0, 5e-6, 1e-8, 1e-10};
   ConstantSpeedVehicle vehicle_{model_, 6.2, buoyancy_, {}};
 
-  ConstantSpeedState RandomState(RandomStream& rng) {
+  ConstantSpeedState RandomState(rng::Xoshiro256StarStar& rng) {
     ConstantSpeedState x;
     auto uniform = [&](double half) { return half * (2.0 * rng.NextUniform() - 1.0); };
     x << uniform(0.5), uniform(0.5), uniform(0.01), uniform(0.01), uniform(0.01), uniform(100),
@@ -29,7 +29,7 @@ class ConstantSpeedVehicleTest : public ::testing::Test {
 };
 
 TEST_F(ConstantSpeedVehicleTest, SurgeSatisfiesTheSpeedConstraint) {
-  RandomStream rng(7);
+  rng::Xoshiro256StarStar rng(7);
   for (int k = 0; k < 100; ++k) {
     const ConstantSpeedState x = RandomState(rng);
     const Vector6 nu = vehicle_.BodyVelocity(x);
@@ -41,7 +41,7 @@ TEST_F(ConstantSpeedVehicleTest, SurgeSatisfiesTheSpeedConstraint) {
 TEST_F(ConstantSpeedVehicleTest, AccelerationsSolveTheConstrainedEquations) {
   // The five kept rows of M nu_dot = tau hold with u_dot taken from d/dt(U^2) = 0, and the
   // total speed is then constant to first order: u u_dot + v v_dot + w w_dot = 0.
-  RandomStream rng(11);
+  rng::Xoshiro256StarStar rng(11);
   for (int k = 0; k < 50; ++k) {
     const ConstantSpeedState x = RandomState(rng);
     const ConstantSpeedState x_dot = vehicle_.Derivative(x, {});
