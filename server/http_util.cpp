@@ -8,6 +8,8 @@ const char* Title(int status) {
   switch (status) {
     case 400:
       return "Bad Request";
+    case 401:
+      return "Unauthorized";
     case 404:
       return "Not Found";
     case 405:
@@ -92,8 +94,8 @@ bool WantsCsv(const httplib::Request& req, bool* bad) {
 }
 
 httplib::Headers CorsHeaders() {
-  return {{"Access-Control-Allow-Origin", "*"},
-          {"Access-Control-Expose-Headers", "Location, Retry-After, Content-Type"}};
+  return {
+      {"Access-Control-Expose-Headers", "Location, Retry-After, Content-Type, WWW-Authenticate"}};
 }
 
 }  // namespace subfdc::server

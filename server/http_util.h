@@ -35,7 +35,8 @@ void SendRequestError(httplib::Response& res, const api::RequestError& e,
 /// Sets *bad when format is neither json nor csv.
 bool WantsCsv(const httplib::Request& req, bool* bad);
 
-/// Access-Control-* headers every answer carries.
+/// Access-Control-Expose-Headers, which every answer carries (the allowed origin depends on the
+/// request: see AllowedOrigin).
 httplib::Headers CorsHeaders();
 
 }  // namespace subfdc::server

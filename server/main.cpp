@@ -5,7 +5,9 @@
 #include <signal.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -76,9 +78,11 @@ int main(int argc, char** argv) {
   httplib::Server server;
   const int http_threads = options.http_threads;
   server.new_task_queue = [http_threads] { return new httplib::ThreadPool(http_threads); };
-  server.set_keep_alive_timeout(2);
-  server.set_read_timeout(10, 0);
-  server.set_write_timeout(10, 0);
+  const auto micros = [](double s) { return std::chrono::microseconds(std::llround(s * 1e6)); };
+  server.set_read_timeout(micros(options.read_timeout_s));
+  server.set_write_timeout(micros(options.write_timeout_s));
+  server.set_keep_alive_timeout(
+      std::max<time_t>(1, static_cast<time_t>(std::lround(options.keep_alive_timeout_s))));
   subfdc::server::RegisterRoutes(server, app);
 
   if (!server.bind_to_port(options.host, options.port)) {
@@ -97,7 +101,12 @@ int main(int argc, char** argv) {
                          {"max_run_duration_s", options.max_run_duration_s},
                          {"max_campaign_runs", options.max_campaign_runs},
                          {"max_retained_jobs", options.max_retained_jobs},
-                         {"max_retained_bytes", options.max_retained_bytes}});
+                         {"max_retained_bytes", options.max_retained_bytes},
+                         {"token", !options.access.token.empty()},  // whether, never which
+                         {"protect_reads", options.access.protect_reads},
+                         {"cors_origins", options.access.cors_origins},
+                         {"read_timeout_s", options.read_timeout_s},
+                         {"write_timeout_s", options.write_timeout_s}});
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <stdexcept>
 
 namespace subfdc::server {
@@ -50,6 +52,23 @@ double Number(const std::string& name, const std::string& value, double lo, doub
 }
 
 // Option setters; `name` is the option as the user writes it (for messages).
+// The token file's content, without the trailing newline editors add. The message names the
+// file, never what it holds.
+std::string ReadTokenFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Bad("token-file", path, "must be a readable file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string token = text.str();
+  while (!token.empty() && std::isspace(static_cast<unsigned char>(token.back()))) token.pop_back();
+  if (token.empty()) Bad("token-file", path, "must hold a non-empty token");
+  for (const char c : token) {
+    if (c <= ' ' || c == 0x7f)
+      Bad("token-file", path, "the token must be printable without spaces");
+  }
+  return token;
+}
+
 #define SUBFDC_INT(name, field, lo, hi)                                 \
   [](ServerOptions& o, const std::string& v) {                          \
     o.field = static_cast<decltype(o.field)>(Integer(name, v, lo, hi)); \
@@ -95,6 +114,20 @@ const std::vector<Option>& Options() {
          if (v != "on" && v != "off") Bad("render", v, "must be on or off");
          o.render = v == "on";
        }},
+      {"token-file", "file holding the bearer token POST/DELETE need (none; or SUBFDC_TOKEN)",
+       [](ServerOptions& o, const std::string& v) { o.access.token = ReadTokenFile(v); }},
+      {"cors-origin", "allowed CORS origin, repeatable; * = any (* without a token, none with)",
+       [](ServerOptions& o, const std::string& v) {
+         if (v.empty()) Bad("cors-origin", v, "must not be empty");
+         o.access.cors_origins.push_back(v);
+         o.cors_configured = true;
+       }},
+      {"read-timeout-s", "longest wait for one read of a request, s (10)",
+       SUBFDC_NUM("read-timeout-s", read_timeout_s, 0.05, 3600.0)},
+      {"write-timeout-s", "longest wait for a client to take response bytes, s (10)",
+       SUBFDC_NUM("write-timeout-s", write_timeout_s, 0.05, 3600.0)},
+      {"keep-alive-timeout-s", "idle time of a kept-alive connection, s (2)",
+       SUBFDC_NUM("keep-alive-timeout-s", keep_alive_timeout_s, 0.05, 3600.0)},
       {"data-dir", "scratch directory ($TMPDIR/subfdc-server)",
        [](ServerOptions& o, const std::string& v) { o.data_dir = v; }},
   };
@@ -114,6 +147,9 @@ std::string EnvName(const std::string& option) {
 
 ServerOptions ParseOptions(const std::vector<std::string>& args) {
   ServerOptions o;
+  if (const char* token = std::getenv("SUBFDC_TOKEN"); token && *token) {
+    o.access.token = token;  // --token-file or SUBFDC_TOKEN_FILE, read below, wins
+  }
   for (const auto& option : Options()) {
     if (const char* value = std::getenv(EnvName(option.name).c_str())) {
       try {
@@ -127,6 +163,10 @@ ServerOptions ParseOptions(const std::vector<std::string>& args) {
     const std::string& arg = args[i];
     if (arg == "--help" || arg == "-h") {
       o.help = true;
+      continue;
+    }
+    if (arg == "--protect-reads") {
+      o.access.protect_reads = true;
       continue;
     }
     if (arg == "--healthcheck") {
@@ -152,6 +192,10 @@ ServerOptions ParseOptions(const std::vector<std::string>& args) {
     }
     if (!known) throw std::invalid_argument("unknown option --" + name + " (see --help)");
   }
+  if (o.access.protect_reads && o.access.token.empty()) {
+    throw std::invalid_argument("--protect-reads needs a token (--token-file or SUBFDC_TOKEN)");
+  }
+  if (!o.cors_configured && o.access.token.empty()) o.access.cors_origins = {"*"};
   if (o.http_threads == 0) o.http_threads = static_cast<int>(o.max_streams) + 8;
   if (static_cast<std::size_t>(o.http_threads) <= o.max_streams) {
     throw std::invalid_argument(
@@ -166,7 +210,8 @@ std::string Usage() {
       "       subfdc-server --healthcheck [--host H] [--port N]   exit 0 when the server answers\n"
       "Serves the subfdc HTTP/JSON API (GET /openapi.json). SIGTERM or SIGINT stops it.\n"
       "Every option can also be set as an environment variable (--max-streams: "
-      "SUBFDC_MAX_STREAMS).\n\n";
+      "SUBFDC_MAX_STREAMS).\n\n"
+      "  --protect-reads\tGET endpoints (but /healthz, /readyz) need the token too\n";
   for (const auto& option : Options()) {
     text += "  --" + std::string(option.name) + " V\t" + option.help + "\n";
   }

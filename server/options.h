@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "server/auth.h"
+
 namespace subfdc::server {
 
 struct ServerOptions {
@@ -25,8 +27,15 @@ struct ServerOptions {
   double max_job_wall_s = 600.0;    ///< Wall time a run or campaign may take before it fails.
   double shutdown_grace_s = 10.0;   ///< After SIGTERM, running jobs may finish this long.
   double monitor_timeout_s = 60.0;  ///< Longest wait for a /v1/monitor computation.
-  bool render = true;        ///< --render off: plots answer 503 (e.g. a host without OSMesa).
-  std::string data_dir;      ///< Scratch (the Mesa shader cache); default $TMPDIR/subfdc-server.
+  bool render = true;    ///< --render off: plots answer 503 (e.g. a host without OSMesa).
+  std::string data_dir;  ///< Scratch (the Mesa shader cache); default $TMPDIR/subfdc-server.
+  /// Token (from --token-file or SUBFDC_TOKEN; never a plain option, which `ps` would show),
+  /// --protect-reads, and the --cors-origin list (default "*" without a token, none with one).
+  AccessPolicy access;
+  bool cors_configured = false;       ///< A --cors-origin was given (else the default applies).
+  double read_timeout_s = 10.0;       ///< Longest wait for one read of a request.
+  double write_timeout_s = 10.0;      ///< Longest wait for a client to take bytes of a response.
+  double keep_alive_timeout_s = 2.0;  ///< Idle time a kept-alive connection may hold a thread.
   bool healthcheck = false;  ///< --healthcheck: probe a running server's /healthz and exit.
   bool help = false;
 };

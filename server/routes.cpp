@@ -6,6 +6,7 @@
 #include <regex>
 
 #include "server/app.h"
+#include "server/auth.h"
 #include "server/http_util.h"
 #include "server/log.h"
 
@@ -61,8 +62,23 @@ thread_local std::chrono::steady_clock::time_point request_start;
 void RegisterRoutes(httplib::Server& server, App& app) {
   server.set_default_headers(CorsHeaders());
   server.set_payload_max_length(app.options.max_body_bytes);
-  server.set_pre_routing_handler([](const httplib::Request&, httplib::Response&) {
+  server.set_pre_routing_handler([&app](const httplib::Request& req, httplib::Response& res) {
     request_start = std::chrono::steady_clock::now();
+    const AccessPolicy& access = app.options.access;
+    const std::string origin = AllowedOrigin(access, req.get_header_value("Origin"));
+    if (!origin.empty()) res.set_header("Access-Control-Allow-Origin", origin);
+    if (origin != "*" && !access.cors_origins.empty()) res.set_header("Vary", "Origin");
+    if (NeedsToken(access, req.method, req.path) &&
+        !TokensEqual(access.token, BearerToken(req.get_header_value("Authorization")))) {
+      // The detail says what is missing, never what was sent or expected.
+      res.set_header("WWW-Authenticate", "Bearer realm=\"subfdc\"");
+      SendProblem(res, 401,
+                  req.has_header("Authorization")
+                      ? "the bearer token is not valid"
+                      : "this request needs an Authorization: Bearer <token> header",
+                  {}, 0, req.path);
+      return httplib::Server::HandlerResponse::Handled;
+    }
     return httplib::Server::HandlerResponse::Unhandled;
   });
   server.Options(R"(/.*)", [](const httplib::Request& req, httplib::Response& res) {
@@ -70,7 +86,8 @@ void RegisterRoutes(httplib::Server& server, App& app) {
     res.status = 204;
     res.set_header("Allow", route ? route->allow + ", OPTIONS" : "OPTIONS");
     res.set_header("Access-Control-Allow-Methods", "GET, POST, DELETE, OPTIONS");
-    res.set_header("Access-Control-Allow-Headers", "Content-Type, Accept, Last-Event-ID");
+    res.set_header("Access-Control-Allow-Headers",
+                   "Authorization, Content-Type, Accept, Last-Event-ID");
     res.set_header("Access-Control-Max-Age", "600");
   });
   RegisterServiceRoutes(server, app);

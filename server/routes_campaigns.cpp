@@ -108,17 +108,23 @@ void RegisterCampaignRoutes(httplib::Server& server, App& app) {
       return;
     }
     const auto result = ResultOf(*job, false);
+    bool partial = true;  // cancelled, or failed over max_job_wall_s: the runs done so far
+    {
+      std::lock_guard<std::mutex> lock(job->mutex);
+      partial = job->state != JobState::kSucceeded;
+    }
     if (!result) {
       SendProblem(res, 409, "the campaign has not finished; records exist once it has", {}, 0,
                   req.path);
       return;
     }
     if (csv) {
+      res.set_header("X-Subfdc-Partial", partial ? "true" : "false");
       res.set_content(api::CampaignRunsToCsv(result->runs), "text/csv; charset=utf-8");
     } else {
       nlohmann::json runs = nlohmann::json::array();
       for (const auto& r : result->runs) runs.push_back(api::CampaignRunToJson(r));
-      SendJson(res, 200, {{"runs", runs}});
+      SendJson(res, 200, {{"runs", runs}, {"partial", partial}});
     }
   });
   server.Get(R"(/v1/campaigns/([^/]+)/summary)",

@@ -4,7 +4,9 @@
 // server keeps serving. Two servers: one with default-like limits, one with tiny limits to reach
 // 429, 409 and the stop sequence.
 import assert from 'node:assert/strict';
+import crypto from 'node:crypto';
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 
@@ -300,6 +302,34 @@ describe('campaigns', () => {
   });
 });
 
+describe('cancelled campaigns', () => {
+  test('cancelling mid-way frees the workers; the finished runs stay readable, marked partial', async () => {
+    const body = { base: { scenario: { maneuver: { duration_s: 2000 } } }, sweep: { first_fault_s: 100, last_fault_s: 1900, step_s: 1 } };
+    const r = await call(contract, S.base, 'POST', '/v1/campaigns', { body, expect: 201 });
+    const id = r.json.id;
+    for (let i = 0; ; ++i) {
+      const s = await call(contract, S.base, 'GET', `/v1/campaigns/${id}`, { template: '/v1/campaigns/{id}', expect: 200 });
+      if (s.json.progress.runs_done >= 2) break;
+      assert.ok(i < 1200, 'the campaign made no progress');
+      await sleep(25);
+    }
+    await call(contract, S.base, 'DELETE', `/v1/campaigns/${id}`, { template: '/v1/campaigns/{id}', expect: 202 });
+    const start = Date.now();
+    const done = await waitFinal(S, 'campaign', id);
+    assert.equal(done.state, 'cancelled');
+    assert.ok(Date.now() - start < 3000, `cancel took ${Date.now() - start} ms`);
+    const ready = await call(contract, S.base, 'GET', '/readyz', { expect: 200 });
+    assert.equal(ready.json.running_jobs, 0, 'the workers are free once the campaign is cancelled');
+    const rec = await call(contract, S.base, 'GET', `/v1/campaigns/${id}/records`, { template: '/v1/campaigns/{id}/records', expect: 200 });
+    assert.equal(rec.json.partial, true);
+    assert.ok(rec.json.runs.length >= 2 && rec.json.runs.length < 1801, `${rec.json.runs.length} runs`);
+    const csv = await call(contract, S.base, 'GET', `/v1/campaigns/${id}/records?format=csv`, { template: '/v1/campaigns/{id}/records', expect: 200 });
+    assert.equal(csv.headers.get('x-subfdc-partial'), 'true');
+    assert.equal(csv.text.trim().split('\n').length, rec.json.runs.length + 1);
+    await call(contract, S.base, 'GET', `/v1/campaigns/${id}/summary`, { template: '/v1/campaigns/{id}/summary', expect: 409 });
+  });
+});
+
 describe('monitor', () => {
   test('the detector on client data finds the drift', async () => {
     const body = monitorDocument();
@@ -528,6 +558,93 @@ describe('limits, conflicts and the stop sequence (tiny limits)', () => {
     const lines = L.logs.map((l) => JSON.parse(l));
     assert.ok(lines.some((l) => l.event === 'job' && l.id === r.json.id && l.to === 'cancelled'));
     assert.equal(lines.at(-1).event, 'stopped');
+  });
+});
+
+describe('access control (servers with a token)', () => {
+  const token = `tok-${crypto.randomBytes(16).toString('hex')}`;
+  const auth = { Authorization: `Bearer ${token}` };
+  const origin = 'https://ops.example';
+  let dir;
+  let T;  // token from a file, one CORS origin
+  let P;  // token from the environment, --protect-reads
+  before(async () => {
+    dir = fs.mkdtempSync(path.join(os.tmpdir(), 'subfdc-token-'));
+    fs.writeFileSync(path.join(dir, 'token'), `${token}\n`, { mode: 0o600 });
+    T = await startServer(['--token-file', path.join(dir, 'token'), '--cors-origin', origin]);
+    P = await startServer(['--protect-reads'], { SUBFDC_TOKEN: token });
+  });
+  after(async () => {
+    for (const server of [T, P]) if (server) assert.equal((await server.stop()).code, 0);
+    fs.rmSync(dir, { recursive: true, force: true });
+  });
+
+  function assertUnauthorized(r) {
+    assert.equal(r.status, 401);
+    assert.match(r.headers.get('www-authenticate') ?? '', /^Bearer\b/);
+    assert.ok(!r.text.includes(token), 'the token is not in the body');
+  }
+
+  test('POST and DELETE need the token (401 problem+json, WWW-Authenticate); reads stay open', async () => {
+    const opts = { cors: null };
+    for (const headers of [{}, { Authorization: `Bearer ${token.slice(0, -1)}x` }, { Authorization: `Bearer ${token.slice(0, 8)}` },
+      { Authorization: `Bearer ${token}x` }, { Authorization: `Basic ${Buffer.from(`u:${token}`).toString('base64')}` }, { Authorization: token }]) {
+      assertUnauthorized(await call(contract, T.base, 'POST', '/v1/runs', { ...opts, body: sternJamRun(60, 30), headers, expect: 401 }));
+    }
+    assertUnauthorized(await call(contract, T.base, 'POST', '/v1/campaigns', { ...opts, body: { sweep: { step_s: 100 } }, expect: 401 }));
+    assertUnauthorized(await call(contract, T.base, 'POST', '/v1/monitor', { ...opts, body: monitorDocument(), expect: 401 }));
+    const r = await call(contract, T.base, 'POST', '/v1/runs', { ...opts, body: sternJamRun(60, 30), headers: { Authorization: `bearer ${token}` }, expect: 201 });
+    const id = r.json.id;
+    await call(contract, T.base, 'GET', `/v1/runs/${id}`, { ...opts, template: '/v1/runs/{id}', expect: 200 });
+    await call(contract, T.base, 'GET', '/v1/runs', { ...opts, expect: 200 });
+    assertUnauthorized(await call(contract, T.base, 'DELETE', `/v1/runs/${id}`, { ...opts, template: '/v1/runs/{id}', expect: 401 }));
+    for (let i = 0; i < 400; ++i) {
+      const s = await call(contract, T.base, 'GET', `/v1/runs/${id}`, { ...opts, template: '/v1/runs/{id}', expect: 200 });
+      if (!['queued', 'running'].includes(s.json.state)) break;
+      await sleep(50);
+    }
+    await call(contract, T.base, 'DELETE', `/v1/runs/${id}`, { ...opts, template: '/v1/runs/{id}', headers: auth, expect: 204 });
+  });
+
+  test('CORS: only the configured origin is named; preflights need no token', async () => {
+    const ok = await fetch(`${T.base}/v1/runs`, { headers: { Origin: origin } });
+    assert.equal(ok.headers.get('access-control-allow-origin'), origin);
+    assert.match(ok.headers.get('vary') ?? '', /Origin/);
+    const other = await fetch(`${T.base}/v1/runs`, { headers: { Origin: 'https://elsewhere.example' } });
+    assert.equal(other.headers.get('access-control-allow-origin'), null);
+    const pre = await fetch(`${T.base}/v1/runs`, { method: 'OPTIONS', headers: { Origin: origin, 'Access-Control-Request-Method': 'POST' } });
+    assert.equal(pre.status, 204);
+    assert.match(pre.headers.get('access-control-allow-headers'), /Authorization/);
+    const none = await fetch(`${P.base}/healthz`, { headers: { Origin: origin } });
+    assert.equal(none.headers.get('access-control-allow-origin'), null, 'no origin by default with a token');
+  });
+
+  test('--protect-reads: every documented 401 is answered; the probes stay open', async () => {
+    const keys = contract.documented().filter((k) => k.endsWith(' 401'));
+    assert.ok(keys.length >= 10, `${keys.length} operations document 401`);
+    for (const key of keys) {
+      const [method, template] = key.split(' ');
+      const p = template.replace('{id}', 'r1').replace('{figure}', 'statistics.png');
+      const body = method === 'POST' ? {} : undefined;
+      assertUnauthorized(await call(contract, P.base, method, p, { template, body, cors: null, expect: 401 }));
+    }
+    await call(contract, P.base, 'GET', '/healthz', { cors: null, expect: 200 });
+    await call(contract, P.base, 'GET', '/readyz', { cors: null, expect: 200 });
+    await call(contract, P.base, 'GET', '/v1/runs', { cors: null, headers: auth, expect: 200 });
+    await call(contract, P.base, 'GET', '/metrics', { cors: null, headers: auth, expect: 200 });
+  });
+
+  test('the token appears in no log line and no error body', async () => {
+    // Requests that carry it wrongly, or in the query string.
+    const wrong = await fetch(`${T.base}/v1/runs/r1`, { method: 'DELETE', headers: { Authorization: `Bearer ${token}0` } });
+    assert.ok(!(await wrong.text()).includes(token));
+    await fetch(`${T.base}/v1/nothing?token=${token}`);
+    await fetch(`${P.base}/v1/runs?token=${token}`);
+    await sleep(100);
+    assert.ok(T.logs.length > 5 && P.logs.length > 5);
+    for (const line of [...T.logs, ...P.logs]) assert.ok(!line.includes(token), `the token leaked: ${line.slice(0, 200)}`);
+    const listening = JSON.parse(T.logs.find((l) => l.includes('"listening"')));
+    assert.equal(listening.token, true);
   });
 });
 

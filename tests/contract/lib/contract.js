@@ -82,7 +82,8 @@ export class Contract {
 }
 
 /// Calls the server and checks the answer against the contract. `template` is the OpenAPI path.
-export async function call(contract, base, method, path, { template, body, rawBody, headers = {}, expect } = {}) {
+/// `cors`: the Access-Control-Allow-Origin the answer must carry (null: none).
+export async function call(contract, base, method, path, { template, body, rawBody, headers = {}, expect, cors = '*' } = {}) {
   const init = { method, headers: { ...headers } };
   if (body !== undefined) {
     init.body = JSON.stringify(body);
@@ -97,7 +98,7 @@ export async function call(contract, base, method, path, { template, body, rawBo
   if (expect !== undefined) {
     assert.equal(res.status, expect, `${method} ${path}: expected ${expect}, got ${res.status}: ${out.text.slice(0, 400)}`);
   }
-  assert.equal(res.headers.get('access-control-allow-origin'), '*', `${method} ${path}: no CORS header`);
+  assert.equal(res.headers.get('access-control-allow-origin'), cors, `${method} ${path}: CORS header`);
   const schema = contract.checkResponse(method, template ?? path, res.status, contentType);
   if (contentType.startsWith('application/json') || contentType.startsWith('application/problem+json')) {
     out.json = JSON.parse(out.text);
