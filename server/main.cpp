@@ -3,6 +3,7 @@
 // the rest, close the listener, exit 0. --healthcheck probes a running server (for containers).
 
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -85,10 +86,22 @@ int main(int argc, char** argv) {
       std::max<time_t>(1, static_cast<time_t>(std::lround(options.keep_alive_timeout_s))));
   subfdc::server::RegisterRoutes(server, app);
 
+  // cpp-httplib 0.11 listens with a backlog of 5 (compiled in): under a few hundred connecting
+  // clients the kernel drops SYNs and clients wait 1, 2, 4 s for the retransmit. Keep the
+  // listening socket and listen again with the system's maximum.
+  int listen_fd = -1;
+  server.set_socket_options([&listen_fd](socket_t sock) {
+    httplib::default_socket_options(sock);
+    listen_fd = sock;
+  });
   if (!server.bind_to_port(options.host, options.port)) {
     LogEvent("error", {{"what", "cannot listen on " + options.host + ":" +
                                     std::to_string(options.port) + ": " + std::strerror(errno)}});
     return 1;
+  }
+  if (listen_fd >= 0 && ::listen(listen_fd, SOMAXCONN) != 0) {
+    LogEvent("warning",
+             {{"what", std::string("cannot raise the listen backlog: ") + std::strerror(errno)}});
   }
   std::thread listener([&server] { server.listen_after_bind(); });
   LogEvent("listening", {{"host", options.host},
