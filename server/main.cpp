@@ -3,9 +3,12 @@
 // the rest, close the listener, exit 0. --healthcheck probes a running server (for containers).
 
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -76,15 +79,29 @@ int main(int argc, char** argv) {
   httplib::Server server;
   const int http_threads = options.http_threads;
   server.new_task_queue = [http_threads] { return new httplib::ThreadPool(http_threads); };
-  server.set_keep_alive_timeout(2);
-  server.set_read_timeout(10, 0);
-  server.set_write_timeout(10, 0);
+  const auto micros = [](double s) { return std::chrono::microseconds(std::llround(s * 1e6)); };
+  server.set_read_timeout(micros(options.read_timeout_s));
+  server.set_write_timeout(micros(options.write_timeout_s));
+  server.set_keep_alive_timeout(
+      std::max<time_t>(1, static_cast<time_t>(std::lround(options.keep_alive_timeout_s))));
   subfdc::server::RegisterRoutes(server, app);
 
+  // cpp-httplib 0.11 listens with a backlog of 5 (compiled in): under a few hundred connecting
+  // clients the kernel drops SYNs and clients wait 1, 2, 4 s for the retransmit. Keep the
+  // listening socket and listen again with the system's maximum.
+  int listen_fd = -1;
+  server.set_socket_options([&listen_fd](socket_t sock) {
+    httplib::default_socket_options(sock);
+    listen_fd = sock;
+  });
   if (!server.bind_to_port(options.host, options.port)) {
     LogEvent("error", {{"what", "cannot listen on " + options.host + ":" +
                                     std::to_string(options.port) + ": " + std::strerror(errno)}});
     return 1;
+  }
+  if (listen_fd >= 0 && ::listen(listen_fd, SOMAXCONN) != 0) {
+    LogEvent("warning",
+             {{"what", std::string("cannot raise the listen backlog: ") + std::strerror(errno)}});
   }
   std::thread listener([&server] { server.listen_after_bind(); });
   LogEvent("listening", {{"host", options.host},
@@ -97,7 +114,12 @@ int main(int argc, char** argv) {
                          {"max_run_duration_s", options.max_run_duration_s},
                          {"max_campaign_runs", options.max_campaign_runs},
                          {"max_retained_jobs", options.max_retained_jobs},
-                         {"max_retained_bytes", options.max_retained_bytes}});
+                         {"max_retained_bytes", options.max_retained_bytes},
+                         {"token", !options.access.token.empty()},  // whether, never which
+                         {"protect_reads", options.access.protect_reads},
+                         {"cors_origins", options.access.cors_origins},
+                         {"read_timeout_s", options.read_timeout_s},
+                         {"write_timeout_s", options.write_timeout_s}});
 
   int signal_number = 0;
   sigwait(&stop_signals, &signal_number);
