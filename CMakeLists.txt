@@ -21,12 +21,17 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 option(SUBFDC_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(SUBFDC_BUILD_TESTS "Build the unit tests" ON)
 option(SUBFDC_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(SUBFDC_FUZZ "Build the libFuzzer harnesses of tests/fuzz (clang, own build dir)" OFF)
 
 add_library(subfdc_warnings INTERFACE)
 target_compile_options(subfdc_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${SUBFDC_WERROR}>:-Werror>)
 
 include(GNUInstallDirs)
+
+if(SUBFDC_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "SUBFDC_FUZZ needs clang: CXX=clang++-14 cmake -DSUBFDC_FUZZ=ON ...")
+endif()
 
 # Every dependency is a Debian 12 package installed by scripts/install-deps.sh.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -50,6 +55,9 @@ if(SUBFDC_BUILD_TESTS)
   find_package(GTest 1.12 REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(SUBFDC_FUZZ AND NOT SUBFDC_BUILD_TESTS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(SUBFDC_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -31,7 +31,12 @@ std::string Bounds::Rule() const {
 nlohmann::json ProblemValue(const nlohmann::json& value) {
   if (value.is_array() || value.is_object()) return nullptr;
   if (value.is_string() && value.get_ref<const std::string&>().size() > kMaxEchoedStringLength) {
-    return value.get_ref<const std::string&>().substr(0, kMaxEchoedStringLength) + "...";
+    // Cut before a character, never inside one: the parsed string is valid UTF-8, and a cut
+    // that splits a multi-byte character would make every later dump() of the problem throw.
+    const std::string& text = value.get_ref<const std::string&>();
+    std::size_t cut = kMaxEchoedStringLength;
+    while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;
+    return text.substr(0, cut) + "...";
   }
   if (value.is_number_float() && !std::isfinite(value.get<double>())) return nullptr;
   return value;

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds subfdc with warnings as errors, and runs every test.
+# Installs the dependencies, builds subfdc with warnings as errors, and runs every test; then
+# builds again with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, benchmarks off)
+# and runs the unit, contract and fuzz-corpus replay tests there once more.
 # Usage: scripts/test.sh            (from the repository root; build output goes to build/)
+#        SUBFDC_SANITIZE=0 scripts/test.sh    skips the sanitizer pass
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -10,3 +13,18 @@ cmake --build build -j"$jobs"
 # The API contract tests' npm packages, exactly as locked in tests/contract/package-lock.json.
 (cd tests/contract && npm ci --no-audit --no-fund --loglevel=error)
 ctest --test-dir build --output-on-failure -j"$jobs"
+
+if [[ "${SUBFDC_SANITIZE:-1}" != 0 ]]; then
+  # -O1 keeps the instrumented build and its tests short; every UBSan finding is fatal. The
+  # contract tests start this build's subfdc-server (SUBFDC_SERVER_BIN, set by CTest), so a leak
+  # at its exit fails them too. Suppressed leaks: Mesa/LLVM only (tests/sanitizers/lsan.supp).
+  san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DSUBFDC_WERROR=ON \
+    -DSUBFDC_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS="-O1 -g1 $san" \
+    -DCMAKE_EXE_LINKER_FLAGS="$san" -DCMAKE_SHARED_LINKER_FLAGS="$san"
+  cmake --build build-asan -j"$jobs"
+  ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1" \
+    LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0" \
+    UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900
+fi

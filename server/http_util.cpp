@@ -1,5 +1,8 @@
 #include "server/http_util.h"
 
+#include "api/json_body.h"
+#include "server/request_params.h"
+
 namespace subfdc::server {
 
 namespace {
@@ -65,13 +68,9 @@ std::optional<nlohmann::json> ReadJsonBody(const httplib::Request& req, httplib:
     return std::nullopt;
   }
   try {
-    return nlohmann::json::parse(req.body);
-  } catch (const nlohmann::json::parse_error& e) {
-    SendProblem(res, 400, std::string("malformed JSON: ") + e.what(), {}, 0, req.path);
-    return std::nullopt;
-  } catch (const nlohmann::json::out_of_range& e) {
-    // Valid JSON text with a number no double holds (1e999): unreadable, like malformed JSON.
-    SendProblem(res, 400, std::string("unreadable JSON: ") + e.what(), {}, 0, req.path);
+    return api::ParseJsonBody(req.body);
+  } catch (const api::JsonBodyError& e) {
+    SendProblem(res, 400, e.what(), {}, 0, req.path);
     return std::nullopt;
   }
 }
@@ -82,13 +81,12 @@ void SendRequestError(httplib::Response& res, const api::RequestError& e,
 }
 
 bool WantsCsv(const httplib::Request& req, bool* bad) {
-  *bad = false;
-  if (req.has_param("format")) {
-    const std::string format = req.get_param_value("format");
-    if (format != "csv" && format != "json") *bad = true;
-    return format == "csv";
-  }
-  return req.get_header_value("Accept").find("text/csv") != std::string::npos;
+  const std::string format = req.get_param_value("format");
+  const std::string_view format_view = format;
+  const ResponseFormat parsed = ParseResponseFormat(
+      req.has_param("format") ? &format_view : nullptr, req.get_header_value("Accept"));
+  *bad = parsed == ResponseFormat::kBad;
+  return parsed == ResponseFormat::kCsv;
 }
 
 httplib::Headers CorsHeaders() {

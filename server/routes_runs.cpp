@@ -8,13 +8,16 @@
 #include "server/artifacts.h"
 #include "server/http_util.h"
 #include "server/job_runner.h"
+#include "server/request_params.h"
 
 namespace subfdc::server {
 
 namespace {
 
 std::shared_ptr<RunJob> FindRun(App& app, const httplib::Request& req, httplib::Response& res) {
-  auto job = std::dynamic_pointer_cast<RunJob>(app.store.Find(req.matches[1]));
+  auto job = IsSafePathToken(req.matches[1].str())
+                 ? std::dynamic_pointer_cast<RunJob>(app.store.Find(req.matches[1]))
+                 : nullptr;
   if (!job) SendProblem(res, 404, "no run '" + std::string(req.matches[1]) + "'", {}, 0, req.path);
   return job;
 }

@@ -6,6 +6,7 @@
 
 #include "server/app.h"
 #include "server/http_util.h"
+#include "server/request_params.h"
 
 namespace subfdc::server {
 
@@ -39,11 +40,8 @@ void ServeBlockStream(const httplib::Request& req, httplib::Response& res,
   state->job = std::move(job);
   state->sse = req.get_header_value("Accept").find("text/event-stream") != std::string::npos;
   if (state->sse && req.has_header("Last-Event-ID")) {
-    try {
-      state->next = std::stoul(req.get_header_value("Last-Event-ID")) + 1;
-    } catch (const std::exception&) {
-      state->next = 0;  // not one of our ids: start from the beginning
-    }
+    // Not one of our ids: start from the beginning.
+    state->next = NextBlockAfterEventId(req.get_header_value("Last-Event-ID")).value_or(0);
   }
   if (app.open_streams.fetch_add(1) >= app.options.max_streams) {
     app.open_streams.fetch_sub(1);
