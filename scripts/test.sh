@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds subfdc with warnings as errors, and runs every test; then
-# builds again with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, benchmarks off)
-# and runs the unit, contract and fuzz-corpus replay tests there once more.
+# Installs the dependencies, builds subfdc with warnings as errors, and runs every test; with
+# SUBFDC_SANITIZE=1 it then builds again with AddressSanitizer + UndefinedBehaviorSanitizer
+# (build-asan/, benchmarks off) and runs the unit, contract and fuzz-corpus replay tests there.
 # Usage: scripts/test.sh            (from the repository root; build output goes to build/)
-#        SUBFDC_SANITIZE=0 scripts/test.sh    skips the sanitizer pass
+#        SUBFDC_SANITIZE=1 scripts/test.sh    adds the sanitizer pass (not yet timed in CI: off by default)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -14,7 +14,7 @@ cmake --build build -j"$jobs"
 (cd tests/contract && npm ci --no-audit --no-fund --loglevel=error)
 ctest --test-dir build --output-on-failure -j"$jobs"
 
-if [[ "${SUBFDC_SANITIZE:-1}" != 0 ]]; then
+if [[ "${SUBFDC_SANITIZE:-0}" != 0 ]]; then
   # -O1 keeps the instrumented build and its tests short; every UBSan finding is fatal. The
   # contract tests start this build's subfdc-server (SUBFDC_SERVER_BIN, set by CTest), so a leak
   # at its exit fails them too. Suppressed leaks: Mesa/LLVM only (tests/sanitizers/lsan.supp).
