@@ -6,6 +6,7 @@
 #include "server/app.h"
 #include "server/artifacts.h"
 #include "server/http_util.h"
+#include "server/job_lookup.h"
 #include "server/job_runner.h"
 #include "server/request_params.h"
 
@@ -15,18 +16,7 @@ namespace {
 
 std::shared_ptr<CampaignJob> FindCampaign(App& app, const httplib::Request& req,
                                           httplib::Response& res) {
-  auto job = IsSafePathToken(req.matches[1].str())
-                 ? std::dynamic_pointer_cast<CampaignJob>(app.store.Find(req.matches[1]))
-                 : nullptr;
-  if (!job) {
-    SendProblem(res, 404, "no campaign '" + std::string(req.matches[1]) + "'", {}, 0, req.path);
-  }
-  return job;
-}
-
-nlohmann::json Status(const Job& job) {
-  std::lock_guard<std::mutex> lock(job.mutex);
-  return job.StatusJson();
+  return FindJob<CampaignJob>(app, req, res, "campaign");
 }
 
 void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& app) {
@@ -70,7 +60,7 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
     return;
   }
   res.set_header("Location", "/v1/campaigns/" + job->id);
-  SendJson(res, 201, Status(*job));
+  SendJson(res, 201, LockedStatus(*job));
 }
 
 std::shared_ptr<const experiment::CampaignResult> ResultOf(CampaignJob& job, bool succeeded_only) {
@@ -87,12 +77,12 @@ void RegisterCampaignRoutes(httplib::Server& server, App& app) {
   });
   server.Get("/v1/campaigns", [&app](const httplib::Request&, httplib::Response& res) {
     nlohmann::json list = nlohmann::json::array();
-    for (const auto& job : app.store.List("campaign")) list.push_back(Status(*job));
+    for (const auto& job : app.store.List("campaign")) list.push_back(LockedStatus(*job));
     SendJson(res, 200, {{"campaigns", list}});
   });
   server.Get(R"(/v1/campaigns/([^/]+))",
              [&app](const httplib::Request& req, httplib::Response& res) {
-               if (auto job = FindCampaign(app, req, res)) SendJson(res, 200, Status(*job));
+               if (auto job = FindCampaign(app, req, res)) SendJson(res, 200, LockedStatus(*job));
              });
   server.Delete(R"(/v1/campaigns/([^/]+))",
                 [&app](const httplib::Request& req, httplib::Response& res) {

@@ -7,6 +7,7 @@
 #include "server/app.h"
 #include "server/artifacts.h"
 #include "server/http_util.h"
+#include "server/job_lookup.h"
 #include "server/job_runner.h"
 #include "server/request_params.h"
 
@@ -15,16 +16,7 @@ namespace subfdc::server {
 namespace {
 
 std::shared_ptr<RunJob> FindRun(App& app, const httplib::Request& req, httplib::Response& res) {
-  auto job = IsSafePathToken(req.matches[1].str())
-                 ? std::dynamic_pointer_cast<RunJob>(app.store.Find(req.matches[1]))
-                 : nullptr;
-  if (!job) SendProblem(res, 404, "no run '" + std::string(req.matches[1]) + "'", {}, 0, req.path);
-  return job;
-}
-
-nlohmann::json Status(const Job& job) {
-  std::lock_guard<std::mutex> lock(job.mutex);
-  return job.StatusJson();
+  return FindJob<RunJob>(app, req, res, "run");
 }
 
 void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
@@ -68,7 +60,7 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
   }
   app.metrics.SetQueueLength(static_cast<double>(app.pool.queued()));
   res.set_header("Location", "/v1/runs/" + job->id);
-  SendJson(res, 201, Status(*job));
+  SendJson(res, 201, LockedStatus(*job));
 }
 
 }  // namespace
@@ -85,7 +77,7 @@ void DeleteJob(const std::shared_ptr<Job>& job, httplib::Response& res, App& app
     // Waiting jobs end now; running ones stop at their next sample.
     app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
                              "cancelled before it started");
-    SendJson(res, 202, Status(*job));
+    SendJson(res, 202, LockedStatus(*job));
   } else {
     app.store.Remove(job->id);
     res.status = 204;
@@ -149,11 +141,11 @@ void RegisterRunRoutes(httplib::Server& server, App& app) {
   });
   server.Get("/v1/runs", [&app](const httplib::Request&, httplib::Response& res) {
     nlohmann::json runs = nlohmann::json::array();
-    for (const auto& job : app.store.List("run")) runs.push_back(Status(*job));
+    for (const auto& job : app.store.List("run")) runs.push_back(LockedStatus(*job));
     SendJson(res, 200, {{"runs", runs}});
   });
   server.Get(R"(/v1/runs/([^/]+))", [&app](const httplib::Request& req, httplib::Response& res) {
-    if (auto job = FindRun(app, req, res)) SendJson(res, 200, Status(*job));
+    if (auto job = FindRun(app, req, res)) SendJson(res, 200, LockedStatus(*job));
   });
   server.Delete(R"(/v1/runs/([^/]+))", [&app](const httplib::Request& req, httplib::Response& res) {
     if (auto job = FindRun(app, req, res)) DeleteJob(job, res, app);
