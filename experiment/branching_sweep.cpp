@@ -1,13 +1,12 @@
 #include "experiment/branching_sweep.h"
 
 #include <cmath>
-#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 #include "detect/basis_block_model.h"
+#include "experiment/parallel_runs.h"
 #include "experiment/sweep_shape.h"
 #include "sim/twin_simulation.h"
 #include "sim/vehicle_loop.h"
@@ -193,49 +192,15 @@ CampaignResult RunBranchingSweep(const std::vector<PlannedRun>& plan,
   const double duration_s = base.scenario.maneuver.duration_s;
   const double last_t_s = shared.trajectory.t_s.back();
 
-  std::vector<std::optional<CampaignRun>> finished(plan.size());
-  std::atomic<std::size_t> next{0};
-  std::size_t done = 0;
-  std::mutex progress_mutex;
-  const auto cancelled = [&] {
-    return options.cancel && options.cancel->load(std::memory_order_relaxed);
-  };
-  auto worker = [&] {
-    Workspace w(shared);
-    for (std::size_t i = next++; i < plan.size() && !cancelled(); i = next++) {
-      CampaignRun run = plan[i].run;
-      const sim::Fault& fault = plan[i].request.scenario.faults.front();
-      try {
-        const FirstDecision d = RunOne(shared, plan[i].request.scenario.faults, w);
-        run.record =
-            detect::MakeRunRecord(fault.time_s, std::string(sim::FaultKindName(fault.kind)), d.t_s,
-                                  d.fault_class, d.t_s ? duration_s : last_t_s);
-      } catch (const std::exception& e) {
-        run.error = e.what();
-      }
-      finished[i] = std::move(run);
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      ++done;
-      if (options.on_progress) options.on_progress(done, plan.size());
-    }
-  };
-  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(plan.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-
-  CampaignResult result;
-  result.planned_runs = plan.size();
-  std::vector<detect::RunRecord> records;
-  for (auto& run : finished) {
-    if (!run) continue;
-    if (run->error.empty()) records.push_back(run->record);
-    result.runs.push_back(std::move(*run));
-  }
-  result.cancelled = result.runs.size() < plan.size();
-  result.summary = detect::Summarize(records);
-  return result;
+  return RunInParallel(plan, options, [&]() -> CampaignWorker {
+    auto w = std::make_shared<Workspace>(shared);  // one per worker thread
+    return [&, w](const PlannedRun& planned) -> std::optional<detect::RunRecord> {
+      const sim::Fault& fault = planned.request.scenario.faults.front();
+      const FirstDecision d = RunOne(shared, planned.request.scenario.faults, *w);
+      return detect::MakeRunRecord(fault.time_s, std::string(sim::FaultKindName(fault.kind)), d.t_s,
+                                   d.fault_class, d.t_s ? duration_s : last_t_s);
+    };
+  });
 }
 
 }  // namespace subfdc::experiment

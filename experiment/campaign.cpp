@@ -1,11 +1,10 @@
 #include "experiment/campaign.h"
 
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 
 #include "experiment/branching_sweep.h"
+#include "experiment/parallel_runs.h"
 #include "experiment/sweep_shape.h"
 
 namespace subfdc::experiment {
@@ -137,51 +136,17 @@ CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOpti
   }
   for (const auto& p : plan) p.request.Validate();
 
-  CampaignResult result;
-  result.planned_runs = plan.size();
-  std::vector<std::optional<CampaignRun>> finished(plan.size());
-  std::atomic<std::size_t> next{0};
-  std::size_t done = 0;
-  std::mutex progress_mutex;
-  const auto cancelled = [&] {
-    return options.cancel && options.cancel->load(std::memory_order_relaxed);
-  };
-
-  auto worker = [&] {
+  return RunInParallel(plan, options, [&options]() -> CampaignWorker {
     RunOptions run_options;
     run_options.keep_samples = false;
     run_options.stop_at_detection = true;
     run_options.cancel = options.cancel;
-    for (std::size_t i = next++; i < plan.size() && !cancelled(); i = next++) {
-      CampaignRun run = plan[i].run;
-      try {
-        const RunResult r = RunExperiment(plan[i].request, run_options);
-        if (r.cancelled) break;
-        run.record = r.record;
-      } catch (const std::exception& e) {
-        run.error = e.what();
-      }
-      finished[i] = std::move(run);
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      ++done;
-      if (options.on_progress) options.on_progress(done, plan.size());
-    }
-  };
-  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(plan.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-
-  std::vector<detect::RunRecord> records;
-  for (auto& run : finished) {
-    if (!run) continue;
-    if (run->error.empty()) records.push_back(run->record);
-    result.runs.push_back(std::move(*run));
-  }
-  result.cancelled = result.runs.size() < plan.size();
-  result.summary = detect::Summarize(records);
-  return result;
+    return [run_options](const PlannedRun& planned) -> std::optional<detect::RunRecord> {
+      const RunResult r = RunExperiment(planned.request, run_options);
+      if (r.cancelled) return std::nullopt;
+      return r.record;
+    };
+  });
 }
 
 }  // namespace subfdc::experiment
