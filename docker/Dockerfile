@@ -35,7 +35,7 @@ RUN apt-get update \
  && apt-get install -y -q --no-install-recommends \
       libcpp-httplib0.11 libprometheus-cpp-core1.0 \
       libsundials-cvode6 libslicot0 \
-      libosmesa6 libfreetype6 libpng16-16 fonts-dejavu-core \
+      libosmesa6 libfreetype6 libpng16-16 fonts-dejavu-core libsqlite3-0 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --create-home --home-dir /var/lib/subfdc subfdc
 COPY --from=build /opt/subfdc/bin/subfdc-server /opt/subfdc/bin/subfdc /usr/local/bin/
@@ -45,7 +45,10 @@ WORKDIR /var/lib/subfdc
 # (docker run -p 127.0.0.1:8080:8080) unless you mean to expose it.
 ENV SUBFDC_HOST=0.0.0.0 \
     SUBFDC_PORT=8080 \
-    SUBFDC_DATA_DIR=/tmp/subfdc-server
+    SUBFDC_DATA_DIR=/var/lib/subfdc/data
+# The jobs database (SQLite, WAL) and plot files: mount a volume here to keep jobs across
+# containers (docker/compose.yaml does).
+VOLUME ["/var/lib/subfdc/data"]
 EXPOSE 8080
 HEALTHCHECK --interval=30s --timeout=5s --start-period=5s --retries=3 \
   CMD ["subfdc-server", "--healthcheck"]

@@ -14,6 +14,10 @@ services:
     read_only: true
     tmpfs:
       - /tmp
+    volumes:
+      - subfdc-data:/var/lib/subfdc/data  # jobs survive restarts and new containers
     stop_signal: SIGTERM
     stop_grace_period: 20s
     restart: unless-stopped
+volumes:
+  subfdc-data:

@@ -1,5 +1,7 @@
 #include "server/app.h"
 
+#include <algorithm>
+
 #include "server/log.h"
 
 namespace subfdc::server {
@@ -18,14 +20,52 @@ TransitionListener Listener(Metrics* metrics) {
   };
 }
 
+std::unique_ptr<JobDatabase> OpenDatabase(const ServerOptions& o) {
+  if (!o.persist) return nullptr;
+  if (o.data_dir.empty()) throw StorageError("persist is on but no data directory is set");
+  return std::make_unique<JobDatabase>(o.data_dir);
+}
+
+RetentionLimits Limits(const ServerOptions& o) {
+  return {o.max_retained_jobs, o.max_retained_bytes, o.max_retained_age_s};
+}
+
 }  // namespace
 
 App::App(ServerOptions o)
     : options(std::move(o)),
-      store(options.max_retained_jobs, options.max_retained_bytes, Listener(&metrics)),
+      database(OpenDatabase(options)),
+      store(Limits(options), Listener(&metrics), database.get(),
+            [this](const Job& job, const std::string& reason) {
+              metrics.CountEviction(job.kind, reason);
+            }),
       pool(options.workers, options.max_queued_jobs),
       // One renderer per HTTP thread could be 16 GL contexts; two are plenty on two cores.
-      renderers(2, options.render) {}
+      renderers(2, options.render) {
+  interrupted_jobs = store.Restore();
+  metrics.CountInterrupted(interrupted_jobs);
+  // Jobs age without anything happening to them: look a tenth of the age limit apart (at most a
+  // minute), so one outlives the limit by at most a tenth.
+  const auto period =
+      std::chrono::duration<double>(std::clamp(options.max_retained_age_s / 10.0, 0.05, 60.0));
+  janitor_ = std::thread([this, period] {
+    std::unique_lock<std::mutex> lock(janitor_mutex_);
+    while (!janitor_wake_.wait_for(lock, period, [this] { return janitor_stop_; })) {
+      lock.unlock();
+      store.Enforce();
+      lock.lock();
+    }
+  });
+}
+
+App::~App() {
+  {
+    std::lock_guard<std::mutex> lock(janitor_mutex_);
+    janitor_stop_ = true;
+  }
+  janitor_wake_.notify_all();
+  janitor_.join();
+}
 
 void DrainJobs(App& app) {
   app.stopping = true;

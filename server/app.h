@@ -10,6 +10,9 @@
 // clang-format on
 
 #include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <thread>
 
 #include "server/artifacts.h"
 #include "server/jobs.h"
@@ -24,15 +27,28 @@ namespace subfdc::server {
 inline constexpr int kRetryAfterS = 5;
 
 struct App {
+  /// Opens the data directory's database (StorageError when it cannot) unless persist is off,
+  /// restores its jobs, and starts the thread that applies the age limit.
   explicit App(ServerOptions options);
+  ~App();
+  App(const App&) = delete;
+  App& operator=(const App&) = delete;
 
   ServerOptions options;
   Metrics metrics;
+  std::unique_ptr<JobDatabase> database;  ///< Null with persist off.
   JobStore store;
   WorkerPool pool;
   RendererPool renderers;
   std::atomic<bool> stopping{false};
   std::atomic<std::size_t> open_streams{0};
+  int interrupted_jobs = 0;  ///< Found queued or running at start (now failed).
+
+ private:
+  std::mutex janitor_mutex_;
+  std::condition_variable janitor_wake_;
+  bool janitor_stop_ = false;
+  std::thread janitor_;  // last: started once everything above exists
 };
 
 /// Registers every route of the API (routes_*.cpp) and the shared handlers (CORS, errors, 405,

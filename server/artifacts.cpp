@@ -1,15 +1,18 @@
 #include "server/artifacts.h"
 
 #include "experiment/figure_inputs.h"
+#include "server/log.h"
+#include "server/restored_results.h"
 
 namespace subfdc::server {
 
 namespace {
 
-// The cached PNG, or the one `render` makes (cached for the next request). Two requests that
-// race both render; the bytes are identical (render/ is deterministic), the first one is kept.
+// The cached PNG, the stored file, or the one `render` makes (cached and stored for the next
+// request). Two requests that race both render; the bytes are identical (render/ is
+// deterministic), the first one is kept.
 template <typename Render>
-PlotResult Cached(Job& job, const std::string& figure, Render&& render) {
+PlotResult Cached(Job& job, const std::string& figure, JobDatabase* files, Render&& render) {
   {
     std::lock_guard<std::mutex> lock(job.mutex);
     const auto it = job.plots.find(figure);
@@ -17,26 +20,37 @@ PlotResult Cached(Job& job, const std::string& figure, Render&& render) {
       return {PlotError::kNone, std::make_shared<const std::vector<std::uint8_t>>(it->second)};
     }
   }
-  std::vector<std::uint8_t> png = render();
+  std::optional<std::vector<std::uint8_t>> stored;
+  if (files) stored = files->ReadArtifact(job.id, figure);
+  std::vector<std::uint8_t> png = stored ? std::move(*stored) : render();
+  if (files && !stored) {
+    try {
+      files->WriteArtifact(job.id, figure, png);
+    } catch (const StorageError& e) {
+      LogEvent("storage_error", {{"id", job.id}, {"what", e.what()}});  // still served
+    }
+  }
   std::lock_guard<std::mutex> lock(job.mutex);
   const auto [it, inserted] = job.plots.emplace(figure, std::move(png));
   return {PlotError::kNone, std::make_shared<const std::vector<std::uint8_t>>(it->second)};
 }
 
+bool Succeeded(const Job& job) {
+  std::lock_guard<std::mutex> lock(job.mutex);
+  return job.state == JobState::kSucceeded;
+}
+
 }  // namespace
 
-PlotResult RunPlot(RunJob& job, const std::string& figure, RendererPool& renderers) {
+PlotResult RunPlot(RunJob& job, const std::string& figure, RendererPool& renderers,
+                   JobDatabase* files) {
   if (figure != "trajectory.png" && figure != "statistics.png" && figure != "timeseries.png") {
     return {PlotError::kUnknownFigure, nullptr};
   }
-  std::shared_ptr<const experiment::RunResult> result;
-  {
-    std::lock_guard<std::mutex> lock(job.mutex);
-    result = job.result;
-  }
-  if (!result) return {PlotError::kNotFinished, nullptr};
+  if (!Succeeded(job)) return {PlotError::kNotFinished, nullptr};
   const render::RenderOptions options;
-  return Cached(job, figure, [&] {
+  return Cached(job, figure, files, [&] {
+    const auto result = RunResultOf(job);
     std::vector<std::uint8_t> png;
     renderers.With([&](render::Renderer& r) {
       if (figure == "trajectory.png") {
@@ -52,18 +66,15 @@ PlotResult RunPlot(RunJob& job, const std::string& figure, RendererPool& rendere
   });
 }
 
-PlotResult CampaignPlot(CampaignJob& job, const std::string& figure, RendererPool& renderers) {
+PlotResult CampaignPlot(CampaignJob& job, const std::string& figure, RendererPool& renderers,
+                        JobDatabase* files, int threads) {
   const bool sweep = job.spec.kind.index() == 0 && figure == "sweep.png";
   const bool study = job.spec.kind.index() == 1 && figure == "study.png";
   if (!sweep && !study) return {PlotError::kUnknownFigure, nullptr};
-  std::shared_ptr<const experiment::CampaignResult> result;
-  {
-    std::lock_guard<std::mutex> lock(job.mutex);
-    if (job.state == JobState::kSucceeded) result = job.result;
-  }
-  if (!result) return {PlotError::kNotFinished, nullptr};
+  if (!Succeeded(job)) return {PlotError::kNotFinished, nullptr};
   const render::RenderOptions options;
-  return Cached(job, figure, [&] {
+  return Cached(job, figure, files, [&] {
+    const auto result = CampaignResultOf(job, threads);
     std::vector<std::uint8_t> png;
     renderers.With([&](render::Renderer& r) {
       png = sweep ? r.RenderSweepPng(experiment::SweepFigure(*result), options)

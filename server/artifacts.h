@@ -1,6 +1,7 @@
 #pragma once
 // Plots of finished jobs: rendered offscreen on first request (experiment's figure inputs into
-// render::Renderer), then served from the job's cache.
+// render::Renderer), then served from the job's cache, and with a JobDatabase also kept as files
+// beside it (read back after a restart instead of rendering again).
 
 #include <cstdint>
 #include <memory>
@@ -22,10 +23,14 @@ struct PlotResult {
 };
 
 /// trajectory.png, statistics.png or timeseries.png of a succeeded run. Throws
-/// render::ContextError without a GL context.
-PlotResult RunPlot(RunJob& job, const std::string& figure, RendererPool& renderers);
+/// render::ContextError without a GL context, RegenerationError (server/restored_results.h).
+/// `files` may be null (plots are kept in memory only).
+PlotResult RunPlot(RunJob& job, const std::string& figure, RendererPool& renderers,
+                   JobDatabase* files);
 
-/// sweep.png of a sweep, study.png of a parameter study (a noise study has none).
-PlotResult CampaignPlot(CampaignJob& job, const std::string& figure, RendererPool& renderers);
+/// sweep.png of a sweep, study.png of a parameter study (a noise study has none); a restored
+/// campaign is regenerated on `threads` threads when its plot was not stored.
+PlotResult CampaignPlot(CampaignJob& job, const std::string& figure, RendererPool& renderers,
+                        JobDatabase* files, int threads);
 
 }  // namespace subfdc::server

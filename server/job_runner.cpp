@@ -53,14 +53,7 @@ void ExecuteRun(RunJob& job, double max_wall_s, JobStore& store, Metrics& metric
   options.on_block = [&job](const detect::BlockResult& block) {
     {
       std::lock_guard<std::mutex> lock(job.mutex);
-      // The first block that decided a fault is the detection (detect::BlockDetector's rule).
-      if (!job.detection && block.decision.kind == detect::DecisionKind::kFault) {
-        job.detection = detect::Detection{block.index, block.t_end_s, block.decision.group,
-                                          block.decision.fault_class};
-      }
-      nlohmann::json line = api::BlockToJson(block, job.group_names, job.detection);
-      line["type"] = "block";
-      job.block_lines.push_back(line.dump());
+      job.block_lines.push_back(BlockLine(block, job.group_names, &job.detection));
     }
     job.changed.notify_all();
   };

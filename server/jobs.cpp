@@ -1,6 +1,8 @@
 #include "server/jobs.h"
 
 #include <algorithm>
+#include <limits>
+#include <sstream>
 
 #include "api/results_json.h"
 #include "api/run_request_json.h"
@@ -32,16 +34,71 @@ json OptionalTime(const std::optional<Clock::time_point>& t) {
   return t ? json(FormatTime(*t)) : json(nullptr);
 }
 
+std::int64_t Micros(Clock::time_point t) {
+  return std::chrono::duration_cast<std::chrono::microseconds>(t.time_since_epoch()).count();
+}
+
+std::optional<std::int64_t> Micros(const std::optional<Clock::time_point>& t) {
+  return t ? std::optional<std::int64_t>(Micros(*t)) : std::nullopt;
+}
+
+Clock::time_point TimeOf(std::int64_t micros) {
+  return Clock::time_point(
+      std::chrono::duration_cast<Clock::duration>(std::chrono::microseconds(micros)));
+}
+
+std::optional<Clock::time_point> TimeOf(const std::optional<std::int64_t>& micros) {
+  return micros ? std::optional<Clock::time_point>(TimeOf(*micros)) : std::nullopt;
+}
+
+JobState StateNamed(const std::string& name) {
+  for (const JobState s : {JobState::kQueued, JobState::kRunning, JobState::kSucceeded,
+                           JobState::kFailed, JobState::kCancelled}) {
+    if (name == ToString(s)) return s;
+  }
+  throw std::invalid_argument("unknown job state '" + name + "'");
+}
+
 double Fraction(std::size_t done, std::size_t total) {
   return total == 0 ? 0.0 : std::min(1.0, static_cast<double>(done) / static_cast<double>(total));
 }
 
 }  // namespace
 
+std::string BlockLine(const detect::BlockResult& block, const std::vector<std::string>& group_names,
+                      std::optional<detect::Detection>* detection) {
+  if (!*detection && block.decision.kind == detect::DecisionKind::kFault) {
+    *detection = detect::Detection{block.index, block.t_end_s, block.decision.group,
+                                   block.decision.fault_class};
+  }
+  json line = api::BlockToJson(block, group_names, *detection);
+  line["type"] = "block";
+  return line.dump();
+}
+
+std::string RecordsJson(const std::vector<experiment::CampaignRun>& runs) {
+  json array = json::array();
+  for (const auto& r : runs) array.push_back(api::CampaignRunToJson(r));
+  return array.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 json Job::TimesJson() const {
   return {{"created_at", FormatTime(created_at)},
           {"started_at", OptionalTime(started_at)},
           {"finished_at", OptionalTime(finished_at)}};
+}
+
+StoredJob Job::ToStored() const {
+  StoredJob row;
+  row.id = id;
+  row.kind = kind;
+  row.state = ToString(state);
+  row.created_us = Micros(created_at);
+  row.started_us = Micros(started_at);
+  row.finished_us = Micros(finished_at);
+  row.error = error;
+  row.request = request_body;
+  return row;
 }
 
 std::size_t Job::PlotBytes() const {
@@ -50,15 +107,15 @@ std::size_t Job::PlotBytes() const {
   return bytes;
 }
 
-RunJob::RunJob(std::string id, experiment::RunRequest r)
-    : Job(std::move(id), "run"),
+RunJob::RunJob(std::string id, experiment::RunRequest r, std::string body)
+    : Job(std::move(id), "run", std::move(body)),
       request(std::move(r)),
       request_json(api::ToJson(request)),
       group_names(api::GroupNames(request.detector)),
       samples_total(request.scenario.SampleCount()) {}
 
 std::size_t RunJob::MemoryBytes() const {
-  std::size_t bytes = sizeof(RunJob) + PlotBytes();
+  std::size_t bytes = sizeof(RunJob) + PlotBytes() + request_body.size();
   for (const auto& line : block_lines) bytes += line.size() + sizeof(std::string);
   if (result) {
     bytes += result->samples.capacity() * sizeof(sim::Sample) +
@@ -78,7 +135,7 @@ json RunJob::StatusJson() const {
             {"blocks", block_lines.size()},
             {"fraction", Fraction(samples_done.load(), samples_total)}}},
           {"request", request_json},
-          {"summary", result ? api::RunSummaryToJson(*result, request.detector) : json(nullptr)},
+          {"summary", summary_json},
           {"error", error.empty() ? json(nullptr) : json(error)},
           {"links",
            {{"self", self},
@@ -90,24 +147,48 @@ json RunJob::StatusJson() const {
 }
 
 json RunJob::StreamEndJson() const {
-  return {{"type", "end"},
-          {"state", ToString(state)},
-          {"blocks", block_lines.size()},
-          {"detection", api::DetectionToJson(detection, group_names)},
-          {"record", result ? api::RecordToJson(result->record) : json(nullptr)},
-          {"error", error.empty() ? json(nullptr) : json(error)}};
+  return {
+      {"type", "end"},
+      {"state", ToString(state)},
+      {"blocks", block_lines.size()},
+      {"detection", IsFinal(state) ? detection_json : api::DetectionToJson(detection, group_names)},
+      {"record", record_json},
+      {"error", error.empty() ? json(nullptr) : json(error)}};
 }
 
-CampaignJob::CampaignJob(std::string id, api::CampaignSpec s, std::vector<experiment::PlannedRun> p)
-    : Job(std::move(id), "campaign"),
+void RunJob::SealResults() {
+  detection_json = api::DetectionToJson(detection, group_names);
+  if (result) {
+    summary_json = api::RunSummaryToJson(*result, request.detector);
+    record_json = api::RecordToJson(result->record);
+  }
+}
+
+StoredJob RunJob::ToStored() const {
+  StoredJob row = Job::ToStored();
+  if (!IsFinal(state)) return row;
+  row.results = json{{"summary", summary_json},
+                     {"record", record_json},
+                     {"detection", detection_json},
+                     {"samples_done", samples_done.load()},
+                     {"samples_total", samples_total}}
+                    .dump();
+  for (const auto& line : block_lines) row.blocks += line + "\n";
+  return row;
+}
+
+CampaignJob::CampaignJob(std::string id, api::CampaignSpec s, std::vector<experiment::PlannedRun> p,
+                         std::string body)
+    : Job(std::move(id), "campaign", std::move(body)),
       spec(std::move(s)),
       request_json(api::ToJson(spec)),
       plan(std::move(p)),
       runs_total(plan.size()) {}
 
 std::size_t CampaignJob::MemoryBytes() const {
-  std::size_t bytes =
-      sizeof(CampaignJob) + PlotBytes() + plan.capacity() * (sizeof(experiment::PlannedRun) + 512);
+  std::size_t bytes = sizeof(CampaignJob) + PlotBytes() + request_body.size() +
+                      records_json.size() + records_csv.size() +
+                      plan.capacity() * (sizeof(experiment::PlannedRun) + 512);
   if (result) bytes += result->runs.capacity() * (sizeof(experiment::CampaignRun) + 64);
   return bytes;
 }
@@ -126,42 +207,184 @@ json CampaignJob::StatusJson() const {
             {"runs_total", runs_total},
             {"fraction", Fraction(runs_done.load(), runs_total)}}},
           {"request", request_json},
-          {"summary", result && state == JobState::kSucceeded
-                          ? api::CampaignSummaryToJson(result->summary)
-                          : json(nullptr)},
+          {"summary", summary_json},
           {"error", error.empty() ? json(nullptr) : json(error)},
           {"links", links}};
 }
 
-JobStore::JobStore(std::size_t max_retained_jobs, std::size_t max_retained_bytes,
-                   TransitionListener listener)
-    : max_retained_jobs_(max_retained_jobs),
-      max_retained_bytes_(max_retained_bytes),
-      listener_(std::move(listener)) {}
+void CampaignJob::SealResults() {
+  if (result && state == JobState::kSucceeded) {
+    summary_json = api::CampaignSummaryToJson(result->summary);
+  }
+  if (result) {
+    has_records = true;
+    records_json = RecordsJson(result->runs);
+    records_csv = api::CampaignRunsToCsv(result->runs);
+  }
+}
 
-std::shared_ptr<RunJob> JobStore::AddRun(experiment::RunRequest request) {
-  std::shared_ptr<RunJob> job;
+StoredJob CampaignJob::ToStored() const {
+  StoredJob row = Job::ToStored();
+  if (!IsFinal(state)) return row;
+  row.results = json{
+      {"summary", summary_json},
+      {"has_records", has_records},
+      {"runs_done", runs_done.load()},
+      {"runs_total",
+       runs_total}}.dump();
+  row.records_json = records_json;
+  row.records_csv = records_csv;
+  return row;
+}
+
+namespace {
+
+// A job as the database holds it, back in memory. Throws (std::exception) when the stored
+// request no longer parses.
+std::shared_ptr<Job> RestoredJob(const StoredJob& row) {
+  const json request = json::parse(row.request);
+  const json results = row.results.empty() ? json::object() : json::parse(row.results);
+  std::shared_ptr<Job> job;
+  if (row.kind == "run") {
+    auto run = std::make_shared<RunJob>(row.id, api::ParseRunRequest(request), row.request);
+    run->summary_json = results.value("summary", json(nullptr));
+    run->record_json = results.value("record", json(nullptr));
+    run->detection_json = results.value("detection", json(nullptr));
+    run->samples_done = results.value("samples_done", std::size_t{0});
+    std::istringstream lines(row.blocks);
+    for (std::string line; std::getline(lines, line);) run->block_lines.push_back(line);
+    job = run;
+  } else if (row.kind == "campaign") {
+    auto campaign = std::make_shared<CampaignJob>(
+        row.id, api::ParseCampaignSpec(request, std::numeric_limits<std::size_t>::max()),
+        std::vector<experiment::PlannedRun>{}, row.request);
+    campaign->summary_json = results.value("summary", json(nullptr));
+    campaign->has_records = results.value("has_records", false);
+    campaign->runs_done = results.value("runs_done", std::size_t{0});
+    campaign->runs_total = results.value("runs_total", std::size_t{0});
+    campaign->records_json = row.records_json;
+    campaign->records_csv = row.records_csv;
+    job = campaign;
+  } else {
+    throw std::invalid_argument("unknown job kind '" + row.kind + "'");
+  }
+  job->restored = true;
+  job->state = StateNamed(row.state);
+  job->created_at = TimeOf(row.created_us);
+  job->started_at = TimeOf(row.started_us);
+  job->finished_at = TimeOf(row.finished_us);
+  job->error = row.error;
+  return job;
+}
+
+// The number after "r-" or "c-" (0 for any other id).
+std::uint64_t IdNumber(const std::string& id) {
+  if (id.size() < 3 || id[1] != '-') return 0;
+  std::uint64_t n = 0;
+  for (std::size_t i = 2; i < id.size(); ++i) {
+    if (id[i] < '0' || id[i] > '9') return 0;
+    n = n * 10 + static_cast<std::uint64_t>(id[i] - '0');
+  }
+  return n;
+}
+
+}  // namespace
+
+JobStore::JobStore(RetentionLimits limits, TransitionListener listener, JobDatabase* database,
+                   EvictionListener on_evicted)
+    : limits_(limits),
+      listener_(std::move(listener)),
+      database_(database),
+      on_evicted_(std::move(on_evicted)) {}
+
+int JobStore::Restore() {
+  if (!database_) return 0;
+  const int interrupted = database_->FailUnfinished("interrupted by restart", Micros(Clock::now()));
+  for (const auto& row : database_->LoadAll()) {
+    std::shared_ptr<Job> job;
+    try {
+      job = RestoredJob(row);
+    } catch (const std::exception& e) {
+      // Left in the database untouched (a newer server may read it); said in the log.
+      LogEvent("job_not_restored", {{"id", row.id}, {"kind", row.kind}, {"why", e.what()}});
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto& next = row.kind == "campaign" ? next_campaign_ : next_run_;
+    next = std::max(next, IdNumber(row.id) + 1);
+    if (!job) continue;
+    jobs_[job->id] = job;
+    order_.push_back(job->id);
+  }
+  std::vector<std::shared_ptr<Job>> restored;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    job = std::make_shared<RunJob>("r-" + std::to_string(next_run_++), std::move(request));
+    for (const auto& id : order_) restored.push_back(jobs_.at(id));
+  }
+  for (const auto& job : restored) {
+    std::string state;
+    {
+      std::lock_guard<std::mutex> job_lock(job->mutex);
+      state = ToString(job->state);
+    }
+    listener_(*job, "", state);
+  }
+  Enforce();
+  return interrupted;
+}
+
+void JobStore::Persist(const Job& job) {
+  if (!database_) return;
+  try {
+    StoredJob row = job.ToStored();
+    database_->Save(row);
+  } catch (const StorageError& e) {
+    LogEvent("storage_error", {{"id", job.id}, {"what", e.what()}});
+  }
+}
+
+void JobStore::Insert(const std::shared_ptr<Job>& job) {
+  {
+    std::lock_guard<std::mutex> job_lock(job->mutex);
+    Persist(*job);  // stored before the client hears of it
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
     jobs_[job->id] = job;
     order_.push_back(job->id);
   }
   listener_(*job, "", "queued");
+}
+
+void JobStore::Unstore(const std::string& id) {
+  if (!database_) return;
+  try {
+    database_->Delete(id);
+  } catch (const StorageError& e) {
+    LogEvent("storage_error", {{"id", id}, {"what", e.what()}});
+  }
+}
+
+std::shared_ptr<RunJob> JobStore::AddRun(experiment::RunRequest request, std::string body) {
+  std::string id;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    id = "r-" + std::to_string(next_run_++);
+  }
+  auto job = std::make_shared<RunJob>(id, std::move(request), std::move(body));
+  Insert(job);
   return job;
 }
 
 std::shared_ptr<CampaignJob> JobStore::AddCampaign(api::CampaignSpec spec,
-                                                   std::vector<experiment::PlannedRun> plan) {
-  std::shared_ptr<CampaignJob> job;
+                                                   std::vector<experiment::PlannedRun> plan,
+                                                   std::string body) {
+  std::string id;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    job = std::make_shared<CampaignJob>("c-" + std::to_string(next_campaign_++), std::move(spec),
-                                        std::move(plan));
-    jobs_[job->id] = job;
-    order_.push_back(job->id);
+    id = "c-" + std::to_string(next_campaign_++);
   }
-  listener_(*job, "", "queued");
+  auto job = std::make_shared<CampaignJob>(id, std::move(spec), std::move(plan), std::move(body));
+  Insert(job);
   return job;
 }
 
@@ -195,6 +418,7 @@ bool JobStore::Remove(const std::string& id) {
     jobs_.erase(it);
     order_.erase(std::remove(order_.begin(), order_.end(), id), order_.end());
   }
+  Unstore(id);
   std::string state;
   {
     std::lock_guard<std::mutex> job_lock(job->mutex);
@@ -214,6 +438,7 @@ void JobStore::Discard(const std::string& id) {
     jobs_.erase(it);
     order_.erase(std::remove(order_.begin(), order_.end(), id), order_.end());
   }
+  Unstore(id);
   listener_(*job, "queued", "");
 }
 
@@ -236,6 +461,8 @@ bool JobStore::TransitionFrom(Job& job, JobState expected, JobState to, const st
     if (to == JobState::kRunning) job.started_at = Clock::now();
     if (IsFinal(to)) job.finished_at = Clock::now();
     if (!error.empty()) job.error = error;
+    if (IsFinal(to)) job.SealResults();
+    Persist(job);
   }
   job.changed.notify_all();
   listener_(job, from, ToString(to));
@@ -244,7 +471,14 @@ bool JobStore::TransitionFrom(Job& job, JobState expected, JobState to, const st
 }
 
 void JobStore::Enforce() {
-  std::vector<std::pair<std::shared_ptr<Job>, std::string>> removed;
+  struct Removed {
+    std::shared_ptr<Job> job;
+    std::string state, reason;
+  };
+  std::vector<Removed> removed;
+  const auto now = Clock::now();
+  const auto max_age =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(limits_.max_age_s));
   {
     std::lock_guard<std::mutex> lock(mutex_);
     std::size_t finished = 0, bytes = 0;
@@ -256,26 +490,33 @@ void JobStore::Enforce() {
         bytes += job->MemoryBytes();
       }
     }
-    // Oldest finished first; active jobs are never evicted.
-    for (auto it = order_.begin();
-         it != order_.end() && (finished > max_retained_jobs_ || bytes > max_retained_bytes_);) {
+    // Oldest finished first; active jobs are never evicted. Ids are in creation order, so a job
+    // that finished long ago can sit behind an old one still running: every job is looked at.
+    for (auto it = order_.begin(); it != order_.end();) {
       const auto job = jobs_.at(*it);
       std::unique_lock<std::mutex> job_lock(job->mutex);
-      if (!IsFinal(job->state)) {
+      const bool expired = job->finished_at && now - *job->finished_at > max_age;
+      const char* reason = finished > limits_.max_jobs ? "count"
+                           : bytes > limits_.max_bytes ? "bytes"
+                           : expired                   ? "age"
+                                                       : nullptr;
+      if (!IsFinal(job->state) || !reason) {
         ++it;
         continue;
       }
       --finished;
       bytes -= std::min(bytes, job->MemoryBytes());
-      removed.emplace_back(job, ToString(job->state));
+      removed.push_back({job, ToString(job->state), reason});
       job_lock.unlock();
       jobs_.erase(*it);
       it = order_.erase(it);
     }
   }
-  for (const auto& [job, state] : removed) {
-    LogEvent("job_evicted", {{"id", job->id}, {"kind", job->kind}});
-    listener_(*job, state, "");
+  for (const auto& r : removed) {
+    Unstore(r.job->id);
+    LogEvent("job_evicted", {{"id", r.job->id}, {"kind", r.job->kind}, {"reason", r.reason}});
+    if (on_evicted_) on_evicted_(*r.job, r.reason);
+    listener_(*r.job, r.state, "");
   }
 }
 

@@ -1,13 +1,15 @@
 #pragma once
 // Jobs the server holds: runs and campaigns, their state machine (queued -> running ->
 // succeeded | failed | cancelled), what they produced, and the store that keeps a bounded
-// number of finished ones. Each job has its own mutex and a condition variable that streams
-// wait on.
+// number of finished ones (by count, estimated bytes and age) and, given a JobDatabase, writes
+// every accepted job and every state change to it before anyone can see the change. Each job has
+// its own mutex and a condition variable that streams wait on.
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -19,6 +21,7 @@
 #include "api/campaign_json.h"
 #include "experiment/campaign.h"
 #include "experiment/run_experiment.h"
+#include "server/job_database.h"
 
 namespace subfdc::server {
 
@@ -31,11 +34,19 @@ inline bool IsFinal(JobState s) {
 using Clock = std::chrono::system_clock;
 
 struct Job {
-  Job(std::string id, std::string kind) : id(std::move(id)), kind(std::move(kind)) {}
+  Job(std::string id, std::string kind, std::string request_body)
+      : id(std::move(id)), kind(std::move(kind)), request_body(std::move(request_body)) {}
   virtual ~Job() = default;
 
   const std::string id;
-  const std::string kind;  ///< "run" or "campaign".
+  const std::string kind;          ///< "run" or "campaign".
+  const std::string request_body;  ///< As posted (JSON text): what a restart parses again.
+  /// Loaded from the database at start: its result documents are stored, but the in-memory
+  /// result (samples, campaign runs) is regenerated only when a route needs it.
+  bool restored = false;
+  /// Held while a restored job's result is regenerated (server/restored_results.h), so it is
+  /// regenerated once. Taken before `mutex`, never inside it.
+  std::mutex regeneration;
   std::atomic<bool> cancel{false};
 
   mutable std::mutex mutex;
@@ -50,6 +61,11 @@ struct Job {
   virtual std::size_t MemoryBytes() const = 0;
   /// The status document; call with the mutex held.
   virtual nlohmann::json StatusJson() const = 0;
+  /// Turns the result into the documents the API serves from a finished job (kept after a
+  /// restart); called once, on the final transition, with the mutex held.
+  virtual void SealResults() = 0;
+  /// The row of the database; call with the mutex held.
+  virtual StoredJob ToStored() const;
 
  protected:
   nlohmann::json TimesJson() const;
@@ -57,7 +73,7 @@ struct Job {
 };
 
 struct RunJob : Job {
-  RunJob(std::string id, experiment::RunRequest request);
+  RunJob(std::string id, experiment::RunRequest request, std::string request_body);
   experiment::RunRequest request;
   nlohmann::json request_json;
   std::vector<std::string> group_names;
@@ -66,39 +82,78 @@ struct RunJob : Job {
   std::vector<std::string> block_lines;  ///< Each block's JSON, serialized, in block order.
   std::optional<detect::Detection> detection;
   std::shared_ptr<const experiment::RunResult> result;  ///< Once succeeded.
+  /// Sealed documents: RunSummaryToJson (succeeded only), RecordToJson (succeeded only) and
+  /// DetectionToJson; null before the final state.
+  nlohmann::json summary_json, record_json, detection_json;
 
   std::size_t MemoryBytes() const override;
   nlohmann::json StatusJson() const override;
+  void SealResults() override;
+  StoredJob ToStored() const override;
   /// The last item of a block stream: {type: end, state, blocks, detection, record, error}.
   nlohmann::json StreamEndJson() const;
 };
 
 struct CampaignJob : Job {
-  CampaignJob(std::string id, api::CampaignSpec spec, std::vector<experiment::PlannedRun> plan);
+  CampaignJob(std::string id, api::CampaignSpec spec, std::vector<experiment::PlannedRun> plan,
+              std::string request_body);
   api::CampaignSpec spec;
   nlohmann::json request_json;
   std::vector<experiment::PlannedRun> plan;  ///< Released when the campaign starts.
   std::size_t runs_total = 0;
   std::atomic<std::size_t> runs_done{0};
   std::shared_ptr<const experiment::CampaignResult> result;  ///< Once succeeded or cancelled.
+  /// Sealed documents: CampaignSummaryToJson (succeeded only), and the runs done as a JSON array
+  /// and as CSV (also partial ones, when cancelled or over the wall-time limit).
+  nlohmann::json summary_json;
+  bool has_records = false;
+  std::string records_json, records_csv;
 
   std::size_t MemoryBytes() const override;
   nlohmann::json StatusJson() const override;
+  void SealResults() override;
+  StoredJob ToStored() const override;
 };
+
+/// A block as its stream line ({type: block, ...}, api::BlockToJson), serialized; first updates
+/// `detection` to the first block that decided a fault (detect::BlockDetector's rule).
+std::string BlockLine(const detect::BlockResult& block, const std::vector<std::string>& group_names,
+                      std::optional<detect::Detection>* detection);
+
+/// A campaign's runs as the JSON array the records route serves (api::CampaignRunToJson each).
+std::string RecordsJson(const std::vector<experiment::CampaignRun>& runs);
 
 /// Called on every state change (logging, metrics); `from` is "" for a new job, `to` "" for a
 /// removed one.
 using TransitionListener =
     std::function<void(const Job& job, const std::string& from, const std::string& to)>;
+/// Called for every finished job the retention limits remove, with the limit that removed it:
+/// "count", "bytes" or "age".
+using EvictionListener = std::function<void(const Job& job, const std::string& reason)>;
+
+/// How many finished jobs the store keeps; the oldest finished go first, active jobs never.
+struct RetentionLimits {
+  std::size_t max_jobs = 64;
+  std::size_t max_bytes = std::size_t{1} << 30;  ///< Estimated (Job::MemoryBytes).
+  double max_age_s = 7 * 86400.0;                ///< Since the job finished.
+};
 
 class JobStore {
  public:
-  JobStore(std::size_t max_retained_jobs, std::size_t max_retained_bytes,
-           TransitionListener listener);
+  /// `database` (may be null: nothing is stored) must outlive the store.
+  JobStore(RetentionLimits limits, TransitionListener listener, JobDatabase* database = nullptr,
+           EvictionListener on_evicted = {});
 
-  std::shared_ptr<RunJob> AddRun(experiment::RunRequest request);
+  /// Loads the database's jobs; those that were queued or running when the last server stopped
+  /// become failed, "interrupted by restart". Returns how many were interrupted. Call once,
+  /// before any job is added.
+  int Restore();
+
+  /// `request_body` is the request as posted (kept for a restart).
+  std::shared_ptr<RunJob> AddRun(experiment::RunRequest request, std::string request_body = "{}");
   std::shared_ptr<CampaignJob> AddCampaign(api::CampaignSpec spec,
-                                           std::vector<experiment::PlannedRun> plan);
+                                           std::vector<experiment::PlannedRun> plan,
+                                           std::string request_body = "{}");
   std::shared_ptr<Job> Find(const std::string& id) const;
   /// Newest first.
   std::vector<std::shared_ptr<Job>> List(const std::string& kind) const;
@@ -112,21 +167,31 @@ class JobStore {
   void Transition(Job& job, JobState to, const std::string& error = "");
   /// Transition only if the job is in state `from` (atomically); returns whether it was.
   bool TransitionFrom(Job& job, JobState from, JobState to, const std::string& error = "");
-  /// Re-applies the retention limits (after a job grew, e.g. a cached plot).
+  /// Re-applies the retention limits (after a job grew, e.g. a cached plot; and periodically, as
+  /// jobs age).
   void Enforce();
+
+  JobDatabase* database() const { return database_; }
 
   /// Asks every active job to stop.
   void CancelAll();
   std::size_t CountActive() const;
 
  private:
+  /// Writes the job's row (with its mutex held, so a state is on disk before it is visible to
+  /// other threads); a failure is logged, and the job goes on in memory.
+  void Persist(const Job& job);
+  void Insert(const std::shared_ptr<Job>& job);
+  void Unstore(const std::string& id);
+
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Job>> jobs_;
   std::vector<std::string> order_;  ///< Ids, oldest first.
   std::uint64_t next_run_ = 1, next_campaign_ = 1;
-  std::size_t max_retained_jobs_;
-  std::size_t max_retained_bytes_;
+  RetentionLimits limits_;
   TransitionListener listener_;
+  JobDatabase* database_;
+  EvictionListener on_evicted_;
 };
 
 }  // namespace subfdc::server

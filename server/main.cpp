@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "server/app.h"  // includes httplib.h after Eigen
@@ -75,7 +76,18 @@ int main(int argc, char** argv) {
   sigaddset(&stop_signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
-  subfdc::server::App app(options);
+  std::unique_ptr<subfdc::server::App> owned_app;
+  try {
+    owned_app = std::make_unique<subfdc::server::App>(options);
+  } catch (const subfdc::server::StorageError& e) {
+    LogEvent("error", {{"what", e.what()}});
+    return 1;
+  }
+  subfdc::server::App& app = *owned_app;
+  LogEvent("restored", {{"data_dir", options.data_dir},
+                        {"persist", options.persist},
+                        {"jobs", app.store.List("run").size() + app.store.List("campaign").size()},
+                        {"interrupted", app.interrupted_jobs}});
   httplib::Server server;
   const int http_threads = options.http_threads;
   server.new_task_queue = [http_threads] { return new httplib::ThreadPool(http_threads); };
@@ -115,6 +127,7 @@ int main(int argc, char** argv) {
                          {"max_campaign_runs", options.max_campaign_runs},
                          {"max_retained_jobs", options.max_retained_jobs},
                          {"max_retained_bytes", options.max_retained_bytes},
+                         {"max_retained_age_s", options.max_retained_age_s},
                          {"token", !options.access.token.empty()},  // whether, never which
                          {"protect_reads", options.access.protect_reads},
                          {"cors_origins", options.access.cors_origins},

@@ -17,6 +17,15 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                .Name("subfdc_jobs")
                .Help("Jobs retained by the server, by kind and state")
                .Register(*registry_);
+  evictions_ = &prometheus::BuildCounter()
+                    .Name("subfdc_jobs_evicted_total")
+                    .Help("Finished jobs removed by a retention limit, by kind and limit")
+                    .Register(*registry_);
+  interrupted_ = &prometheus::BuildCounter()
+                      .Name("subfdc_jobs_interrupted_total")
+                      .Help("Jobs queued or running when the last server stopped, now failed")
+                      .Register(*registry_)
+                      .Add({});
   run_seconds_ = &prometheus::BuildHistogram()
                       .Name("subfdc_run_duration_seconds")
                       .Help("Wall time of finished runs and campaigns")
@@ -49,6 +58,14 @@ void Metrics::JobTransition(const std::string& kind, const std::string& from,
                             const std::string& to) {
   if (!from.empty()) jobs_->Add({{"kind", kind}, {"state", from}}).Decrement();
   if (!to.empty()) jobs_->Add({{"kind", kind}, {"state", to}}).Increment();
+}
+
+void Metrics::CountEviction(const std::string& kind, const std::string& reason) {
+  evictions_->Add({{"kind", kind}, {"reason", reason}}).Increment();
+}
+
+void Metrics::CountInterrupted(double n) {
+  interrupted_->Increment(n);
 }
 
 void Metrics::ObserveRunSeconds(double seconds) {

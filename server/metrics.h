@@ -22,6 +22,10 @@ class Metrics {
   /// Moves one job of `kind` ("run", "campaign", "monitor") from state `from` ("" for a new one)
   /// to `to` ("" when it is removed).
   void JobTransition(const std::string& kind, const std::string& from, const std::string& to);
+  /// A finished job removed by a retention limit ("count", "bytes", "age").
+  void CountEviction(const std::string& kind, const std::string& reason);
+  /// Jobs found queued or running at start and marked failed.
+  void CountInterrupted(double n);
   void ObserveRunSeconds(double seconds);
   void SetQueueLength(double n);
   void SetOpenStreams(double n);
@@ -34,6 +38,8 @@ class Metrics {
   prometheus::Family<prometheus::Counter>* requests_;
   prometheus::Family<prometheus::Histogram>* request_seconds_;
   prometheus::Family<prometheus::Gauge>* jobs_;
+  prometheus::Family<prometheus::Counter>* evictions_;
+  prometheus::Counter* interrupted_;
   prometheus::Histogram* run_seconds_;
   prometheus::Gauge* queue_length_;
   prometheus::Gauge* open_streams_;

@@ -101,6 +101,8 @@ const std::vector<Option>& Options() {
        SUBFDC_INT("max-retained-jobs", max_retained_jobs, 1, 1000000)},
       {"max-retained-bytes", "estimated memory of finished jobs kept (1073741824)",
        SUBFDC_INT("max-retained-bytes", max_retained_bytes, 1 << 20, 1LL << 40)},
+      {"max-retained-age-s", "finished jobs older than this are removed, s (604800)",
+       SUBFDC_NUM("max-retained-age-s", max_retained_age_s, 0.1, 1e9)},
       {"max-streams", "open block streams; more gets 429 (8)",
        SUBFDC_INT("max-streams", max_streams, 1, 1000)},
       {"max-job-wall-s", "wall time a run or campaign may take; then it fails, s (600)",
@@ -128,8 +130,16 @@ const std::vector<Option>& Options() {
        SUBFDC_NUM("write-timeout-s", write_timeout_s, 0.05, 3600.0)},
       {"keep-alive-timeout-s", "idle time of a kept-alive connection, s (2)",
        SUBFDC_NUM("keep-alive-timeout-s", keep_alive_timeout_s, 0.05, 3600.0)},
-      {"data-dir", "scratch directory ($TMPDIR/subfdc-server)",
-       [](ServerOptions& o, const std::string& v) { o.data_dir = v; }},
+      {"data-dir", "jobs database, plot files, shader cache ($TMPDIR/subfdc-server)",
+       [](ServerOptions& o, const std::string& v) {
+         if (v.empty()) Bad("data-dir", v, "must not be empty");
+         o.data_dir = v;
+       }},
+      {"persist", "on or off; off keeps jobs in memory only, lost at exit (on)",
+       [](ServerOptions& o, const std::string& v) {
+         if (v != "on" && v != "off") Bad("persist", v, "must be on or off");
+         o.persist = v == "on";
+       }},
   };
   return options;
 }

@@ -23,12 +23,16 @@ struct ServerOptions {
   std::size_t max_queued_jobs = 16;
   std::size_t max_retained_jobs = 64;            ///< Finished jobs kept; the oldest go first.
   std::size_t max_retained_bytes = 1024u << 20;  ///< Estimated memory of the finished jobs kept.
+  double max_retained_age_s = 7 * 86400.0;       ///< Finished jobs older than this are removed.
   std::size_t max_streams = 8;                   ///< Open block streams at once.
   double max_job_wall_s = 600.0;    ///< Wall time a run or campaign may take before it fails.
   double shutdown_grace_s = 10.0;   ///< After SIGTERM, running jobs may finish this long.
   double monitor_timeout_s = 60.0;  ///< Longest wait for a /v1/monitor computation.
-  bool render = true;    ///< --render off: plots answer 503 (e.g. a host without OSMesa).
-  std::string data_dir;  ///< Scratch (the Mesa shader cache); default $TMPDIR/subfdc-server.
+  bool render = true;  ///< --render off: plots answer 503 (e.g. a host without OSMesa).
+  /// Where jobs are kept (jobs.sqlite3, artifacts/) and the Mesa shader cache; default
+  /// $TMPDIR/subfdc-server (give a lasting folder: /tmp may be emptied at boot).
+  std::string data_dir;
+  bool persist = true;  ///< --persist off: jobs live in memory only and die with the process.
   /// Token (from --token-file or SUBFDC_TOKEN; never a plain option, which `ps` would show),
   /// --protect-reads, and the --cors-origin list (default "*" without a token, none with one).
   AccessPolicy access;

@@ -41,7 +41,7 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
     SendRequestError(res, e, req.path);
     return;
   }
-  auto job = app.store.AddCampaign(std::move(spec), std::move(plan));
+  auto job = app.store.AddCampaign(std::move(spec), std::move(plan), body->dump());
   const int threads = app.options.campaign_threads;
   const bool queued = app.pool.TrySubmit(
       {[job, threads, &app] {
@@ -61,12 +61,6 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
   }
   res.set_header("Location", "/v1/campaigns/" + job->id);
   SendJson(res, 201, LockedStatus(*job));
-}
-
-std::shared_ptr<const experiment::CampaignResult> ResultOf(CampaignJob& job, bool succeeded_only) {
-  std::lock_guard<std::mutex> lock(job.mutex);
-  if (succeeded_only && job.state != JobState::kSucceeded) return nullptr;
-  return job.result;
 }
 
 }  // namespace
@@ -100,43 +94,54 @@ void RegisterCampaignRoutes(httplib::Server& server, App& app) {
                   req.path);
       return;
     }
-    const auto result = ResultOf(*job, false);
     bool partial = true;  // cancelled, or failed over max_job_wall_s: the runs done so far
+    bool has_records = false;
+    std::string records;
     {
       std::lock_guard<std::mutex> lock(job->mutex);
       partial = job->state != JobState::kSucceeded;
+      has_records = job->has_records;
+      if (has_records) records = csv ? job->records_csv : job->records_json;
     }
-    if (!result) {
+    if (!has_records) {
       SendProblem(res, 409, "the campaign has not finished; records exist once it has", {}, 0,
                   req.path);
       return;
     }
     if (csv) {
       res.set_header("X-Subfdc-Partial", partial ? "true" : "false");
-      res.set_content(api::CampaignRunsToCsv(result->runs), "text/csv; charset=utf-8");
+      res.set_content(records, "text/csv; charset=utf-8");
     } else {
-      nlohmann::json runs = nlohmann::json::array();
-      for (const auto& r : result->runs) runs.push_back(api::CampaignRunToJson(r));
-      SendJson(res, 200, {{"runs", runs}, {"partial", partial}});
+      // The sealed array as it is, not parsed and dumped again (a 2,500-run campaign is ~1 MB).
+      res.status = 200;
+      res.set_content("{\"runs\":" + records + ",\"partial\":" + (partial ? "true" : "false") + "}",
+                      "application/json");
     }
   });
   server.Get(R"(/v1/campaigns/([^/]+)/summary)",
              [&app](const httplib::Request& req, httplib::Response& res) {
                auto job = FindCampaign(app, req, res);
                if (!job) return;
-               const auto result = ResultOf(*job, true);
-               if (!result) {
+               nlohmann::json summary;
+               {
+                 std::lock_guard<std::mutex> lock(job->mutex);
+                 summary = job->summary_json;
+               }
+               if (summary.is_null()) {
                  SendProblem(res, 409, "the campaign has not succeeded (yet)", {}, 0, req.path);
                  return;
                }
-               SendJson(res, 200, api::CampaignSummaryToJson(result->summary));
+               SendJson(res, 200, summary);
              });
-  server.Get(R"(/v1/campaigns/([^/]+)/plots/([^/]+))", [&app](const httplib::Request& req,
-                                                              httplib::Response& res) {
-    if (auto job = FindCampaign(app, req, res)) {
-      ServePlot(req, res, app, [&] { return CampaignPlot(*job, req.matches[2], app.renderers); });
-    }
-  });
+  server.Get(R"(/v1/campaigns/([^/]+)/plots/([^/]+))",
+             [&app](const httplib::Request& req, httplib::Response& res) {
+               if (auto job = FindCampaign(app, req, res)) {
+                 ServePlot(req, res, app, [&] {
+                   return CampaignPlot(*job, req.matches[2], app.renderers, app.store.database(),
+                                       app.options.campaign_threads);
+                 });
+               }
+             });
 }
 
 }  // namespace subfdc::server

@@ -10,6 +10,7 @@
 #include "server/job_lookup.h"
 #include "server/job_runner.h"
 #include "server/request_params.h"
+#include "server/restored_results.h"
 
 namespace subfdc::server {
 
@@ -43,7 +44,7 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
         req.path);
     return;
   }
-  auto job = app.store.AddRun(std::move(request));
+  auto job = app.store.AddRun(std::move(request), body->dump());
   const bool queued = app.pool.TrySubmit(
       {[job, &app] { ExecuteRun(*job, app.options.max_job_wall_s, app.store, app.metrics); },
        [job, &app] {
@@ -96,9 +97,11 @@ void Samples(const httplib::Request& req, httplib::Response& res, RunJob& job) {
     return;
   }
   std::shared_ptr<const experiment::RunResult> result;
-  {
-    std::lock_guard<std::mutex> lock(job.mutex);
-    result = job.result;
+  try {
+    result = RunResultOf(job);
+  } catch (const RegenerationError& e) {
+    SendProblem(res, 500, e.what(), {}, 0, req.path);
+    return;
   }
   if (!result) {
     SendProblem(res, 409, "the run has not succeeded (yet); samples exist once it has", {}, 0,
@@ -132,6 +135,8 @@ void ServePlot(const httplib::Request& req, httplib::Response& res, App& app,
   } catch (const render::ContextError& e) {
     SendProblem(res, 503, std::string("no OpenGL context for rendering: ") + e.what(), {},
                 kRetryAfterS, req.path);
+  } catch (const RegenerationError& e) {
+    SendProblem(res, 500, e.what(), {}, 0, req.path);
   }
 }
 
@@ -158,12 +163,14 @@ void RegisterRunRoutes(httplib::Server& server, App& app) {
              [&app](const httplib::Request& req, httplib::Response& res) {
                if (auto job = FindRun(app, req, res)) Samples(req, res, *job);
              });
-  server.Get(R"(/v1/runs/([^/]+)/plots/([^/]+))", [&app](const httplib::Request& req,
-                                                         httplib::Response& res) {
-    if (auto job = FindRun(app, req, res)) {
-      ServePlot(req, res, app, [&] { return RunPlot(*job, req.matches[2], app.renderers); });
-    }
-  });
+  server.Get(R"(/v1/runs/([^/]+)/plots/([^/]+))",
+             [&app](const httplib::Request& req, httplib::Response& res) {
+               if (auto job = FindRun(app, req, res)) {
+                 ServePlot(req, res, app, [&] {
+                   return RunPlot(*job, req.matches[2], app.renderers, app.store.database());
+                 });
+               }
+             });
 }
 
 }  // namespace subfdc::server

@@ -12,11 +12,14 @@ usage: tests/load/load_test.py [--server build/bin/subfdc-server] [--duration 60
        [--connections 256] [--submit-interval 0.5] [-- extra server options]
 """
 import argparse
+import atexit
 import json
 import os
+import shutil
 import socket
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import urllib.error
@@ -69,7 +72,11 @@ def main():
     port = free_port()
     base = f"http://127.0.0.1:{port}"
     log = open(os.path.join(os.environ.get("TMPDIR", "/tmp"), f"subfdc-load-{port}.log"), "w")
-    server = subprocess.Popen([a.server, "--port", str(port), *a.server_args],
+    # A data directory of its own (the jobs database), removed at the end.
+    data_dir = tempfile.mkdtemp(prefix="subfdc-load-")
+    atexit.register(shutil.rmtree, data_dir, True)
+    server = subprocess.Popen([a.server, "--port", str(port), "--data-dir", data_dir,
+                               *a.server_args],
                               stdout=subprocess.DEVNULL, stderr=log)
     try:
         for _ in range(200):

@@ -101,7 +101,7 @@ TEST(WorkerPool, CancelsRunningTasksAfterTheGraceTime) {
 
 TEST(JobStore, KeepsAtMostTheRetainedFinishedJobsOldestFirst) {
   std::vector<std::string> removed;
-  JobStore store(2, std::size_t{1} << 30,
+  JobStore store({2, std::size_t{1} << 30},
                  [&](const Job& job, const std::string&, const std::string& to) {
                    if (to.empty()) removed.push_back(job.id);
                  });
@@ -125,7 +125,7 @@ TEST(JobStore, KeepsAtMostTheRetainedFinishedJobsOldestFirst) {
 
 TEST(JobStore, EvictsFinishedJobsBeyondTheRetainedBytes) {
   std::vector<std::string> removed;
-  JobStore store(100, 1, [&](const Job& job, const std::string&, const std::string& to) {
+  JobStore store({100, 1}, [&](const Job& job, const std::string&, const std::string& to) {
     if (to.empty()) removed.push_back(job.id);
   });
   auto a = store.AddRun(experiment::PaperRunRequest());

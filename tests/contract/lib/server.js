@@ -1,6 +1,8 @@
 // Starts subfdc-server on a free loopback port and stops it with SIGTERM.
 import { spawn } from 'node:child_process';
+import fs from 'node:fs';
 import net from 'node:net';
+import os from 'node:os';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -22,10 +24,20 @@ export function freePort() {
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
+/// A fresh data directory (jobs database, plot files), removed when the test process exits.
+export function freshDataDir() {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'subfdc-test-'));
+  process.once('exit', () => fs.rmSync(dir, { recursive: true, force: true }));
+  return dir;
+}
+
 /// Starts the server with extra arguments and environment; resolves once /healthz answers.
-export async function startServer(args = [], env = {}) {
-  const port = await freePort();
-  const proc = spawn(serverBinary, ['--port', String(port), ...args], {
+/// Each server gets a data directory of its own unless `args` name one (--data-dir), so servers
+/// of parallel tests never share a database. `port` reuses a port (a restart).
+export async function startServer(args = [], env = {}, port = undefined) {
+  port ??= await freePort();
+  const dataDir = args.includes('--data-dir') ? [] : ['--data-dir', freshDataDir()];
+  const proc = spawn(serverBinary, ['--port', String(port), ...dataDir, ...args], {
     stdio: ['ignore', 'ignore', 'pipe'],
     env: { ...process.env, ...env },
   });
@@ -37,7 +49,8 @@ export async function startServer(args = [], env = {}) {
     buffered = lines.pop();
     logs.push(...lines.filter((l) => l.length > 0));
   });
-  const exited = new Promise((resolve) => proc.once('exit', (code, signal) => resolve({ code, signal })));
+  // 'close', not 'exit': by then stderr is read to its end, so `logs` holds the last words.
+  const exited = new Promise((resolve) => proc.once('close', (code, signal) => resolve({ code, signal })));
   const base = `http://127.0.0.1:${port}`;
   for (let i = 0; i < 200; ++i) {
     try {
@@ -46,7 +59,10 @@ export async function startServer(args = [], env = {}) {
     } catch {
       // not listening yet
     }
-    if (proc.exitCode !== null) throw new Error(`server exited early: ${logs.join('\n')}`);
+    if (proc.exitCode !== null) {
+      await exited;
+      throw new Error(`server exited early: ${logs.join('\n')}`);
+    }
     await sleep(50);
   }
   return {
@@ -55,6 +71,11 @@ export async function startServer(args = [], env = {}) {
     proc,
     logs,
     exited,
+    /// SIGKILL, as a crash would; resolves to {code, signal}.
+    async kill() {
+      if (proc.exitCode === null) proc.kill('SIGKILL');
+      return exited;
+    },
     /// SIGTERM; resolves to {code, signal, seconds}.
     async stop() {
       const start = Date.now();
