@@ -92,6 +92,9 @@ int main(int argc, char** argv) {
   const int http_threads = options.http_threads;
   server.new_task_queue = [http_threads] { return new httplib::ThreadPool(http_threads); };
   const auto micros = [](double s) { return std::chrono::microseconds(std::llround(s * 1e6)); };
+  // Streams write one small chunk per block: without TCP_NODELAY, Nagle holds each chunk until
+  // the client's delayed ACK (40 ms on Linux) arrives.
+  server.set_tcp_nodelay(true);
   server.set_read_timeout(micros(options.read_timeout_s));
   server.set_write_timeout(micros(options.write_timeout_s));
   server.set_keep_alive_timeout(
