@@ -75,6 +75,11 @@ std::string ReadTokenFile(const std::string& path) {
   }
 #define SUBFDC_NUM(name, field, lo, hi) \
   [](ServerOptions& o, const std::string& v) { o.field = Number(name, v, lo, hi); }
+#define SUBFDC_ON_OFF(name, field)                                  \
+  [](ServerOptions& o, const std::string& v) {                      \
+    if (v != "on" && v != "off") Bad(name, v, "must be on or off"); \
+    o.field = v == "on";                                            \
+  }
 
 const std::vector<Option>& Options() {
   static const std::vector<Option> options = {
@@ -112,10 +117,7 @@ const std::vector<Option>& Options() {
       {"monitor-timeout-s", "longest /v1/monitor computation, s (60)",
        SUBFDC_NUM("monitor-timeout-s", monitor_timeout_s, 0.1, 3600.0)},
       {"render", "on or off; off answers plot requests with 503 (on)",
-       [](ServerOptions& o, const std::string& v) {
-         if (v != "on" && v != "off") Bad("render", v, "must be on or off");
-         o.render = v == "on";
-       }},
+       SUBFDC_ON_OFF("render", render)},
       {"token-file", "file holding the bearer token POST/DELETE need (none; or SUBFDC_TOKEN)",
        [](ServerOptions& o, const std::string& v) { o.access.token = ReadTokenFile(v); }},
       {"cors-origin", "allowed CORS origin, repeatable; * = any (* without a token, none with)",
@@ -136,16 +138,14 @@ const std::vector<Option>& Options() {
          o.data_dir = v;
        }},
       {"persist", "on or off; off keeps jobs in memory only, lost at exit (on)",
-       [](ServerOptions& o, const std::string& v) {
-         if (v != "on" && v != "off") Bad("persist", v, "must be on or off");
-         o.persist = v == "on";
-       }},
+       SUBFDC_ON_OFF("persist", persist)},
   };
   return options;
 }
 
 #undef SUBFDC_INT
 #undef SUBFDC_NUM
+#undef SUBFDC_ON_OFF
 
 std::string EnvName(const std::string& option) {
   std::string env = "SUBFDC_";
