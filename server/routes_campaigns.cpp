@@ -8,6 +8,7 @@
 #include "server/http_util.h"
 #include "server/job_lookup.h"
 #include "server/job_runner.h"
+#include "server/job_submission.h"
 #include "server/request_params.h"
 
 namespace subfdc::server {
@@ -20,10 +21,7 @@ std::shared_ptr<CampaignJob> FindCampaign(App& app, const httplib::Request& req,
 }
 
 void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& app) {
-  if (app.stopping) {
-    SendProblem(res, 503, "the server is stopping", {}, kRetryAfterS, req.path);
-    return;
-  }
+  if (RefusedWhileStopping(app, req, res)) return;
   const auto body = ReadJsonBody(req, res);
   if (!body) return;
   api::CampaignSpec spec;
@@ -43,24 +41,12 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
   }
   auto job = app.store.AddCampaign(std::move(spec), std::move(plan), body->dump());
   const int threads = app.options.campaign_threads;
-  const bool queued = app.pool.TrySubmit(
-      {[job, threads, &app] {
-         ExecuteCampaign(*job, threads, app.options.max_job_wall_s, app.store, app.metrics);
-       },
-       [job, &app] {
-         app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
-                                  "the server stopped");
-       }});
-  if (!queued) {
-    app.store.Discard(job->id);
-    SendProblem(res, 429,
-                "the job queue is full (max_queued_jobs = " +
-                    std::to_string(app.options.max_queued_jobs) + "); retry later",
-                {}, kRetryAfterS, req.path);
-    return;
-  }
-  res.set_header("Location", "/v1/campaigns/" + job->id);
-  SendJson(res, 201, LockedStatus(*job));
+  QueueJob(
+      app, job,
+      [job, threads, &app] {
+        ExecuteCampaign(*job, threads, app.options.max_job_wall_s, app.store, app.metrics);
+      },
+      "/v1/campaigns", req, res);
 }
 
 }  // namespace

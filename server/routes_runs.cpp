@@ -9,6 +9,7 @@
 #include "server/http_util.h"
 #include "server/job_lookup.h"
 #include "server/job_runner.h"
+#include "server/job_submission.h"
 #include "server/request_params.h"
 #include "server/restored_results.h"
 
@@ -21,10 +22,7 @@ std::shared_ptr<RunJob> FindRun(App& app, const httplib::Request& req, httplib::
 }
 
 void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
-  if (app.stopping) {
-    SendProblem(res, 503, "the server is stopping", {}, kRetryAfterS, req.path);
-    return;
-  }
+  if (RefusedWhileStopping(app, req, res)) return;
   const auto body = ReadJsonBody(req, res);
   if (!body) return;
   experiment::RunRequest request;
@@ -45,23 +43,10 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
     return;
   }
   auto job = app.store.AddRun(std::move(request), body->dump());
-  const bool queued = app.pool.TrySubmit(
-      {[job, &app] { ExecuteRun(*job, app.options.max_job_wall_s, app.store, app.metrics); },
-       [job, &app] {
-         app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
-                                  "the server stopped");
-       }});
-  if (!queued) {
-    app.store.Discard(job->id);
-    SendProblem(res, 429,
-                "the job queue is full (max_queued_jobs = " +
-                    std::to_string(app.options.max_queued_jobs) + "); retry later",
-                {}, kRetryAfterS, req.path);
-    return;
-  }
-  app.metrics.SetQueueLength(static_cast<double>(app.pool.queued()));
-  res.set_header("Location", "/v1/runs/" + job->id);
-  SendJson(res, 201, LockedStatus(*job));
+  QueueJob(
+      app, job,
+      [job, &app] { ExecuteRun(*job, app.options.max_job_wall_s, app.store, app.metrics); },
+      "/v1/runs", req, res);
 }
 
 }  // namespace

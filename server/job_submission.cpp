@@ -1,0 +1,34 @@
+#include "server/job_submission.h"
+
+#include "server/http_util.h"
+#include "server/job_lookup.h"
+
+namespace subfdc::server {
+
+bool RefusedWhileStopping(App& app, const httplib::Request& req, httplib::Response& res) {
+  if (!app.stopping) return false;
+  SendProblem(res, 503, "the server is stopping", {}, kRetryAfterS, req.path);
+  return true;
+}
+
+void QueueJob(App& app, const std::shared_ptr<Job>& job, std::function<void()> work,
+              const std::string& collection, const httplib::Request& req, httplib::Response& res) {
+  const bool queued =
+      app.pool.TrySubmit({std::move(work), [job, &app] {
+                            app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
+                                                     "the server stopped");
+                          }});
+  if (!queued) {
+    app.store.Discard(job->id);
+    SendProblem(res, 429,
+                "the job queue is full (max_queued_jobs = " +
+                    std::to_string(app.options.max_queued_jobs) + "); retry later",
+                {}, kRetryAfterS, req.path);
+    return;
+  }
+  app.metrics.SetQueueLength(static_cast<double>(app.pool.queued()));
+  res.set_header("Location", collection + "/" + job->id);
+  SendJson(res, 201, LockedStatus(*job));
+}
+
+}  // namespace subfdc::server

@@ -1,0 +1,23 @@
+#pragma once
+// Queuing a job a route accepted, shared by POST /v1/runs and POST /v1/campaigns: 503 while the
+// server stops, the worker pool's bounded queue (429 with Retry-After when full, the job
+// forgotten), 201 with Location and the status once queued.
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "server/app.h"
+
+namespace subfdc::server {
+
+/// True after answering 503 when the server is stopping (nothing new is accepted).
+bool RefusedWhileStopping(App& app, const httplib::Request& req, httplib::Response& res);
+
+/// Queues `work` for `job` (which the store holds, queued) and answers 201 with Location
+/// `collection`/<id>, or 429 when the queue is full. If the pool shuts down before a worker
+/// takes it, the job ends cancelled, "the server stopped".
+void QueueJob(App& app, const std::shared_ptr<Job>& job, std::function<void()> work,
+              const std::string& collection, const httplib::Request& req, httplib::Response& res);
+
+}  // namespace subfdc::server
