@@ -59,22 +59,7 @@ Eigen::MatrixXd ReadMatrix(FieldReader& r, const char* key, std::size_t n_column
 void ReadMonitorDetector(FieldReader r, const std::vector<std::string>& columns,
                          detect::DetectorConfig* config) {
   r.Integer("n_obsv", 2, kMaxNObsv, &config->n_obsv);
-  if (r.Has("n_var") && r.Has("parallel_analysis")) {
-    r.Problem(r.PointerTo("parallel_analysis"), nullptr,
-              "give either n_var or parallel_analysis, not both");
-  }
-  if (r.Has("parallel_analysis")) {
-    FieldReader pa = r.Object("parallel_analysis");
-    detect::ParallelAnalysis analysis;
-    pa.Integer("matrices", 1, kMaxParallelAnalysisMatrices, &analysis.num_matrices);
-    pa.Unsigned("seed", kMaxSeed, &analysis.seed);
-    config->components = analysis;
-  } else {
-    int n_var = 2;
-    r.Integer("n_var", 1, static_cast<long long>(kMaxMonitorColumns), &n_var);
-    config->components = detect::FixedComponents{n_var};
-  }
-  r.Get("n_var");
+  config->components = ReadComponents(r, 2, static_cast<long long>(kMaxMonitorColumns));
   r.Number("alpha", 1.0, kAlpha, &config->alpha);
   if (!r.Has("groups")) r.Problem(r.PointerTo("groups"), nullptr, "is required");
   if (const json* groups = r.Array("groups", 1, kMaxGroups)) {

@@ -227,25 +227,11 @@ void ReadGroups(FieldReader& r, experiment::DetectorSettings* d) {
 
 void ReadDetector(FieldReader r, experiment::DetectorSettings* d) {
   r.Integer("n_obsv", 2, kMaxNObsv, &d->n_obsv);
-  if (r.Has("n_var") && r.Has("parallel_analysis")) {
-    r.Problem(r.PointerTo("parallel_analysis"), nullptr,
-              "give either n_var or parallel_analysis, not both");
+  int n_var = 2;
+  if (const auto* fixed = std::get_if<detect::FixedComponents>(&d->components)) {
+    n_var = fixed->n_var;
   }
-  if (r.Has("parallel_analysis")) {
-    FieldReader pa = r.Object("parallel_analysis");
-    detect::ParallelAnalysis analysis;
-    pa.Integer("matrices", 1, kMaxParallelAnalysisMatrices, &analysis.num_matrices);
-    pa.Unsigned("seed", kMaxSeed, &analysis.seed);
-    d->components = analysis;
-  } else {
-    int n_var = 2;
-    if (const auto* fixed = std::get_if<detect::FixedComponents>(&d->components)) {
-      n_var = fixed->n_var;
-    }
-    r.Integer("n_var", 1, sim::kMeasuredVariableCount, &n_var);
-    d->components = detect::FixedComponents{n_var};
-  }
-  r.Get("n_var");
+  d->components = ReadComponents(r, n_var, sim::kMeasuredVariableCount);
   r.Number("alpha", kOne, kAlpha, &d->alpha);
   ReadGroups(r, d);
   FieldReader floor = r.Object("std_floor");
@@ -352,6 +338,23 @@ bool ValidateDomain(const experiment::RunRequest& request, const std::string& po
     problems->push_back({pointer + at, nullptr, message});
     return false;
   }
+}
+
+detect::ComponentSelection ReadComponents(FieldReader& r, int n_var, long long max_n_var) {
+  if (r.Has("n_var") && r.Has("parallel_analysis")) {
+    r.Problem(r.PointerTo("parallel_analysis"), nullptr,
+              "give either n_var or parallel_analysis, not both");
+  }
+  r.Get("n_var");  // read (so not "unknown") even when parallel_analysis wins
+  if (r.Has("parallel_analysis")) {
+    FieldReader pa = r.Object("parallel_analysis");
+    detect::ParallelAnalysis analysis;
+    pa.Integer("matrices", 1, kMaxParallelAnalysisMatrices, &analysis.num_matrices);
+    pa.Unsigned("seed", kMaxSeed, &analysis.seed);
+    return analysis;
+  }
+  r.Integer("n_var", 1, max_n_var, &n_var);
+  return detect::FixedComponents{n_var};
 }
 
 experiment::RunRequest ParseRunRequest(const json& doc, const std::string& pointer,

@@ -42,6 +42,11 @@ bool ValidateDomain(const experiment::RunRequest& request, const std::string& po
 /// "DetectorConfig.groups[1].columns = ..." -> "/detector/groups/1/variables". "" when unknown.
 std::string DomainMessagePointer(const std::string& message);
 
+class FieldReader;
+/// The detector's retained components: "n_var" (`n_var` when absent, 1 to `max_n_var`) or
+/// "parallel_analysis" {matrices, seed}, not both. Shared by run requests and /v1/monitor.
+detect::ComponentSelection ReadComponents(FieldReader& r, int n_var, long long max_n_var);
+
 /// The full document of a request, every field spelled out. ParseRunRequest(ToJson(r)) == r for
 /// every r that ToJson produced from a parsed document (wire values round to 12 digits).
 nlohmann::json ToJson(const experiment::RunRequest& request);

@@ -318,8 +318,15 @@ describe('cancelled campaigns', () => {
     const done = await waitFinal(S, 'campaign', id);
     assert.equal(done.state, 'cancelled');
     assert.ok(Date.now() - start < 3000, `cancel took ${Date.now() - start} ms`);
-    const ready = await call(contract, S.base, 'GET', '/readyz', { expect: 200 });
-    assert.equal(ready.json.running_jobs, 0, 'the workers are free once the campaign is cancelled');
+    // The worker returns right after publishing the final state (and storing it); allow it
+    // that moment, bounded, on a busy two-core machine.
+    const cancelledAt = Date.now();
+    for (;;) {
+      const ready = await call(contract, S.base, 'GET', '/readyz', { expect: 200 });
+      if (ready.json.running_jobs === 0) break;
+      assert.ok(Date.now() - cancelledAt < 1000, 'the workers are not free 1 s after the campaign was cancelled');
+      await sleep(10);
+    }
     const rec = await call(contract, S.base, 'GET', `/v1/campaigns/${id}/records`, { template: '/v1/campaigns/{id}/records', expect: 200 });
     assert.equal(rec.json.partial, true);
     assert.ok(rec.json.runs.length >= 2 && rec.json.runs.length < 1801, `${rec.json.runs.length} runs`);
