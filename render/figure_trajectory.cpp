@@ -88,20 +88,7 @@ TrajectoryLayout LayoutTrajectory(const Font& font, const TrajectoryFigureData& 
   l.north_ft = NiceAxis(n0, n1, 5, 0.0, true);
   l.up_ft = NiceAxis(u0, u1, 4, 0.0, true);
 
-  double top = pad * 1.5;
-  if (!d.title.empty()) {
-    PlacedText title = PlaceText(font,
-                                 {d.title,
-                                  {W / 2, top},
-                                  HAlign::kCenter,
-                                  VAlign::kTop,
-                                  type.title_px,
-                                  palette::kText,
-                                  false},
-                                 TextRole::kTitle);
-    top = title.bounds.bottom() + pad;
-    l.frame.texts.push_back(std::move(title));
-  }
+  double top = PlaceFigureTitle(font, type, d.title, W, pad * 1.5, l.frame);
   std::vector<LegendEntry> legend = {
       {"basis", palette::kBasis, true, 4.0, {}, std::nullopt, false}};
   if (!d.real.empty())

@@ -21,6 +21,23 @@ PlacedText PlaceText(const Font& font, TextItem item, TextRole role) {
   return {std::move(item), bounds, role};
 }
 
+double PlaceFigureTitle(const Font& font, const Typography& type, const std::string& title,
+                        double width_px, double top, FigureLayout& layout) {
+  if (title.empty()) return top;
+  PlacedText placed = PlaceText(font,
+                                {title,
+                                 {width_px / 2, top},
+                                 HAlign::kCenter,
+                                 VAlign::kTop,
+                                 type.title_px,
+                                 palette::kText,
+                                 false},
+                                TextRole::kTitle);
+  const double below = placed.bounds.bottom() + type.pad_px;
+  layout.texts.push_back(std::move(placed));
+  return below;
+}
+
 namespace {
 
 PlacedText Place(const Font& font, TextItem item, TextRole role) {
@@ -149,20 +166,7 @@ FigureLayout LayoutFigure2D(const Font& font, const RenderOptions& options,
   layout.height_px = options.height_px;
   layout.density = s;
 
-  double top = pad * 1.5;
-  if (!spec.title.empty()) {
-    PlacedText title = Place(font,
-                             {spec.title,
-                              {W / 2, top},
-                              HAlign::kCenter,
-                              VAlign::kTop,
-                              type.title_px,
-                              palette::kText,
-                              false},
-                             TextRole::kTitle);
-    top = title.bounds.bottom() + pad;
-    layout.texts.push_back(std::move(title));
-  }
+  double top = PlaceFigureTitle(font, type, spec.title, W, pad * 1.5, layout);
   const double legend_h =
       LayoutLegend(font, type, s, spec.legend, 2 * pad, top, W - 4 * pad, layout);
   if (legend_h > 0) top += legend_h + pad;

@@ -80,6 +80,11 @@ Typography ScaledTypography(double density);
 /// A label and its box, as Canvas::Text will draw it.
 PlacedText PlaceText(const Font& font, TextItem item, TextRole role);
 
+/// The figure's title, centred below `top` across `width_px`, added to `layout` (nothing for an
+/// empty title). Returns where what follows starts: below the title and a pad, or `top`.
+double PlaceFigureTitle(const Font& font, const Typography& type, const std::string& title,
+                        double width_px, double top, FigureLayout& layout);
+
 /// Describes one panel of a stack of 2-D plots sharing the x axis.
 struct PanelSpec {
   double y_min = 0.0, y_max = 1.0;  // data extent, figure units
