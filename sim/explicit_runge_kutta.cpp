@@ -12,11 +12,11 @@
 #include <string>
 #include <utility>
 
+#include "sim/sundials_callbacks.h"
+
 namespace subfdc::sim {
 
-struct ExplicitRungeKutta::Impl {
-  int n = 0;
-  OdeIntegrator::RightHandSide rhs;
+struct ExplicitRungeKutta::Impl : SundialsCallbacks {
   double initial_step_s = 0.0;
   double max_step_s = 0.0;
   SUNContext context = nullptr;
@@ -24,10 +24,6 @@ struct ExplicitRungeKutta::Impl {
   N_Vector absolute_tolerances = nullptr;
   void* arkode = nullptr;
   double t_s = 0.0;
-  std::exception_ptr rhs_exception;
-  long nonfinite_derivatives = 0;
-  std::string last_error_message;
-  OdeIntegrator::Statistics totals;
 
   ~Impl() {
     if (arkode != nullptr) ERKStepFree(&arkode);
@@ -56,34 +52,6 @@ struct ExplicitRungeKutta::Impl {
     totals.rhs_evaluations += rhs_evaluations;
     totals.error_test_failures += failures;
   }
-
-  static int RhsCallback(realtype t_s, N_Vector x, N_Vector xdot, void* user_data) {
-    auto* impl = static_cast<Impl*>(user_data);
-    try {
-      impl->rhs(t_s, N_VGetArrayPointer(x), N_VGetArrayPointer(xdot));
-    } catch (...) {
-      impl->rhs_exception = std::current_exception();
-      return -1;
-    }
-    const double* derivative = N_VGetArrayPointer(xdot);
-    for (int i = 0; i < impl->n; ++i) {
-      if (!std::isfinite(derivative[i])) {
-        ++impl->nonfinite_derivatives;
-        return 1;
-      }
-    }
-    return 0;
-  }
-
-  static void ErrorHandler(int error_code, const char* module, const char* function, char* message,
-                           void* user_data) {
-    auto* impl = static_cast<Impl*>(user_data);
-    if (error_code < 0) {
-      impl->last_error_message = std::string(module) + "::" + function + ": " + message;
-    } else {
-      ++impl->totals.warnings;
-    }
-  }
 };
 
 ExplicitRungeKutta::ExplicitRungeKutta(int state_size, OdeIntegrator::RightHandSide rhs,
@@ -100,11 +68,13 @@ ExplicitRungeKutta::ExplicitRungeKutta(int state_size, OdeIntegrator::RightHandS
   impl.state = N_VNew_Serial(state_size, impl.context);
   if (impl.state == nullptr) throw OdeIntegrationError("OdeIntegrator: N_VNew_Serial failed");
   N_VConst(0.0, impl.state);
-  impl.arkode = ERKStepCreate(Impl::RhsCallback, 0.0, impl.state, impl.context);
+  impl.arkode = ERKStepCreate(SundialsCallbacks::Rhs, 0.0, impl.state, impl.context);
   if (impl.arkode == nullptr) throw OdeIntegrationError("OdeIntegrator: ERKStepCreate failed");
   void* mem = impl.arkode;
-  impl.Check(ERKStepSetErrHandlerFn(mem, Impl::ErrorHandler, &impl), "ERKStepSetErrHandlerFn");
-  impl.Check(ERKStepSetUserData(mem, &impl), "ERKStepSetUserData");
+  impl.Check(
+      ERKStepSetErrHandlerFn(mem, SundialsCallbacks::Error, static_cast<SundialsCallbacks*>(&impl)),
+      "ERKStepSetErrHandlerFn");
+  impl.Check(ERKStepSetUserData(mem, static_cast<SundialsCallbacks*>(&impl)), "ERKStepSetUserData");
   impl.Check(ERKStepSetTableNum(mem, options.method == OdeIntegrator::Method::kRungeKutta23
                                          ? ARKODE_BOGACKI_SHAMPINE_4_2_3
                                          : ARKODE_DORMAND_PRINCE_7_4_5),
@@ -137,7 +107,7 @@ void ExplicitRungeKutta::Restart(double t_s, const double* x) {
   impl.FoldCounters();
   std::copy(x, x + impl.n, N_VGetArrayPointer(impl.state));
   impl.last_error_message.clear();
-  impl.Check(ERKStepReInit(impl.arkode, Impl::RhsCallback, t_s, impl.state), "ERKStepReInit");
+  impl.Check(ERKStepReInit(impl.arkode, SundialsCallbacks::Rhs, t_s, impl.state), "ERKStepReInit");
   impl.t_s = t_s;
   ++impl.totals.restarts;
 }

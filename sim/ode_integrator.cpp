@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "sim/explicit_runge_kutta.h"
+#include "sim/sundials_callbacks.h"
 
 namespace subfdc::sim {
 namespace {
@@ -94,9 +95,7 @@ void ValidateOptions(int state_size, const OdeIntegrator::Options& options) {
 
 }  // namespace
 
-struct OdeIntegrator::Impl {
-  int n = 0;
-  RightHandSide rhs;
+struct OdeIntegrator::Impl : SundialsCallbacks {
   // Declaration order is destruction order reversed: CVODE goes first, the context last.
   Owned<SUNContext, ContextDeleter> context;
   Owned<N_Vector, VectorDeleter> state;
@@ -111,12 +110,7 @@ struct OdeIntegrator::Impl {
 
   double t_s = 0.0;
   bool started = false;
-  bool failed = false;
-  std::exception_ptr rhs_exception;
-  long nonfinite_derivatives = 0;  // In the current AdvanceTo.
-  double first_nonfinite_t_s = 0.0;
-  std::string last_error_message;
-  Statistics totals;  // Folded in from CVODE's counters at each ReInit.
+  bool failed = false;  // totals: folded in from CVODE's counters at each ReInit
 
   void Check(int flag, const char* call) const {
     if (flag < 0) {
@@ -139,35 +133,6 @@ struct OdeIntegrator::Impl {
       CVodeGetNumLinRhsEvals(mem, &s.jacobian_rhs_evaluations);
     }
     return s;
-  }
-
-  static int RhsCallback(realtype t_s, N_Vector x, N_Vector xdot, void* user_data) {
-    auto* impl = static_cast<Impl*>(user_data);
-    // A C++ exception must not unwind through CVODE's C frames: park it and stop CVODE.
-    try {
-      impl->rhs(t_s, N_VGetArrayPointer(x), N_VGetArrayPointer(xdot));
-    } catch (...) {
-      impl->rhs_exception = std::current_exception();
-      return -1;  // Unrecoverable.
-    }
-    const double* derivative = N_VGetArrayPointer(xdot);
-    for (int i = 0; i < impl->n; ++i) {
-      if (!std::isfinite(derivative[i])) {
-        if (impl->nonfinite_derivatives++ == 0) impl->first_nonfinite_t_s = t_s;
-        return 1;  // Recoverable: CVODE retries with a smaller step.
-      }
-    }
-    return 0;
-  }
-
-  static void ErrorHandler(int error_code, const char* module, const char* function, char* message,
-                           void* user_data) {
-    auto* impl = static_cast<Impl*>(user_data);
-    if (error_code < 0) {
-      impl->last_error_message = std::string(module) + "::" + function + ": " + message;
-    } else {
-      ++impl->totals.warnings;
-    }
   }
 };
 
@@ -200,9 +165,11 @@ OdeIntegrator::OdeIntegrator(int state_size, RightHandSide rhs, Options options)
   if (!impl.cvode) throw OdeIntegrationError("OdeIntegrator: CVodeCreate failed");
   void* mem = impl.cvode.get();
   // The handler first, so that no later failure prints to stderr.
-  impl.Check(CVodeSetErrHandlerFn(mem, Impl::ErrorHandler, &impl), "CVodeSetErrHandlerFn");
-  impl.Check(CVodeInit(mem, Impl::RhsCallback, 0.0, impl.state.get()), "CVodeInit");
-  impl.Check(CVodeSetUserData(mem, &impl), "CVodeSetUserData");
+  impl.Check(
+      CVodeSetErrHandlerFn(mem, SundialsCallbacks::Error, static_cast<SundialsCallbacks*>(&impl)),
+      "CVodeSetErrHandlerFn");
+  impl.Check(CVodeInit(mem, SundialsCallbacks::Rhs, 0.0, impl.state.get()), "CVodeInit");
+  impl.Check(CVodeSetUserData(mem, static_cast<SundialsCallbacks*>(&impl)), "CVodeSetUserData");
   if (options.absolute_tolerances.size() == 0) {
     impl.Check(CVodeSStolerances(mem, options.relative_tolerance, options.absolute_tolerance),
                "CVodeSStolerances");
