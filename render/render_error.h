@@ -13,8 +13,9 @@ class RenderError : public std::runtime_error {
   explicit RenderError(const std::string& what) : std::runtime_error("render: " + what) {}
 };
 
-/// Thrown only when no GL context can be created or made current (a subclass, so a caller can tell
-/// "the service cannot render now" from "this input is bad").
+/// Thrown only when no GL context can be created or made current, or the context lacks what the
+/// renderer needs (OpenGL 3.3, 4x multisampling): a subclass, so a caller can tell "the service
+/// cannot render now" from "this input is bad".
 class ContextError : public RenderError {
  public:
   explicit ContextError(const std::string& what) : RenderError(what) {}

@@ -1,5 +1,6 @@
 #include "render/renderer.h"
 
+#include "render/gl_capabilities.h"
 #include "render/gl_painter.h"
 #include "render/png_codec.h"
 #include "render/render_error.h"
@@ -24,6 +25,9 @@ Renderer::Renderer(const ContextFactory& make_context, const std::string& font_p
   if (context_ == nullptr) throw ContextError("the context factory returned no context");
   font_ = std::make_unique<Font>(font_path);
   CurrentContext current(*context_);
+  // A context that lacks what the painter needs is as unusable as none: refuse it here, once,
+  // rather than failing every figure later.
+  RequireGlCapabilities(QueryGlCapabilities());
   painter_ = std::make_unique<GlPainter>();
 }
 

@@ -27,7 +27,8 @@ class GlPainter;
 /// figure, nothing depends on earlier calls, and llvmpipe rasterizes deterministically).
 ///
 /// Errors: every failure is a RenderError; ContextError (a subclass) when no GL context can be
-/// made, which the constructor throws instead of aborting.
+/// made or it lacks what the figures need (RequireGlCapabilities), which the constructor throws
+/// instead of aborting or failing every figure later.
 class Renderer {
  public:
   /// Creates the context with `make_context` (OSMesa by default) and loads the font.

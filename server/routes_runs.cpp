@@ -9,6 +9,7 @@
 #include "server/http_util.h"
 #include "server/job_lookup.h"
 #include "server/job_runner.h"
+#include "server/log.h"
 #include "server/request_params.h"
 
 namespace subfdc::server {
@@ -129,9 +130,19 @@ void ServePlot(const httplib::Request& req, httplib::Response& res, App& app,
       res.set_content(reinterpret_cast<const char*>(plot.png->data()), plot.png->size(),
                       "image/png");
     }
+  } catch (const RenderingUnavailable& e) {
+    // The pool logged the failed attempt; Retry-After is when it will try again.
+    SendProblem(res, 503, std::string("plots cannot be rendered now: ") + e.what(), {},
+                e.retry_after_s(), req.path);
   } catch (const render::ContextError& e) {
-    SendProblem(res, 503, std::string("no OpenGL context for rendering: ") + e.what(), {},
+    SendProblem(res, 503, std::string("plots cannot be rendered now: ") + e.what(), {},
                 kRetryAfterS, req.path);
+  } catch (const render::RenderError& e) {
+    // A figure that fails mid-way (e.g. a GL error): a fault of ours, not of the request. The
+    // renderer went back to the pool, so the job's other plots and later requests still work.
+    LogEvent("plot_failed", {{"path", req.path}, {"error", e.what()}});
+    SendProblem(res, 500, std::string("the figure could not be drawn: ") + e.what(), {}, 0,
+                req.path);
   }
 }
 
