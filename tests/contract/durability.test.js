@@ -163,7 +163,12 @@ describe('retention by age', () => {
       assert.ok(Date.now() - begin < 5000, 'the run outlived its age limit by 4 s');
       await sleep(50);
     }
-    const metrics = await (await fetch(`${s.base}/metrics`)).text();
-    assert.match(metrics, /^subfdc_jobs_evicted_total\{kind="run",reason="age"\} 1$/m);
+    // The janitor counts the removal just after the job leaves the store (and its row the database).
+    const counted = /^subfdc_jobs_evicted_total\{kind="run",reason="age"\} 1$/m;
+    for (const removedAt = Date.now(); ;) {
+      if (counted.test(await (await fetch(`${s.base}/metrics`)).text())) break;
+      assert.ok(Date.now() - removedAt < 1000, 'the removal by age was not counted in /metrics');
+      await sleep(20);
+    }
   });
 });
