@@ -117,4 +117,10 @@ void RendererPool::With(const std::function<void(render::Renderer&)>& draw) {
   Return(std::move(renderer));
 }
 
+const char* RendererPool::State() {
+  if (!enabled_) return "off";
+  std::lock_guard<std::mutex> lock(mutex_);
+  return consecutive_failures_ > 0 ? "unavailable" : "ready";
+}
+
 }  // namespace subfdc::server

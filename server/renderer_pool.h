@@ -48,6 +48,9 @@ class RendererPool {
   /// (ContextError) is discarded; after any other error it goes back to the pool.
   void With(const std::function<void(render::Renderer&)>& draw);
 
+  /// "off" (rendering switched off), "unavailable" (the last creation failed), or "ready".
+  const char* State();
+
  private:
   std::unique_ptr<render::Renderer> Acquire();
   std::unique_ptr<render::Renderer> Create();

@@ -73,7 +73,9 @@ void RegisterServiceRoutes(httplib::Server& server, App& app) {
              {{"status", ready ? "ready" : "not_ready"},
               {"queued_jobs", app.pool.queued()},
               {"running_jobs", app.pool.running()},
-              {"workers", app.pool.threads() > 0 ? app.pool.threads() : 1}});
+              {"workers", app.pool.threads() > 0 ? app.pool.threads() : 1},
+              {"rendering", app.renderers.State()},
+              {"jobs_durable", app.database != nullptr}});
   });
   server.Get("/metrics", [&app](const httplib::Request&, httplib::Response& res) {
     app.metrics.SetQueueLength(static_cast<double>(app.pool.queued()));

@@ -121,6 +121,7 @@ for (const fault of [
       await call(contract, S.base, 'GET', '/healthz', { expect: 200 });
       const ready = await call(contract, S.base, 'GET', '/readyz', { expect: 200 });
       assert.equal(ready.json.status, 'ready');
+      assert.equal(ready.json.rendering, 'unavailable', 'readyz tells that plots cannot be drawn');
       const r = await call(contract, S.base, 'POST', '/v1/runs', { body: RUN, expect: 201 });
       assert.equal((await waitFinal(S, 'run', r.json.id)).state, 'succeeded');
     });
