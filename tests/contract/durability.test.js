@@ -4,6 +4,7 @@
 // failed "interrupted by restart", and new ids after the old ones. Also: the data directory is
 // locked against a second server, and the age limit removes finished jobs and counts them.
 import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import { after, describe, test } from 'node:test';
@@ -142,6 +143,26 @@ describe('restart after SIGKILL', () => {
     const third = await start(args);
     await call(contract, third.base, 'GET', `/v1/runs/${run}`, { template: '/v1/runs/{id}', expect: 404 });
     assert.equal((await status(third, 'run', next)).json.state, 'succeeded');
+
+    // Stored results that a regeneration does not reproduce are never served as samples: change
+    // one stored block of the run and restart (the regeneration happens on the first samples
+    // request, as the run's samples were never read).
+    assert.equal((await third.stop()).code, 0);
+    const edit = spawnSync('/usr/bin/python3', ['-c', `
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+(blocks,) = db.execute("SELECT blocks FROM jobs WHERE id = ?", (sys.argv[2],)).fetchone()
+changed = blocks.replace('"index":0,', '"index":0,"edited":true,', 1)
+assert changed != blocks
+db.execute("UPDATE jobs SET blocks = ? WHERE id = ?", (changed, sys.argv[2]))
+db.commit()`, path.join(dataDir, 'jobs.sqlite3'), next], { encoding: 'utf8' });
+    assert.equal(edit.status, 0, edit.stderr);
+    const fourth = await start(args);
+    assert.equal((await status(fourth, 'run', next)).json.state, 'succeeded');
+    const samples = await fetch(`${fourth.base}/v1/runs/${next}/samples`);
+    assert.equal(samples.status, 500);
+    assert.equal(samples.headers.get('content-type'), 'application/problem+json');
+    assert.match((await samples.json()).detail, new RegExp(`run ${next} regenerated from its request`));
   });
 
   test('a second server on the same data directory refuses to start', async () => {
