@@ -83,7 +83,7 @@ void CheckSafe(const std::string& token, const char* what) {
 
 }  // namespace
 
-JobDatabase::JobDatabase(const std::filesystem::path& dir) : dir_(dir) {
+JobDatabase::JobDatabase(const std::filesystem::path& dir, int busy_timeout_ms) : dir_(dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir_ / "artifacts", ec);
   if (ec)
@@ -107,7 +107,7 @@ JobDatabase::JobDatabase(const std::filesystem::path& dir) : dir_(dir) {
     throw StorageError("cannot open " + file().string() + ": " + why);
   }
   try {
-    sqlite3_busy_timeout(db_, 5000);
+    sqlite3_busy_timeout(db_, busy_timeout_ms);
     Exec("PRAGMA journal_mode=WAL");
     // FULL: each commit is on disk (the WAL fsynced) before the server answers, so an accepted
     // job survives a power loss too, not only a killed process.

@@ -50,8 +50,9 @@ class StorageError : public std::runtime_error {
 class JobDatabase {
  public:
   /// Creates `dir` if needed, takes its lock (StorageError if another process holds it), opens or
-  /// creates the database and checks its schema version.
-  explicit JobDatabase(const std::filesystem::path& dir);
+  /// creates the database and checks its schema version. A write waits up to `busy_timeout_ms`
+  /// for a lock held by another connection (a backup tool, say) before it fails.
+  explicit JobDatabase(const std::filesystem::path& dir, int busy_timeout_ms = 5000);
   ~JobDatabase();
   JobDatabase(const JobDatabase&) = delete;
   JobDatabase& operator=(const JobDatabase&) = delete;

@@ -2,6 +2,7 @@
 
 #include "server/http_util.h"
 #include "server/job_lookup.h"
+#include "server/log.h"
 
 namespace subfdc::server {
 
@@ -9,6 +10,12 @@ bool RefusedWhileStopping(App& app, const httplib::Request& req, httplib::Respon
   if (!app.stopping) return false;
   SendProblem(res, 503, "the server is stopping", {}, kRetryAfterS, req.path);
   return true;
+}
+
+void RefuseUnstored(const StorageError& e, const httplib::Request& req, httplib::Response& res) {
+  LogEvent("storage_error", {{"what", e.what()}});
+  SendProblem(res, 503, "the job could not be stored, so it was not accepted; retry later", {},
+              kRetryAfterS, req.path);
 }
 
 void QueueJob(App& app, const std::shared_ptr<Job>& job, std::function<void()> work,

@@ -14,6 +14,9 @@ namespace subfdc::server {
 /// True after answering 503 when the server is stopping (nothing new is accepted).
 bool RefusedWhileStopping(App& app, const httplib::Request& req, httplib::Response& res);
 
+/// Answers 503 (with Retry-After) for a job the store could not write: it is not accepted.
+void RefuseUnstored(const StorageError& e, const httplib::Request& req, httplib::Response& res);
+
 /// Queues `work` for `job` (which the store holds, queued) and answers 201 with Location
 /// `collection`/<id>, or 429 when the queue is full. If the pool shuts down before a worker
 /// takes it, the job ends cancelled, "the server stopped".

@@ -334,9 +334,13 @@ int JobStore::Restore() {
 
 void JobStore::Persist(const Job& job) {
   if (!database_) return;
+  StoredJob row = job.ToStored();
+  database_->Save(row);
+}
+
+void JobStore::PersistOrLog(const Job& job) {
   try {
-    StoredJob row = job.ToStored();
-    database_->Save(row);
+    Persist(job);
   } catch (const StorageError& e) {
     LogEvent("storage_error", {{"id", job.id}, {"what", e.what()}});
   }
@@ -462,7 +466,7 @@ bool JobStore::TransitionFrom(Job& job, JobState expected, JobState to, const st
     if (IsFinal(to)) job.finished_at = Clock::now();
     if (!error.empty()) job.error = error;
     if (IsFinal(to)) job.SealResults();
-    Persist(job);
+    PersistOrLog(job);
   }
   job.changed.notify_all();
   listener_(job, from, ToString(to));

@@ -149,7 +149,8 @@ class JobStore {
   /// before any job is added.
   int Restore();
 
-  /// `request_body` is the request as posted (kept for a restart).
+  /// `request_body` is the request as posted (kept for a restart). Throws StorageError when the
+  /// job cannot be stored (it is then not added: nothing is accepted that a restart would lose).
   std::shared_ptr<RunJob> AddRun(experiment::RunRequest request, std::string request_body = "{}");
   std::shared_ptr<CampaignJob> AddCampaign(api::CampaignSpec spec,
                                            std::vector<experiment::PlannedRun> plan,
@@ -179,8 +180,11 @@ class JobStore {
 
  private:
   /// Writes the job's row (with its mutex held, so a state is on disk before it is visible to
-  /// other threads); a failure is logged, and the job goes on in memory.
+  /// other threads). Throws StorageError.
   void Persist(const Job& job);
+  /// Persist, but a failure is logged and the job goes on in memory (a state change cannot be
+  /// refused once the work is done).
+  void PersistOrLog(const Job& job);
   void Insert(const std::shared_ptr<Job>& job);
   void Unstore(const std::string& id);
 

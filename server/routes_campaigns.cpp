@@ -39,7 +39,13 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
     SendRequestError(res, e, req.path);
     return;
   }
-  auto job = app.store.AddCampaign(std::move(spec), std::move(plan), body->dump());
+  std::shared_ptr<CampaignJob> job;
+  try {
+    job = app.store.AddCampaign(std::move(spec), std::move(plan), body->dump());
+  } catch (const StorageError& e) {
+    RefuseUnstored(e, req, res);
+    return;
+  }
   const int threads = app.options.campaign_threads;
   QueueJob(
       app, job,

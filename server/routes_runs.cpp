@@ -43,7 +43,13 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
         req.path);
     return;
   }
-  auto job = app.store.AddRun(std::move(request), body->dump());
+  std::shared_ptr<RunJob> job;
+  try {
+    job = app.store.AddRun(std::move(request), body->dump());
+  } catch (const StorageError& e) {
+    RefuseUnstored(e, req, res);
+    return;
+  }
   QueueJob(
       app, job,
       [job, &app] { ExecuteRun(*job, app.options.max_job_wall_s, app.store, app.metrics); },

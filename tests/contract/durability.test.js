@@ -4,7 +4,7 @@
 // failed "interrupted by restart", and new ids after the old ones. Also: the data directory is
 // locked against a second server, and the age limit removes finished jobs and counts them.
 import assert from 'node:assert/strict';
-import { spawnSync } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import { after, describe, test } from 'node:test';
@@ -169,6 +169,31 @@ db.commit()`, path.join(dataDir, 'jobs.sqlite3'), next], { encoding: 'utf8' });
     const dataDir = freshDataDir();
     await start(['--data-dir', dataDir]);
     await assert.rejects(startServer(['--data-dir', dataDir]), /in use by another subfdc-server/);
+  });
+});
+
+describe('storage failure', () => {
+  test('a job that cannot be stored is refused with 503, not accepted and lost', async () => {
+    const dataDir = freshDataDir();
+    const s = await start(['--data-dir', dataDir]);
+    // Another process holds the database's write lock (BEGIN EXCLUSIVE) for longer than the
+    // server's 5 s busy timeout; its "locked" line says when it has it.
+    const holder = spawn('/usr/bin/python3', ['-c', `
+import sqlite3, sys, time
+db = sqlite3.connect(sys.argv[1], isolation_level=None)
+db.execute("BEGIN EXCLUSIVE")
+print("locked", flush=True)
+time.sleep(7)
+db.execute("COMMIT")`, path.join(dataDir, 'jobs.sqlite3')], { stdio: ['ignore', 'pipe', 'inherit'] });
+    const released = new Promise((resolve) => holder.once('close', resolve));
+    await new Promise((resolve) => holder.stdout.once('data', resolve));
+    const refused = await call(contract, s.base, 'POST', '/v1/runs', { body: { scenario: { maneuver: { duration_s: 60 } } }, expect: 503 });
+    assert.match(refused.json.detail, /could not be stored/);
+    const list = await call(contract, s.base, 'GET', '/v1/runs', { expect: 200 });
+    assert.equal(list.json.runs.length, 0, 'the refused run is not listed');
+    assert.equal(await released, 0);
+    const id = await post(s, 'run', { scenario: { maneuver: { duration_s: 60 } } });
+    await waitState(s, 'run', id, ['succeeded']);
   });
 });
 

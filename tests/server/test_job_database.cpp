@@ -242,5 +242,24 @@ TEST(JobStoreWithDatabase, AgeLimitRemovesOldFinishedJobsAndTheirRows) {
   EXPECT_EQ(rows[0].id, active->id);
 }
 
+TEST(JobStoreWithDatabase, RefusesAJobItCannotStore) {
+  TempDir dir;
+  JobDatabase db(dir.path(), 50);
+  JobStore store(
+      {}, [](const Job&, const std::string&, const std::string&) {}, &db);
+  // Another connection (a backup tool, say) holds the write lock.
+  sqlite3* other = nullptr;
+  ASSERT_EQ(sqlite3_open((dir.path() / "jobs.sqlite3").c_str(), &other), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(other, "BEGIN EXCLUSIVE", nullptr, nullptr, nullptr), SQLITE_OK);
+  EXPECT_THROW(store.AddRun(experiment::PaperRunRequest()), StorageError);
+  EXPECT_TRUE(store.List("run").empty());  // not accepted, so not there
+  ASSERT_EQ(sqlite3_exec(other, "COMMIT", nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(other);
+  const auto job = store.AddRun(experiment::PaperRunRequest());
+  EXPECT_EQ(db.LoadAll().size(), 1u);
+  EXPECT_EQ(store.List("run").size(), 1u);
+  EXPECT_EQ(store.Find(job->id), job);
+}
+
 }  // namespace
 }  // namespace subfdc::server
