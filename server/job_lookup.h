@@ -23,6 +23,12 @@ std::shared_ptr<T> FindJob(App& app, const httplib::Request& req, httplib::Respo
   return job;
 }
 
+/// Whether a job has reached a final state, read under its lock (a queued job that was cancelled).
+inline bool LockedIsFinal(const Job& job) {
+  std::lock_guard<std::mutex> lock(job.mutex);
+  return IsFinal(job.state);
+}
+
 /// A job's status document, read under its lock.
 inline nlohmann::json LockedStatus(const Job& job) {
   std::lock_guard<std::mutex> lock(job.mutex);

@@ -50,7 +50,8 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
        [job, &app] {
          app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
                                   "the server stopped");
-       }});
+       }},
+      [job] { return LockedIsFinal(*job); });
   if (!queued) {
     app.store.Discard(job->id);
     SendProblem(res, 429,

@@ -49,7 +49,8 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
        [job, &app] {
          app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
                                   "the server stopped");
-       }});
+       }},
+      [job] { return LockedIsFinal(*job); });
   if (!queued) {
     app.store.Discard(job->id);
     SendProblem(res, 429,

@@ -10,13 +10,14 @@ WorkerPool::~WorkerPool() {
   Shutdown(std::chrono::milliseconds(0), [] {});
 }
 
-bool WorkerPool::TrySubmit(Task task) {
+bool WorkerPool::TrySubmit(Task task, std::function<bool()> obsolete) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    std::erase_if(queue_, [](const Queued& q) { return q.obsolete && q.obsolete(); });
     // A task that an idle worker takes at once does not wait in the queue.
     const std::size_t idle = threads_.size() - running_;
     if (stopping_ || queue_.size() >= max_queued_ + idle) return false;
-    queue_.push_back(std::move(task));
+    queue_.push_back({std::move(task), std::move(obsolete)});
   }
   wake_.notify_one();
   return true;
@@ -39,7 +40,7 @@ void WorkerPool::Loop() {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
       if (queue_.empty()) return;
-      task = std::move(queue_.front());
+      task = std::move(queue_.front().task);
       queue_.pop_front();
       ++running_;
     }
@@ -54,15 +55,15 @@ void WorkerPool::Loop() {
 
 void WorkerPool::Shutdown(std::chrono::milliseconds grace,
                           const std::function<void()>& cancel_running) {
-  std::deque<Task> dropped;
+  std::deque<Queued> dropped;
   {
     std::unique_lock<std::mutex> lock(mutex_);
     if (threads_.empty()) return;
     stopping_ = true;
     dropped.swap(queue_);
   }
-  for (auto& t : dropped) {
-    if (t.drop) t.drop();
+  for (auto& q : dropped) {
+    if (q.task.drop) q.task.drop();
   }
   wake_.notify_all();
   {

@@ -26,8 +26,11 @@ class WorkerPool {
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  /// Queues a task; false when the queue is full or the pool is stopping.
-  bool TrySubmit(Task task);
+  /// Queues a task; false when the queue is full or the pool is stopping. `obsolete`, if given,
+  /// says when a waiting task need not run any more (its job was cancelled while it waited): such
+  /// a task is removed without running and no longer holds a queue place, so a client that
+  /// cancels a queued job may submit another at once.
+  bool TrySubmit(Task task, std::function<bool()> obsolete = nullptr);
   std::size_t queued() const;
   std::size_t running() const;
   int threads() const { return static_cast<int>(threads_.size()); }
@@ -37,12 +40,16 @@ class WorkerPool {
   void Shutdown(std::chrono::milliseconds grace, const std::function<void()>& cancel_running);
 
  private:
+  struct Queued {
+    Task task;
+    std::function<bool()> obsolete;
+  };
   void Loop();
 
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable idle_;
-  std::deque<Task> queue_;
+  std::deque<Queued> queue_;
   std::size_t max_queued_;
   std::size_t running_ = 0;
   bool stopping_ = false;

@@ -83,6 +83,28 @@ TEST(WorkerPool, RefusesBeyondItsQueueAndDropsQueuedTasksOnShutdown) {
   EXPECT_FALSE(pool.TrySubmit({[] {}, [] {}}));
 }
 
+TEST(WorkerPool, ObsoleteQueuedTasksGiveTheirPlaceBackWithoutRunning) {
+  WorkerPool pool(1, 1);
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  std::atomic<int> ran{0};
+  std::atomic<bool> cancelled{false};
+  ASSERT_TRUE(pool.TrySubmit({[&] { released.wait(); }, {}}));
+  for (int i = 0; i < 200 && pool.running() == 0; ++i) std::this_thread::sleep_for(5ms);
+  ASSERT_EQ(pool.running(), 1u);
+  ASSERT_TRUE(pool.TrySubmit({[&] { ran += 10; }, {}}, [&] { return cancelled.load(); }));
+  EXPECT_FALSE(pool.TrySubmit({[&] { ++ran; }, {}}));  // the queue is full
+  cancelled = true;  // the waiting job was cancelled: its place is free again
+  EXPECT_TRUE(pool.TrySubmit({[&] { ++ran; }, {}}));
+  EXPECT_EQ(pool.queued(), 1u);
+  release.set_value();
+  for (int i = 0; i < 200 && (pool.queued() > 0 || pool.running() > 0); ++i) {
+    std::this_thread::sleep_for(5ms);
+  }
+  pool.Shutdown(2s, [] {});
+  EXPECT_EQ(ran, 1);  // the live task ran, the obsolete one never did
+}
+
 TEST(WorkerPool, CancelsRunningTasksAfterTheGraceTime) {
   WorkerPool pool(1, 0);
   std::atomic<bool> cancel{false};
