@@ -15,8 +15,8 @@ using nlohmann::json;
 
 constexpr std::size_t kMaxReportedValueProblems = 20;
 const Bounds kAnyFinite{-std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
-const Bounds kAlpha{0.0, 1.0, true, true};
-const Bounds kStdFloor{0.0, std::numeric_limits<double>::max()};
+const Bounds kMonitorAlpha{0.0, 1.0, true, true};
+const Bounds kMonitorStdFloor{0.0, std::numeric_limits<double>::max()};
 
 int ColumnIndex(const std::vector<std::string>& columns, const std::string& name) {
   for (std::size_t i = 0; i < columns.size(); ++i) {
@@ -75,7 +75,7 @@ void ReadMonitorDetector(FieldReader r, const std::vector<std::string>& columns,
     config->components = detect::FixedComponents{n_var};
   }
   r.Get("n_var");
-  r.Number("alpha", 1.0, kAlpha, &config->alpha);
+  r.Number("alpha", 1.0, kMonitorAlpha, &config->alpha);
   if (!r.Has("groups")) r.Problem(r.PointerTo("groups"), nullptr, "is required");
   if (const json* groups = r.Array("groups", 1, kMaxGroups)) {
     for (std::size_t i = 0; i < groups->size(); ++i) {
@@ -113,7 +113,7 @@ void ReadMonitorDetector(FieldReader r, const std::vector<std::string>& columns,
         const int index = ColumnIndex(columns, name);
         if (index < 0) {
           r.Problem(pointer, ProblemValue(value), "must name one of the document's columns");
-        } else if (const auto v = ReadNumber(value, pointer, kStdFloor, r.problems())) {
+        } else if (const auto v = ReadNumber(value, pointer, kMonitorStdFloor, r.problems())) {
           config->std_floor(index) = *v;
         }
       }

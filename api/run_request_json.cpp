@@ -32,8 +32,8 @@ const Bounds kPositiveWeight{0.0, 1e6, true};
 const Bounds kFaultAngleDeg{-90.0, 90.0};
 const Bounds kAmplitude{0.0, 1e6};
 const Bounds kRelativeTolerance{1e-12, 1e-3};
-const Bounds kAlpha{0.0, 1.0, true, true};
-const Bounds kStdFloor{0.0, 1e6};
+const Bounds kAlphaBounds{0.0, 1.0, true, true};
+const Bounds kStdFloorBounds{0.0, 1e6};
 const Bounds kInitialStep{0.0, 1.0};
 constexpr const char* kIntegratorMethodNames[] = {"adams", "bdf", "rk23", "rk45"};
 
@@ -246,12 +246,12 @@ void ReadDetector(FieldReader r, experiment::DetectorSettings* d) {
     d->components = detect::FixedComponents{n_var};
   }
   r.Get("n_var");
-  r.Number("alpha", kOne, kAlpha, &d->alpha);
+  r.Number("alpha", kOne, kAlphaBounds, &d->alpha);
   ReadGroups(r, d);
   FieldReader floor = r.Object("std_floor");
-  ReadMeasurement(floor, kStdFloor, &d->std_floor);
+  ReadMeasurement(floor, kStdFloorBounds, &d->std_floor);
   FieldReader resolution = r.Object("resolution");
-  ReadMeasurement(resolution, kStdFloor, &d->resolution);
+  ReadMeasurement(resolution, kStdFloorBounds, &d->resolution);
 }
 
 struct DomainField {

@@ -6,5 +6,8 @@ if(CLI_SOURCES)
   if(TARGET subfdc_detect)
     target_link_libraries(subfdc PRIVATE subfdc_detect)
   endif()
+  # Each *_command.cpp has its own Usage() and Parse() in an anonymous namespace: not for a unity
+  # build (CMAKE_UNITY_BUILD, the sanitizer pass of scripts/test.sh).
+  set_target_properties(subfdc PROPERTIES UNITY_BUILD OFF)
   install(TARGETS subfdc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -44,7 +44,7 @@ void AppendVehicleRow(std::vector<double>& row, const sim::VehicleSample& v) {
   for (int s = 0; s < sim::kSurfaceCount; ++s) row.push_back(v.applied_rad[s] / kDeg);
 }
 
-void WriteNumber(std::ostream& out, double value) {
+void WriteCell(std::ostream& out, double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.17g", value);
   out << buffer;
@@ -55,7 +55,7 @@ void WriteLine(std::ostream& out, const std::vector<T>& cells) {
   for (std::size_t i = 0; i < cells.size(); ++i) {
     if (i) out << ',';
     if constexpr (std::is_same_v<T, double>) {
-      WriteNumber(out, cells[i]);
+      WriteCell(out, cells[i]);
     } else {
       out << cells[i];
     }
@@ -103,14 +103,14 @@ void WriteBlocksCsv(std::ostream& out, const std::vector<detect::BlockResult>& b
   WriteLine(out, BlockColumns(detector));
   for (const auto& b : blocks) {
     out << b.index << ',';
-    WriteNumber(out, b.t_start_s);
+    WriteCell(out, b.t_start_s);
     out << ',';
-    WriteNumber(out, b.t_end_s);
+    WriteCell(out, b.t_end_s);
     for (const auto& g : b.groups) {
       out << ',';
-      if (g.t2_sum) WriteNumber(out, *g.t2_sum);
+      if (g.t2_sum) WriteCell(out, *g.t2_sum);
       out << ',';
-      if (g.threshold) WriteNumber(out, *g.threshold);
+      if (g.threshold) WriteCell(out, *g.threshold);
       out << ',' << g.n_var << ',' << detect::ToString(g.status);
     }
     out << ',' << detect::ToString(b.decision.kind) << ',' << b.decision.fault_class << '\n';

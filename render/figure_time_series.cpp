@@ -25,9 +25,9 @@ const std::array<Channel, 7> kChannels = {{
     {"bow plane (°)", &VehicleTimeSeries::bow_plane_rad, kDegreesPerRadian, false},
 }};
 
-const Dash kFaultDash{6, 4};
+const Dash kFaultLineDash{6, 4};
 
-std::string Seconds(double t) {
+std::string FormatSeconds(double t) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.1f s", t);
   return buffer;
@@ -54,11 +54,11 @@ FigureLayout LayoutTimeSeries(const Font& font, const TimeSeriesFigureData& d,
   spec.legend.push_back({"basis", palette::kBasis, true, 4.0, {}, std::nullopt, false});
   if (has_real) spec.legend.push_back({"real", palette::kReal, true, 2.0, {}, std::nullopt, false});
   if (d.fault_time_s) {
-    spec.legend.push_back({"fault at " + Seconds(*d.fault_time_s), palette::kFault, true, 1.5,
-                           kFaultDash, std::nullopt, false});
+    spec.legend.push_back({"fault at " + FormatSeconds(*d.fault_time_s), palette::kFault, true, 1.5,
+                           kFaultLineDash, std::nullopt, false});
   }
   if (d.detection_time_s) {
-    spec.legend.push_back({"detected at " + Seconds(*d.detection_time_s),
+    spec.legend.push_back({"detected at " + FormatSeconds(*d.detection_time_s),
                            palette::kDetection,
                            true,
                            2.0,
@@ -76,7 +76,7 @@ void DrawTimeSeries(Canvas& canvas, const FigureLayout& layout, const TimeSeries
     const Channel& c = kChannels[i];
     canvas.SetClip(p.plot);
     for (const auto& [t, color, width, dash] :
-         {std::tuple{d.fault_time_s, palette::kFault, 1.5, kFaultDash},
+         {std::tuple{d.fault_time_s, palette::kFault, 1.5, kFaultLineDash},
           std::tuple{d.detection_time_s, palette::kDetection, 2.0, Dash{}}}) {
       if (!t) continue;
       const double x = p.XToPixel(*t);

@@ -16,13 +16,13 @@
 namespace subfdc::detect {
 namespace {
 
-constexpr double kDt = 0.125;
+constexpr double kSampleDt = 0.125;
 
 // Smooth maneuver-like columns depth, pitch, roll, yaw sampled every 0.125 s.
-Eigen::MatrixXd Maneuver(int n) {
+Eigen::MatrixXd ManeuverColumns(int n) {
   Eigen::MatrixXd m(n, 4);
   for (int i = 0; i < n; ++i) {
-    const double t = kDt * i;
+    const double t = kSampleDt * i;
     m.row(i) << 60.0 + 20.0 * std::sin(0.011 * t) + 0.5 * std::cos(0.13 * t),
         -0.05 * std::cos(0.011 * t) + 0.01 * std::sin(0.29 * t),
         0.02 * std::sin(0.021 * t) + 0.003 * std::cos(0.41 * t),
@@ -31,11 +31,11 @@ Eigen::MatrixXd Maneuver(int n) {
   return m;
 }
 
-Eigen::VectorXd Times(int n) {
-  return Eigen::VectorXd::LinSpaced(n, 0.0, kDt * (n - 1));
+Eigen::VectorXd SampleTimes(int n) {
+  return Eigen::VectorXd::LinSpaced(n, 0.0, kSampleDt * (n - 1));
 }
 
-DetectorConfig PaperConfig() {
+DetectorConfig PaperDetectorConfig() {
   DetectorConfig c;
   c.groups = {{"vertical", "stern_plane_jam", {0, 1}}, {"horizontal", "rudder_jam", {2, 3}}};
   return c;
@@ -89,7 +89,7 @@ TEST(ResolutionScaling, ClosedFormAndFloor) {
 }
 
 TEST(ResolutionScaling, RejectsBadInput) {
-  const Eigen::MatrixXd a = Maneuver(5).leftCols(2);
+  const Eigen::MatrixXd a = ManeuverColumns(5).leftCols(2);
   const Eigen::Vector2d zero = Eigen::Vector2d::Zero();
   EXPECT_THROW(ComputeRegularizedScaling(a, zero, Eigen::Vector3d::Zero()), std::invalid_argument);
   EXPECT_THROW(ComputeRegularizedScaling(a, zero, Eigen::Vector2d(0.0, -1e-3)),
@@ -116,14 +116,14 @@ TEST(ResolutionPca, AugmentedSvdEigenvaluesMatchNumpyEigvalsh) {
     Eigen::VectorXd r;
   };
   std::vector<Case> cases;
-  const Eigen::MatrixXd m = Maneuver(17);
+  const Eigen::MatrixXd m = ManeuverColumns(17);
   cases.push_back({"two columns", m.leftCols(2), Eigen::Vector2d(0.05, 2e-3)});
   cases.push_back({"four columns, some r = 0", m, Eigen::Vector4d(0.3, 0.0, 1e-3, 0.0)});
   // Nearly collinear: pitch = 0.5 depth + a 1e-7 wiggle; unregularized, the small eigenvalue is
   // ~1e-14 and Eq. (4) divides by it.
   Eigen::MatrixXd collinear(17, 2);
   for (int i = 0; i < 17; ++i) {
-    const double t = kDt * i;
+    const double t = kSampleDt * i;
     collinear.row(i) << std::sin(0.3 * t), 0.5 * std::sin(0.3 * t) + 1e-7 * std::cos(2.1 * t);
   }
   cases.push_back({"nearly collinear", collinear, Eigen::Vector2d(1e-2, 1e-2)});
@@ -150,7 +150,7 @@ TEST(ResolutionPca, AugmentedSvdEigenvaluesMatchNumpyEigvalsh) {
 
 // With d = 0 the augmented matrix only adds zero rows: the same spectrum as Eq. (2).
 TEST(ResolutionPca, ZeroResolutionHasTheUnregularizedSpectrum) {
-  const Eigen::MatrixXd a = Maneuver(17);
+  const Eigen::MatrixXd a = ManeuverColumns(17);
   const Scaling s = ComputeScaling(a, Eigen::Vector4d::Zero());
   const PcaModel plain = DecomposeBlock(ApplyScaling(a, s));
   const PcaModel zero = DecomposeRegularizedBlock(ApplyScaling(a, s), Eigen::Vector4d::Zero());
@@ -182,22 +182,22 @@ void ExpectSameBits(const DetectionRun& a, const DetectionRun& b) {
 // r = 0 (explicitly, or on one group's columns only) is the paper's algorithm bit for bit,
 // including the near-singular blocks where any reordering of the arithmetic would show.
 TEST(ResolutionDetector, ZeroResolutionReproducesThePaperBitForBit) {
-  Eigen::MatrixXd basis = Maneuver(340);
+  Eigen::MatrixXd basis = ManeuverColumns(340);
   basis.middleRows(170, 68).rowwise() = basis.row(170);
   basis.middleRows(170, 68).col(0).array() += 1e-9 * Eigen::ArrayXd::LinSpaced(68, 0.0, 1.0).sin();
   Eigen::MatrixXd real = basis;
   for (int i = 100; i < 340; ++i) real(i, 0) += 1e-3 * (i - 100);
   real.col(3).array() += 1e-6;
-  const DetectorConfig paper = PaperConfig();
-  const DetectionRun reference = DetectAll(basis, real, Times(340), paper);
+  const DetectorConfig paper = PaperDetectorConfig();
+  const DetectionRun reference = DetectAll(basis, real, SampleTimes(340), paper);
 
   DetectorConfig zero = paper;
   zero.resolution = Eigen::Vector4d::Zero();
-  ExpectSameBits(reference, DetectAll(basis, real, Times(340), zero));
+  ExpectSameBits(reference, DetectAll(basis, real, SampleTimes(340), zero));
 
   DetectorConfig horizontal_only = paper;
   horizontal_only.resolution = Eigen::Vector4d(0.0, 0.0, 1e-3, 1e-3);
-  const DetectionRun mixed = DetectAll(basis, real, Times(340), horizontal_only);
+  const DetectionRun mixed = DetectAll(basis, real, SampleTimes(340), horizontal_only);
   bool horizontal_changed = false;
   for (std::size_t k = 0; k < reference.blocks.size(); ++k) {
     const GroupBlockResult& x = reference.blocks[k].groups[0];
@@ -211,16 +211,16 @@ TEST(ResolutionDetector, ZeroResolutionReproducesThePaperBitForBit) {
 
 // The paper's algorithm cannot scale a constant basis column; with r > 0 the block is decided.
 TEST(ResolutionDetector, ZeroVarianceColumnWithResolutionIsDecided) {
-  Eigen::MatrixXd basis = Maneuver(170);
+  Eigen::MatrixXd basis = ManeuverColumns(170);
   basis.col(1).setConstant(-0.05);
   basis.topRows(34).rowwise() = basis.row(0);  // First two blocks: every column constant.
-  DetectorConfig config = PaperConfig();
-  const DetectionRun plain = DetectAll(basis, basis, Times(170), config);
+  DetectorConfig config = PaperDetectorConfig();
+  const DetectionRun plain = DetectAll(basis, basis, SampleTimes(170), config);
   EXPECT_EQ(plain.blocks[0].groups[0].status, GroupStatus::kZeroVariance);
   EXPECT_EQ(plain.blocks[4].groups[0].status, GroupStatus::kZeroVariance);
 
   config.resolution = Eigen::Vector4d(0.003, 1.7e-4, 1.7e-4, 1.7e-4);
-  const DetectionRun regularized = DetectAll(basis, basis, Times(170), config);
+  const DetectionRun regularized = DetectAll(basis, basis, SampleTimes(170), config);
   for (const BlockResult& b : regularized.blocks) {
     for (const GroupBlockResult& g : b.groups) {
       EXPECT_EQ(g.status, GroupStatus::kOk);
@@ -233,7 +233,7 @@ TEST(ResolutionDetector, ZeroVarianceColumnWithResolutionIsDecided) {
   // A real vehicle 1 m deep of the constant basis is far beyond the resolution: detected.
   Eigen::MatrixXd real = basis;
   real.col(0).array() += 1.0;
-  const DetectionRun moved = DetectAll(basis, real, Times(170), config);
+  const DetectionRun moved = DetectAll(basis, real, SampleTimes(170), config);
   ASSERT_TRUE(moved.detection.has_value());
   EXPECT_EQ(moved.detection->block_index, 0);
   EXPECT_EQ(moved.detection->fault_class, "stern_plane_jam");
@@ -245,37 +245,37 @@ TEST(ResolutionDetector, ZeroVarianceColumnWithResolutionIsDecided) {
 TEST(ResolutionDetector, RoundOffDifferencesAreNoLongerDetectedButFaultsAre) {
   Eigen::MatrixXd basis(68, 4);
   for (int i = 0; i < 68; ++i) {
-    const double t = kDt * i;
+    const double t = kSampleDt * i;
     basis.row(i) << 60.0 + 1e-9 * std::sin(0.7 * t), 1e-10 * std::cos(0.5 * t),
         1e-11 * std::sin(0.3 * t), 0.3 + 1e-10 * std::cos(0.9 * t);
   }
   Eigen::MatrixXd real = basis;
   real.col(0).array() += 1e-7;
   real.col(1).array() += 1e-8;
-  DetectorConfig config = PaperConfig();
-  const DetectionRun plain = DetectAll(basis, real, Times(68), config);
+  DetectorConfig config = PaperDetectorConfig();
+  const DetectionRun plain = DetectAll(basis, real, SampleTimes(68), config);
   ASSERT_TRUE(plain.detection.has_value());  // The premise: round-off is "detected".
 
   config.resolution = Eigen::Vector4d(0.003, 1.7e-4, 1.7e-4, 1.7e-4);
-  const DetectionRun regularized = DetectAll(basis, real, Times(68), config);
+  const DetectionRun regularized = DetectAll(basis, real, SampleTimes(68), config);
   EXPECT_FALSE(regularized.detection.has_value());
   for (const BlockResult& b : regularized.blocks) EXPECT_EQ(b.decision.kind, DecisionKind::kNone);
 
-  const Eigen::MatrixXd maneuver = Maneuver(400);
+  const Eigen::MatrixXd maneuver = ManeuverColumns(400);
   Eigen::MatrixXd faulty = maneuver;
   for (int i = 200; i < 400; ++i) {
-    const double dt = kDt * (i - 200);
+    const double dt = kSampleDt * (i - 200);
     faulty(i, 0) += 0.02 * dt * dt;
     faulty(i, 1) += 0.001 * dt;
   }
-  const DetectionRun fault = DetectAll(maneuver, faulty, Times(400), config);
+  const DetectionRun fault = DetectAll(maneuver, faulty, SampleTimes(400), config);
   ASSERT_TRUE(fault.detection.has_value());
   EXPECT_EQ(fault.detection->fault_class, "stern_plane_jam");
-  EXPECT_GE(fault.detection->t_s, kDt * 200);
+  EXPECT_GE(fault.detection->t_s, kSampleDt * 200);
 }
 
 TEST(ResolutionDetector, ConfigRejectsBadResolution) {
-  DetectorConfig config = PaperConfig();
+  DetectorConfig config = PaperDetectorConfig();
   config.resolution = Eigen::Vector3d::Zero();
   EXPECT_THROW(config.Validate(4), std::invalid_argument);
   config.resolution = Eigen::Vector4d(0.0, 0.0, -1.0, 0.0);
