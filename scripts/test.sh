@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds subfdc with warnings as errors, and runs every test; with
-# SUBFDC_SANITIZE=1 it then builds again with AddressSanitizer + UndefinedBehaviorSanitizer
-# (build-asan/, benchmarks off) and runs the unit, contract and fuzz-corpus replay tests there.
+# Installs the dependencies, builds subfdc with warnings as errors, and runs every test; then
+# builds again with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, unity build,
+# benchmarks off) and runs every test there too: unit, contract, CLI and fuzz-corpus replay.
 # Usage: scripts/test.sh            (from the repository root; build output goes to build/)
-#        SUBFDC_SANITIZE=1 scripts/test.sh    adds the sanitizer pass (not yet timed in CI: off by default)
+#        SUBFDC_SANITIZE=0 scripts/test.sh    skips the sanitizer pass (about 6 min on 2 cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -14,13 +14,17 @@ cmake --build build -j"$jobs"
 (cd tests/contract && npm ci --no-audit --no-fund --loglevel=error)
 ctest --test-dir build --output-on-failure -j"$jobs"
 
-if [[ "${SUBFDC_SANITIZE:-0}" != 0 ]]; then
+if [[ "${SUBFDC_SANITIZE:-1}" != 0 ]]; then
   # -O1 keeps the instrumented build and its tests short; every UBSan finding is fatal. The
   # contract tests start this build's subfdc-server (SUBFDC_SERVER_BIN, set by CTest), so a leak
   # at its exit fails them too. Suppressed leaks: Mesa/LLVM only (tests/sanitizers/lsan.supp).
+  # The unity build halves the compile time (Eigen, nlohmann/json and httplib parsed once per
+  # target, not per file). -Wno-maybe-uninitialized: ASan makes GCC 12 report false positives
+  # inside libstdc++'s <regex> (the GCC manual advises against -Werror with sanitizers); the
+  # first pass above checks that warning on the same sources.
   san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DSUBFDC_WERROR=ON \
-    -DSUBFDC_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS="-O1 -g1 $san" \
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DSUBFDC_WERROR=ON -DCMAKE_UNITY_BUILD=ON \
+    -DSUBFDC_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS="-O1 -g1 -Wno-maybe-uninitialized $san" \
     -DCMAKE_EXE_LINKER_FLAGS="$san" -DCMAKE_SHARED_LINKER_FLAGS="$san"
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1" \
