@@ -20,11 +20,14 @@ void RefuseUnstored(const StorageError& e, const httplib::Request& req, httplib:
 
 void QueueJob(App& app, const std::shared_ptr<Job>& job, std::function<void()> work,
               const std::string& collection, const httplib::Request& req, httplib::Response& res) {
+  // A waiting job already final (cancelled by DELETE) gives its queue place back.
   const bool queued =
-      app.pool.TrySubmit({std::move(work), [job, &app] {
+      app.pool.TrySubmit({std::move(work),
+                          [job, &app] {
                             app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
                                                      "the server stopped");
-                          }});
+                          }},
+                         [job] { return LockedIsFinal(*job); });
   if (!queued) {
     app.store.Discard(job->id);
     SendProblem(res, 429,
