@@ -8,7 +8,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 jobs="${SUBFDC_JOBS:-2}"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSUBFDC_WERROR=ON
+# Unity build here too: 440 s -> 254 s on two cores, and a name two files of one library both
+# use privately breaks this pass as it would the sanitizer pass below.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSUBFDC_WERROR=ON -DCMAKE_UNITY_BUILD=ON
 cmake --build build -j"$jobs"
 # The API contract tests' npm packages, exactly as locked in tests/contract/package-lock.json.
 (cd tests/contract && npm ci --no-audit --no-fund --loglevel=error)
