@@ -1,4 +1,3 @@
-#define GL_GLEXT_PROTOTYPES 1
 #include "render/gl_painter.h"
 
 #include <GL/gl.h>

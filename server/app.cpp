@@ -39,7 +39,7 @@ App::App(ServerOptions o)
             [this](const Job& job, const std::string& reason) {
               metrics.CountEviction(job.kind, reason);
             }),
-      pool(options.workers, options.max_queued_jobs),
+      pool(options.workers, options.max_queued_jobs, options.worker_nice),
       // One renderer per HTTP thread could be 16 GL contexts; two are plenty on two cores.
       renderers(2, options.render) {
   interrupted_jobs = store.Restore();

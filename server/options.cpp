@@ -90,6 +90,8 @@ const std::vector<Option>& Options() {
        }},
       {"port", "TCP port (8080)", SUBFDC_INT("port", port, 1, 65535)},
       {"workers", "simulation worker threads (2)", SUBFDC_INT("workers", workers, 1, 256)},
+      {"worker-nice", "nice increment of the simulation threads; 0 = same as HTTP (10)",
+       SUBFDC_INT("worker-nice", worker_nice, 0, 19)},
       {"campaign-threads", "threads of one running campaign (2)",
        SUBFDC_INT("campaign-threads", campaign_threads, 1, 256)},
       {"http-threads", "HTTP connection threads; 0 = max-streams + 8 (0)",

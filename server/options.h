@@ -15,6 +15,7 @@ struct ServerOptions {
   std::string host = "127.0.0.1";  ///< Loopback by default; --host 0.0.0.0 to serve a network.
   int port = 8080;
   int workers = 2;           ///< Simulation threads (the bounded worker pool).
+  int worker_nice = 10;      ///< Their nice increment: HTTP threads go first on a busy machine.
   int campaign_threads = 2;  ///< Threads one campaign uses while it runs.
   int http_threads = 0;      ///< 0: max_streams + 8 (each connection holds one thread).
   std::size_t max_body_bytes = 8u << 20;

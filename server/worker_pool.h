@@ -21,7 +21,10 @@ class WorkerPool {
     std::function<void()> drop;  ///< Called instead of run when the pool stops before it runs.
   };
 
-  WorkerPool(int threads, std::size_t max_queued);
+  /// `nice` > 0 lowers the worker threads' scheduling priority by that much (setpriority on each
+  /// thread; campaign threads they start inherit it), so on a busy machine the HTTP threads
+  /// (health checks, status polls, streams) are served before the simulations.
+  WorkerPool(int threads, std::size_t max_queued, int nice = 0);
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;

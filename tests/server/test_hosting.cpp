@@ -2,8 +2,13 @@
 // and retention of finished jobs.
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <future>
@@ -103,6 +108,22 @@ TEST(WorkerPool, ObsoleteQueuedTasksGiveTheirPlaceBackWithoutRunning) {
   }
   pool.Shutdown(2s, [] {});
   EXPECT_EQ(ran, 1);  // the live task ran, the obsolete one never did
+}
+
+TEST(WorkerPool, RunsItsTasksAtTheLowerPriorityAskedFor) {
+  errno = 0;
+  const int here = getpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)));
+  ASSERT_EQ(errno, 0);
+  for (const int nice : {0, 7}) {
+    WorkerPool pool(1, 1, nice);
+    std::promise<int> seen;
+    ASSERT_TRUE(pool.TrySubmit({[&] {
+                                  seen.set_value(getpriority(
+                                      PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid))));
+                                },
+                                [] {}}));
+    EXPECT_EQ(seen.get_future().get(), std::min(19, here + nice)) << "nice " << nice;
+  }
 }
 
 TEST(WorkerPool, CancelsRunningTasksAfterTheGraceTime) {
