@@ -29,10 +29,29 @@ inline bool LockedIsFinal(const Job& job) {
   return IsFinal(job.state);
 }
 
-/// A job's status document, read under its lock.
-inline nlohmann::json LockedStatus(const Job& job) {
+/// A job's status document, serialized, read under its lock (a final job's is kept ready).
+inline std::string LockedStatusText(const Job& job) {
   std::lock_guard<std::mutex> lock(job.mutex);
-  return job.StatusJson();
+  return job.sealed_status.empty() ? DumpJson(job.StatusJson()) : job.sealed_status;
+}
+
+/// Answers `status` with the job's status document.
+inline void SendStatus(httplib::Response& res, int status, const Job& job) {
+  res.status = status;
+  res.set_content(LockedStatusText(job), "application/json");
+}
+
+/// {"<key>": [status, ...]} of `jobs`, joined from the serialized documents.
+inline void SendStatusList(httplib::Response& res, const std::string& key,
+                           const std::vector<std::shared_ptr<Job>>& jobs) {
+  std::string body = "{\"" + key + "\":[";
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (i) body += ',';
+    body += LockedStatusText(*jobs[i]);
+  }
+  body += "]}";
+  res.status = 200;
+  res.set_content(body, "application/json");
 }
 
 }  // namespace subfdc::server

@@ -38,7 +38,7 @@ void QueueJob(App& app, const std::shared_ptr<Job>& job, std::function<void()> w
   }
   app.metrics.SetQueueLength(static_cast<double>(app.pool.queued()));
   res.set_header("Location", collection + "/" + job->id);
-  SendJson(res, 201, LockedStatus(*job));
+  SendStatus(res, 201, *job);
 }
 
 }  // namespace subfdc::server

@@ -76,10 +76,14 @@ std::string BlockLine(const detect::BlockResult& block, const std::vector<std::s
   return line.dump();
 }
 
+std::string DumpJson(const json& doc) {
+  return doc.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 std::string RecordsJson(const std::vector<experiment::CampaignRun>& runs) {
   json array = json::array();
   for (const auto& r : runs) array.push_back(api::CampaignRunToJson(r));
-  return array.dump(-1, ' ', false, json::error_handler_t::replace);
+  return DumpJson(array);
 }
 
 json Job::TimesJson() const {
@@ -115,7 +119,7 @@ RunJob::RunJob(std::string id, experiment::RunRequest r, std::string body)
       samples_total(request.scenario.SampleCount()) {}
 
 std::size_t RunJob::MemoryBytes() const {
-  std::size_t bytes = sizeof(RunJob) + PlotBytes() + request_body.size();
+  std::size_t bytes = sizeof(RunJob) + PlotBytes() + request_body.size() + sealed_status.size();
   for (const auto& line : block_lines) bytes += line.size() + sizeof(std::string);
   if (result) {
     bytes += result->samples.capacity() * sizeof(sim::Sample) +
@@ -187,7 +191,7 @@ CampaignJob::CampaignJob(std::string id, api::CampaignSpec s, std::vector<experi
 
 std::size_t CampaignJob::MemoryBytes() const {
   std::size_t bytes = sizeof(CampaignJob) + PlotBytes() + request_body.size() +
-                      records_json.size() + records_csv.size() +
+                      sealed_status.size() + records_json.size() + records_csv.size() +
                       plan.capacity() * (sizeof(experiment::PlannedRun) + 512);
   if (result) bytes += result->runs.capacity() * (sizeof(experiment::CampaignRun) + 64);
   return bytes;
@@ -274,6 +278,7 @@ std::shared_ptr<Job> RestoredJob(const StoredJob& row) {
   job->started_at = TimeOf(row.started_us);
   job->finished_at = TimeOf(row.finished_us);
   job->error = row.error;
+  if (IsFinal(job->state)) job->sealed_status = DumpJson(job->StatusJson());
   return job;
 }
 
@@ -465,7 +470,10 @@ bool JobStore::TransitionFrom(Job& job, JobState expected, JobState to, const st
     if (to == JobState::kRunning) job.started_at = Clock::now();
     if (IsFinal(to)) job.finished_at = Clock::now();
     if (!error.empty()) job.error = error;
-    if (IsFinal(to)) job.SealResults();
+    if (IsFinal(to)) {
+      job.SealResults();
+      job.sealed_status = DumpJson(job.StatusJson());
+    }
     PersistOrLog(job);
   }
   job.changed.notify_all();

@@ -56,6 +56,9 @@ struct Job {
   std::optional<Clock::time_point> started_at, finished_at;
   std::string error;
   std::map<std::string, std::vector<std::uint8_t>> plots;  ///< Rendered PNGs by file name.
+  /// The status document of a final job, serialized once (it no longer changes): status and
+  /// list requests copy it instead of building and dumping the JSON again.
+  std::string sealed_status;
 
   /// Estimated bytes held (for the retention limit); call with the mutex held.
   virtual std::size_t MemoryBytes() const = 0;
@@ -114,6 +117,9 @@ struct CampaignJob : Job {
   void SealResults() override;
   StoredJob ToStored() const override;
 };
+
+/// A JSON document as the server sends it (invalid UTF-8 replaced, never a throw).
+std::string DumpJson(const nlohmann::json& doc);
 
 /// A block as its stream line ({type: block, ...}, api::BlockToJson), serialized; first updates
 /// `detection` to the first block that decided a fault (detect::BlockDetector's rule).

@@ -62,13 +62,11 @@ void RegisterCampaignRoutes(httplib::Server& server, App& app) {
     CreateCampaign(req, res, app);
   });
   server.Get("/v1/campaigns", [&app](const httplib::Request&, httplib::Response& res) {
-    nlohmann::json list = nlohmann::json::array();
-    for (const auto& job : app.store.List("campaign")) list.push_back(LockedStatus(*job));
-    SendJson(res, 200, {{"campaigns", list}});
+    SendStatusList(res, "campaigns", app.store.List("campaign"));
   });
   server.Get(R"(/v1/campaigns/([^/]+))",
              [&app](const httplib::Request& req, httplib::Response& res) {
-               if (auto job = FindCampaign(app, req, res)) SendJson(res, 200, LockedStatus(*job));
+               if (auto job = FindCampaign(app, req, res)) SendStatus(res, 200, *job);
              });
   server.Delete(R"(/v1/campaigns/([^/]+))",
                 [&app](const httplib::Request& req, httplib::Response& res) {

@@ -70,7 +70,7 @@ void DeleteJob(const std::shared_ptr<Job>& job, httplib::Response& res, App& app
     // Waiting jobs end now; running ones stop at their next sample.
     app.store.TransitionFrom(*job, JobState::kQueued, JobState::kCancelled,
                              "cancelled before it started");
-    SendJson(res, 202, LockedStatus(*job));
+    SendStatus(res, 202, *job);
   } else {
     app.store.Remove(job->id);
     res.status = 204;
@@ -147,12 +147,10 @@ void RegisterRunRoutes(httplib::Server& server, App& app) {
     CreateRun(req, res, app);
   });
   server.Get("/v1/runs", [&app](const httplib::Request&, httplib::Response& res) {
-    nlohmann::json runs = nlohmann::json::array();
-    for (const auto& job : app.store.List("run")) runs.push_back(LockedStatus(*job));
-    SendJson(res, 200, {{"runs", runs}});
+    SendStatusList(res, "runs", app.store.List("run"));
   });
   server.Get(R"(/v1/runs/([^/]+))", [&app](const httplib::Request& req, httplib::Response& res) {
-    if (auto job = FindRun(app, req, res)) SendJson(res, 200, LockedStatus(*job));
+    if (auto job = FindRun(app, req, res)) SendStatus(res, 200, *job);
   });
   server.Delete(R"(/v1/runs/([^/]+))", [&app](const httplib::Request& req, httplib::Response& res) {
     if (auto job = FindRun(app, req, res)) DeleteJob(job, res, app);
