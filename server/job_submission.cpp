@@ -1,10 +1,20 @@
 #include "server/job_submission.h"
 
+#include "api/results_json.h"
 #include "server/http_util.h"
 #include "server/job_lookup.h"
 #include "server/log.h"
 
 namespace subfdc::server {
+
+void CheckRunDuration(const App& app, double duration_s, const std::string& pointer) {
+  if (duration_s > app.options.max_run_duration_s) {
+    throw api::RequestError(
+        {{pointer, duration_s,
+          "must be at most max_run_duration_s = " +
+              api::FormatNumber(app.options.max_run_duration_s) + " on this server"}});
+  }
+}
 
 bool RefusedWhileStopping(App& app, const httplib::Request& req, httplib::Response& res) {
   if (!app.stopping) return false;

@@ -11,6 +11,10 @@
 
 namespace subfdc::server {
 
+/// Throws api::RequestError naming `pointer` when a run of `duration_s` simulated seconds is
+/// longer than this server allows (max_run_duration_s).
+void CheckRunDuration(const App& app, double duration_s, const std::string& pointer);
+
 /// True after answering 503 when the server is stopping (nothing new is accepted).
 bool RefusedWhileStopping(App& app, const httplib::Request& req, httplib::Response& res);
 

@@ -28,12 +28,8 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
   std::vector<experiment::PlannedRun> plan;
   try {
     spec = api::ParseCampaignSpec(*body, app.options.max_campaign_runs);
-    if (spec.base.scenario.maneuver.duration_s > app.options.max_run_duration_s) {
-      throw api::RequestError(
-          {{"/base/scenario/maneuver/duration_s", spec.base.scenario.maneuver.duration_s,
-            "must be at most max_run_duration_s = " +
-                api::FormatNumber(app.options.max_run_duration_s) + " on this server"}});
-    }
+    CheckRunDuration(app, spec.base.scenario.maneuver.duration_s,
+                     "/base/scenario/maneuver/duration_s");
     plan = api::PlanCampaign(spec, app.options.max_campaign_runs);
   } catch (const api::RequestError& e) {
     SendRequestError(res, e, req.path);

@@ -29,18 +29,9 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
   experiment::RunRequest request;
   try {
     request = api::ParseRunRequest(*body);
+    CheckRunDuration(app, request.scenario.maneuver.duration_s, "/scenario/maneuver/duration_s");
   } catch (const api::RequestError& e) {
     SendRequestError(res, e, req.path);
-    return;
-  }
-  if (request.scenario.maneuver.duration_s > app.options.max_run_duration_s) {
-    SendRequestError(
-        res,
-        api::RequestError(
-            {{"/scenario/maneuver/duration_s", request.scenario.maneuver.duration_s,
-              "must be at most max_run_duration_s = " +
-                  api::FormatNumber(app.options.max_run_duration_s) + " on this server"}}),
-        req.path);
     return;
   }
   std::shared_ptr<RunJob> job;
