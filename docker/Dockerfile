@@ -37,7 +37,8 @@ RUN apt-get update \
       libsundials-cvode6 libslicot0 \
       libosmesa6 libfreetype6 libpng16-16 fonts-dejavu-core libsqlite3-0 \
  && rm -rf /var/lib/apt/lists/* \
- && useradd --system --uid 10001 --create-home --home-dir /var/lib/subfdc subfdc
+ && useradd --system --uid 10001 --create-home --home-dir /var/lib/subfdc subfdc \
+ && install -d -o subfdc -g subfdc -m 0750 /var/lib/subfdc/data
 COPY --from=build /opt/subfdc/bin/subfdc-server /opt/subfdc/bin/subfdc /usr/local/bin/
 USER subfdc
 WORKDIR /var/lib/subfdc
@@ -47,7 +48,8 @@ ENV SUBFDC_HOST=0.0.0.0 \
     SUBFDC_PORT=8080 \
     SUBFDC_DATA_DIR=/var/lib/subfdc/data
 # The jobs database (SQLite, WAL) and plot files: mount a volume here to keep jobs across
-# containers (docker/compose.yaml does).
+# containers (docker/compose.yaml does). The folder exists and belongs to subfdc before VOLUME,
+# so a new volume starts with that owner, not root's.
 VOLUME ["/var/lib/subfdc/data"]
 EXPOSE 8080
 HEALTHCHECK --interval=30s --timeout=5s --start-period=5s --retries=3 \

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <set>
 
 #include "server/request_params.h"
 
@@ -226,6 +227,20 @@ int JobDatabase::FailUnfinished(const std::string& reason, std::int64_t now_us) 
   update.Int(2, now_us);
   if (sqlite3_step(update.get()) != SQLITE_DONE) Fail("marking interrupted jobs");
   return sqlite3_changes(db_);
+}
+
+int JobDatabase::RemoveOrphanArtifacts() {
+  std::set<std::string> ids;
+  for (const auto& job : LoadAll()) ids.insert(job.id);
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir_ / "artifacts", ec)) {
+    if (ids.count(entry.path().filename().string())) continue;
+    std::error_code remove_ec;
+    std::filesystem::remove_all(entry.path(), remove_ec);
+    if (!remove_ec) ++removed;
+  }
+  return removed;
 }
 
 std::filesystem::path JobDatabase::ArtifactDir(const std::string& id) const {

@@ -66,6 +66,10 @@ class JobDatabase {
   /// many it marked. Called once at start, before anything runs.
   int FailUnfinished(const std::string& reason, std::int64_t now_us);
 
+  /// Removes artifact folders whose job has no row (a plot written while its job was being
+  /// deleted); returns how many. Called once at start.
+  int RemoveOrphanArtifacts();
+
   /// <data-dir>/artifacts/<id>; the id is a safe path token (server/request_params.h).
   std::filesystem::path ArtifactDir(const std::string& id) const;
   /// Writes bytes to ArtifactDir(id)/name atomically (temporary file, fsync, rename).

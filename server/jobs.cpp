@@ -305,6 +305,9 @@ JobStore::JobStore(RetentionLimits limits, TransitionListener listener, JobDatab
 int JobStore::Restore() {
   if (!database_) return 0;
   const int interrupted = database_->FailUnfinished("interrupted by restart", Micros(Clock::now()));
+  if (const int orphans = database_->RemoveOrphanArtifacts()) {
+    LogEvent("orphan_artifacts_removed", {{"folders", orphans}});
+  }
   for (const auto& row : database_->LoadAll()) {
     std::shared_ptr<Job> job;
     try {

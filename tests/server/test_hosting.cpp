@@ -117,11 +117,9 @@ TEST(WorkerPool, RunsItsTasksAtTheLowerPriorityAskedFor) {
   for (const int nice : {0, 7}) {
     WorkerPool pool(1, 1, nice);
     std::promise<int> seen;
-    ASSERT_TRUE(pool.TrySubmit({[&] {
-                                  seen.set_value(getpriority(
-                                      PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid))));
-                                },
-                                [] {}}));
+    ASSERT_TRUE(pool.TrySubmit(
+        {[&] { seen.set_value(getpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)))); },
+         [] {}}));
     EXPECT_EQ(seen.get_future().get(), std::min(19, here + nice)) << "nice " << nice;
   }
 }
