@@ -8,7 +8,6 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <set>
 
 #include "server/request_params.h"
 
@@ -229,9 +228,7 @@ int JobDatabase::FailUnfinished(const std::string& reason, std::int64_t now_us) 
   return sqlite3_changes(db_);
 }
 
-int JobDatabase::RemoveOrphanArtifacts() {
-  std::set<std::string> ids;
-  for (const auto& job : LoadAll()) ids.insert(job.id);
+int JobDatabase::RemoveOrphanArtifacts(const std::set<std::string>& ids) {
   int removed = 0;
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(dir_ / "artifacts", ec)) {

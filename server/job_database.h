@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -66,9 +67,9 @@ class JobDatabase {
   /// many it marked. Called once at start, before anything runs.
   int FailUnfinished(const std::string& reason, std::int64_t now_us);
 
-  /// Removes artifact folders whose job has no row (a plot written while its job was being
-  /// deleted); returns how many. Called once at start.
-  int RemoveOrphanArtifacts();
+  /// Removes the artifact folders of jobs not in `ids`, the stored jobs' ids (a plot written
+  /// while its job was being deleted); returns how many. Called once at start.
+  int RemoveOrphanArtifacts(const std::set<std::string>& ids);
 
   /// <data-dir>/artifacts/<id>; the id is a safe path token (server/request_params.h).
   std::filesystem::path ArtifactDir(const std::string& id) const;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include "api/results_json.h"
@@ -305,10 +306,13 @@ JobStore::JobStore(RetentionLimits limits, TransitionListener listener, JobDatab
 int JobStore::Restore() {
   if (!database_) return 0;
   const int interrupted = database_->FailUnfinished("interrupted by restart", Micros(Clock::now()));
-  if (const int orphans = database_->RemoveOrphanArtifacts()) {
+  const std::vector<StoredJob> rows = database_->LoadAll();
+  std::set<std::string> ids;
+  for (const auto& row : rows) ids.insert(row.id);
+  if (const int orphans = database_->RemoveOrphanArtifacts(ids)) {
     LogEvent("orphan_artifacts_removed", {{"folders", orphans}});
   }
-  for (const auto& row : database_->LoadAll()) {
+  for (const auto& row : rows) {
     std::shared_ptr<Job> job;
     try {
       job = RestoredJob(row);

@@ -174,7 +174,7 @@ TEST(JobDatabase, RemovesArtifactFoldersWithoutAJob) {
   db.Save(kept);
   db.WriteArtifact("r-1", "trajectory.png", {1, 2});
   db.WriteArtifact("r-2", "trajectory.png", {3});  // its row was deleted meanwhile
-  EXPECT_EQ(db.RemoveOrphanArtifacts(), 1);
+  EXPECT_EQ(db.RemoveOrphanArtifacts({"r-1"}), 1);
   EXPECT_TRUE(db.ReadArtifact("r-1", "trajectory.png").has_value());
   EXPECT_FALSE(fs::exists(db.ArtifactDir("r-2")));
 }
