@@ -562,9 +562,9 @@ json EvaluationSettingsToJson(const experiment::EvaluationSettings& s) {
           {"undetectable_window_s", s.undetectable_window_s}};
 }
 
-json EvaluationSummariesToJson(const experiment::Evaluation& e) {
+json MethodSummariesToJson(const std::vector<experiment::MethodSummary>& summaries) {
   json out = json::array();
-  for (const auto& m : e.summaries) {
+  for (const auto& m : summaries) {
     json kinds = json::array();
     for (const auto& k : m.kinds) {
       kinds.push_back({{"kind", sim::FaultKindName(k.kind)},
@@ -700,13 +700,14 @@ json VerdictsToJson(const std::vector<std::string>& names,
   return out;
 }
 
-std::optional<std::string> TakeCalibrationId(json& doc, std::vector<FieldProblem>* problems) {
+std::optional<std::string> TakeCalibrationId(json& doc, const std::string& pointer,
+                                             std::vector<FieldProblem>* problems) {
   if (!doc.is_object()) return std::nullopt;
   const auto detector = doc.find("detector");
   if (detector == doc.end() || !detector->is_object()) return std::nullopt;
   const auto it = detector->find("calibration_id");
   if (it == detector->end()) return std::nullopt;
-  const auto id = ReadString(*it, "/detector/calibration_id", 1, kMaxIdLength, problems);
+  const auto id = ReadString(*it, pointer + "/detector/calibration_id", 1, kMaxIdLength, problems);
   detector->erase(it);
   return id;
 }

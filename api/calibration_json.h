@@ -81,8 +81,9 @@ nlohmann::json EvaluationSettingsToJson(const experiment::EvaluationSettings& se
 
 /// Per method: {name, no_fault_runs, false_alarms, false_alarm_upper_bound_per_run, detectable,
 /// correct, correct_delay: {count, median_s, p95_s, max_s}, kinds: [{kind, runs, detectable,
-/// unseen, correct, misclassified, missed, premature, undetectable_detected, correct_delay}]}.
-nlohmann::json EvaluationSummariesToJson(const experiment::Evaluation& evaluation);
+/// unseen, correct, misclassified, missed, premature, undetectable_detected, correct_delay}]}
+/// (an evaluation's summaries, or a calibrated campaign's).
+nlohmann::json MethodSummariesToJson(const std::vector<experiment::MethodSummary>& summaries);
 
 /// The runs, one row per run per method, as a JSON array of flat objects and as CSV with the
 /// same columns (EvaluationRunColumns()).
@@ -99,10 +100,11 @@ nlohmann::json VerdictsToJson(const std::vector<std::string>& names,
 /// The method names a calibration's verdicts come in: its methods, then "paper".
 std::vector<std::string> VerdictMethodNames(const experiment::Calibration& calibration);
 
-/// detector.calibration_id of a run request document: removed from `doc` (so the run request's
-/// own reader, which does not know it, reads the rest) and returned; a value that is not a
-/// string of 1 to 64 characters is a problem at /detector/calibration_id.
-std::optional<std::string> TakeCalibrationId(nlohmann::json& doc,
+/// detector.calibration_id of a run request document `doc` (at JSON pointer `pointer` of the
+/// request: "" for a run, "/base" for a campaign's base run): removed from `doc` (so the run
+/// request's own reader, which does not know it, reads the rest) and returned; a value that is
+/// not a string of 1 to 64 characters is a problem at <pointer>/detector/calibration_id.
+std::optional<std::string> TakeCalibrationId(nlohmann::json& doc, const std::string& pointer,
                                              std::vector<FieldProblem>* problems);
 
 }  // namespace subfdc::api

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "api/calibration_json.h"
 #include "api/field_reader.h"
 #include "api/results_json.h"
 #include "api/run_request_json.h"
@@ -227,14 +228,35 @@ json CampaignRunToJson(const experiment::CampaignRun& run) {
       {"error", run.error.empty() ? json(nullptr) : json(run.error)}};
 }
 
+json CampaignResidualRunsToJson(const experiment::CampaignResult& result) {
+  json out = json::array();
+  for (const auto& r : result.runs) {
+    if (r.residual_verdicts.empty()) continue;
+    out.push_back({{"index", r.index},
+                   {"verdicts", VerdictsToJson(result.residual_methods, r.residual_verdicts)}});
+  }
+  return out;
+}
+
+json CampaignResultSummaryToJson(const experiment::CampaignResult& result) {
+  json summary = CampaignSummaryToJson(result.summary);
+  if (!result.residual_methods.empty()) {
+    summary["residual_detection"] = MethodSummariesToJson(result.residual_summaries);
+  }
+  return summary;
+}
+
 json CampaignResultToJson(const experiment::CampaignResult& result) {
   json runs = json::array();
   for (const auto& r : result.runs) runs.push_back(CampaignRunToJson(r));
-  return {{"planned_runs", result.planned_runs},
-          {"finished_runs", result.runs.size()},
-          {"cancelled", result.cancelled},
-          {"summary", CampaignSummaryToJson(result.summary)},
-          {"runs", runs}};
+  json out = {{"planned_runs", result.planned_runs},
+              {"finished_runs", result.runs.size()},
+              {"cancelled", result.cancelled},
+              {"summary", CampaignResultSummaryToJson(result)},
+              {"runs", runs}};
+  if (!result.residual_methods.empty())
+    out["residual_detection"] = CampaignResidualRunsToJson(result);
+  return out;
 }
 
 std::string CampaignRunsToCsv(const std::vector<experiment::CampaignRun>& runs) {

@@ -37,7 +37,14 @@ nlohmann::json ToJson(const CampaignSpec& spec);
 
 /// One run: {index, fault_kind, fault_time_s, n_var, n_obsv, alpha, noise_seed, record, error}.
 nlohmann::json CampaignRunToJson(const experiment::CampaignRun& run);
-/// {planned_runs, finished_runs, cancelled, summary, runs: [...]}.
+/// The calibrated methods' verdicts per run, for a campaign run with a calibration:
+/// [{index, verdicts: VerdictsToJson}] over the runs that have them (empty without one).
+nlohmann::json CampaignResidualRunsToJson(const experiment::CampaignResult& result);
+/// The summary: CampaignSummaryToJson(result.summary), with a calibration also
+/// "residual_detection": MethodSummariesToJson(result.residual_summaries).
+nlohmann::json CampaignResultSummaryToJson(const experiment::CampaignResult& result);
+/// {planned_runs, finished_runs, cancelled, summary: CampaignResultSummaryToJson, runs: [...]},
+/// with a calibration also residual_detection: CampaignResidualRunsToJson.
 nlohmann::json CampaignResultToJson(const experiment::CampaignResult& result);
 /// One line per run: index, the varied parameters, the record, the error.
 std::string CampaignRunsToCsv(const std::vector<experiment::CampaignRun>& runs);

@@ -3,11 +3,16 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <optional>
 #include <thread>
 
+#include "api/calibration_json.h"
+#include "api/campaign_json.h"
+#include "cli/calibration_file.h"
 #include "cli/figure_output.h"
 #include "cli/progress.h"
 #include "cli/request_flags.h"
+#include "cli/robust_report.h"
 #include "experiment/campaign_table.h"
 #include "experiment/figure_inputs.h"
 #include "render/png_codec.h"
@@ -22,7 +27,7 @@ struct CampaignCommandOptions {
   experiment::FaultTimeSweep sweep;
   experiment::ParameterStudy study;
   experiment::NoiseStudy noise;
-  std::string records_out, plot_out;
+  std::string records_out, plot_out, calibration_file, residual_out;
   render::RenderOptions render;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool quiet = false;
@@ -76,6 +81,10 @@ on depth. Defaults: 10 seeds from 1, faults at 250 s.
   --records-out FILE.csv           one row per run (units in the column names)
   --plot FILE.png                  the sweep figure (Fig. 3) or the study figure (Fig. 4)
   --quiet                          no progress line
+  --calibration FILE.json          also judge every run by the residual methods of the
+                                   calibration `subfdc calibrate` wrote; the request flags must
+                                   give its scenario (the same flags as the calibration's)
+  --residual-out FILE.json         with --calibration: each run's verdicts and the summaries
 )" + RenderFlagsUsage() +
          "\n" + RequestFlagsUsage() +
          "\nExit status: 0 on success, 2 on bad flags, 1 if the campaign fails.\n";
@@ -98,6 +107,10 @@ CampaignCommandOptions Parse(const std::string& command, const std::vector<std::
     } else if (f == "--quiet") {
       r.NoValue();
       o.quiet = true;
+    } else if (f == "--calibration") {
+      o.calibration_file = r.Value();
+    } else if (f == "--residual-out") {
+      o.residual_out = r.Value();
     } else if (command == "sweep" && f == "--kind") {
       o.sweep.kind = ParseKind(f, r.Value());
     } else if (command == "sweep" && f == "--first-s") {
@@ -125,6 +138,9 @@ CampaignCommandOptions Parse(const std::string& command, const std::vector<std::
     } else if (!ApplyRequestFlag(r, o.base) && !ApplyRenderFlag(r, o.render)) {
       r.Unknown();
     }
+  }
+  if (!o.residual_out.empty() && o.calibration_file.empty()) {
+    throw UsageError("--residual-out needs --calibration");
   }
   if (command == "noise-study" && o.base.scenario.noise.empty()) {
     o.base.scenario.noise.push_back({sim::MeasuredVariable::kDepth,
@@ -158,9 +174,21 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
     return 2;
   }
   try {
+    std::optional<experiment::Calibration> calibration;
+    if (!o.calibration_file.empty()) {
+      calibration = ReadCalibrationFile(o.calibration_file);
+      const std::string calibrated = api::ScenarioHash(calibration->scenario);
+      if (api::ScenarioHash(o.base.scenario) != calibrated) {
+        throw UsageError("the request flags give another scenario than the one " +
+                         o.calibration_file +
+                         " was calibrated on (apart from faults and noise seed): pass the "
+                         "flags the calibration was made with");
+      }
+    }
     ProgressLine progress(err, "runs", !o.quiet && isatty(STDERR_FILENO));
     experiment::CampaignOptions options;
     options.threads = o.threads;
+    if (calibration) options.calibration = &*calibration;
     options.on_progress = [&](std::size_t done, std::size_t total) {
       progress.Update(done, total);
     };
@@ -169,7 +197,19 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     experiment::WriteCampaignSummary(out, result.summary);
+    if (calibration) {
+      out << "\nresidual methods of " << o.calibration_file << ":\n"
+          << MethodOutcomeTable(result.residual_summaries);
+    }
     out << "wall time " << wall_s << " s on " << o.threads << " threads\n";
+    if (!o.residual_out.empty()) {
+      std::ofstream file(o.residual_out);
+      file << nlohmann::json{{"methods", api::MethodSummariesToJson(result.residual_summaries)},
+                             {"runs", api::CampaignResidualRunsToJson(result)}}
+                  .dump(1)
+           << '\n';
+      if (!file) throw UsageError("cannot write " + o.residual_out);
+    }
     if (!o.records_out.empty()) {
       std::ofstream file(o.records_out);
       if (!file) throw UsageError("cannot write " + o.records_out);

@@ -33,6 +33,31 @@ std::string Delays(const experiment::DelaySummary& d) {
 
 }  // namespace
 
+std::string MethodOutcomeTable(const std::vector<experiment::MethodSummary>& summaries) {
+  std::ostringstream out;
+  out << "| method | false alarms | 95 % bound per run | jam | detectable | correct | "
+         "misclassified | missed | premature | unseen (found) | median delay (s) | 95th "
+         "percentile (s) | max (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& m : summaries) {
+    if (m.kinds.empty()) {
+      out << "| " << m.name << " | " << m.false_alarms << " / " << m.no_fault_runs << " | "
+          << General(m.false_alarm_upper_bound) << " | - | | | | | | | | | |\n";
+    }
+    for (std::size_t k = 0; k < m.kinds.size(); ++k) {
+      const auto& ks = m.kinds[k];
+      out << "| " << (k == 0 ? m.name : "") << " | "
+          << (k == 0 ? std::to_string(m.false_alarms) + " / " + std::to_string(m.no_fault_runs)
+                     : "")
+          << " | " << (k == 0 ? General(m.false_alarm_upper_bound) : "") << " | "
+          << sim::FaultKindName(ks.kind) << " | " << ks.detectable << " | "
+          << Percent(ks.correct, ks.detectable) << " | " << ks.misclassified << " | " << ks.missed
+          << " | " << ks.premature << " | " << ks.runs - ks.detectable << " ("
+          << ks.undetectable_detected << ") | " << Delays(ks.correct_delay) << " |\n";
+    }
+  }
+  return out.str();
+}
+
 std::string RobustTables(const RobustReportInput& input) {
   const auto& cal = *input.calibration;
   const auto& ev = *input.evaluation;
@@ -68,22 +93,7 @@ std::string RobustTables(const RobustReportInput& input) {
          "could see (the healthy command stays within the noise-equivalent angle of the jam for "
       << Fixed(es.undetectable_window_s, 0)
       << " s) and how many of them the method still found.\n\n";
-  out << "| method | false alarms | 95 % bound per run | jam | detectable | correct | "
-         "misclassified | missed | premature | unseen (found) | median delay (s) | 95th "
-         "percentile (s) | max (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const auto& m : ev.summaries) {
-    for (std::size_t k = 0; k < m.kinds.size(); ++k) {
-      const auto& ks = m.kinds[k];
-      out << "| " << (k == 0 ? m.name : "") << " | "
-          << (k == 0 ? std::to_string(m.false_alarms) + " / " + std::to_string(m.no_fault_runs)
-                     : "")
-          << " | " << (k == 0 ? General(m.false_alarm_upper_bound) : "") << " | "
-          << sim::FaultKindName(ks.kind) << " | " << ks.detectable << " | "
-          << Percent(ks.correct, ks.detectable) << " | " << ks.misclassified << " | " << ks.missed
-          << " | " << ks.premature << " | " << ks.runs - ks.detectable << " ("
-          << ks.undetectable_detected << ") | " << Delays(ks.correct_delay) << " |\n";
-    }
-  }
+  out << MethodOutcomeTable(ev.summaries);
   out << "\nOperating curves: the same runs with each method's threshold moved to other "
          "false-alarm "
          "probabilities per run (residual methods: from their tail fit; the paper: its alpha), "

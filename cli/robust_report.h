@@ -14,6 +14,10 @@ struct RobustReportInput {
   const experiment::Evaluation* evaluation = nullptr;
 };
 
+/// Per method: false alarms with their bound, then per jam kind the detectable runs, correct,
+/// misclassified, missed, premature and unseen (found) runs, and the correct runs' delays.
+std::string MethodOutcomeTable(const std::vector<experiment::MethodSummary>& summaries);
+
 /// The calibration table (thresholds, tail fits, noise-equivalent angles), the evaluation table
 /// (false alarms with their bound, outcomes among detectable jams, delays) per method, the
 /// operating curves and the paper's per-block exceedances.

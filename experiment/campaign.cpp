@@ -1,9 +1,12 @@
 #include "experiment/campaign.h"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 #include "experiment/branching_sweep.h"
+#include "experiment/parallel_for.h"
 #include "experiment/parallel_runs.h"
 #include "experiment/sweep_shape.h"
 
@@ -45,6 +48,54 @@ void RequireFinite(const char* field, double value) {
     throw std::invalid_argument(std::string(field) + " = " + std::to_string(value) +
                                 ": must be a finite number");
   }
+}
+
+// What the calibrated methods need of a planned run once the plan has been consumed.
+struct JudgedRun {
+  std::uint64_t seed = 0;
+  std::vector<sim::Fault> faults;
+};
+
+void JudgeRuns(const Calibration& calibration, const DetectorSettings& paper,
+               const std::map<std::size_t, JudgedRun>& judged, const CampaignOptions& options,
+               CampaignResult& result) {
+  std::vector<std::size_t> succeeded;
+  for (std::size_t i = 0; i < result.runs.size(); ++i) {
+    if (result.runs[i].error.empty()) succeeded.push_back(i);
+  }
+  const auto on_judged = [&](std::size_t) {
+    if (options.on_progress) options.on_progress(result.runs.size(), result.planned_runs);
+  };
+  try {
+    ParallelFor(succeeded.size(), options.threads, options.cancel, on_judged, [&](std::size_t i) {
+      CampaignRun& run = result.runs[succeeded[i]];
+      const JudgedRun& j = judged.at(run.index);
+      std::vector<MethodVerdict> verdicts = JudgeRun(calibration, paper, j.seed, j.faults);
+      verdicts.pop_back();  // the paper's verdict, which is the run's own record
+      run.residual_verdicts = std::move(verdicts);
+    });
+  } catch (const Cancelled&) {
+    for (auto& run : result.runs) run.residual_verdicts.clear();
+    result.cancelled = true;
+    return;
+  }
+  for (const auto& m : calibration.methods) result.residual_methods.push_back(m.method.name);
+  std::vector<sim::FaultKind> kinds;
+  std::vector<EvaluationRun> runs;
+  for (const std::size_t i : succeeded) {
+    const CampaignRun& run = result.runs[i];
+    EvaluationRun e;
+    e.seed = judged.at(run.index).seed;
+    e.kind = run.fault_kind;
+    e.fault_time_s = run.fault_time_s;
+    e.verdicts = run.residual_verdicts;
+    if (e.kind && std::find(kinds.begin(), kinds.end(), *e.kind) == kinds.end()) {
+      kinds.push_back(*e.kind);
+    }
+    runs.push_back(std::move(e));
+  }
+  std::sort(kinds.begin(), kinds.end());
+  result.residual_summaries = SummarizeEvaluation(result.residual_methods, kinds, runs);
 }
 
 }  // namespace
@@ -123,11 +174,20 @@ std::vector<PlannedRun> PlanNoiseStudy(const RunRequest& base, const NoiseStudy&
 }
 
 CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& options) {
-  // Fault-time sweeps branch from one no-fault trajectory.
-  if (plan.size() <= kMaxCampaignRuns && IsFaultTimeSweep(plan)) {
-    return RunBranchingSweep(plan, options);
+  std::map<std::size_t, JudgedRun> judged;  // by CampaignRun::index
+  std::optional<DetectorSettings> paper;
+  if (options.calibration && !plan.empty()) {
+    paper = plan.front().request.detector;
+    for (const auto& p : plan) {
+      judged[p.run.index] = {p.request.scenario.noise_seed, p.request.scenario.faults};
+    }
   }
-  return RunCampaignNaive(std::move(plan), options);
+  // Fault-time sweeps branch from one no-fault trajectory.
+  CampaignResult result = plan.size() <= kMaxCampaignRuns && IsFaultTimeSweep(plan)
+                              ? RunBranchingSweep(plan, options)
+                              : RunCampaignNaive(std::move(plan), options);
+  if (paper && !result.cancelled) JudgeRuns(*options.calibration, *paper, judged, options, result);
+  return result;
 }
 
 CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOptions& options) {

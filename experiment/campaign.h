@@ -5,6 +5,8 @@
 //   Fault-time sweep (B.1, B.2): one jam per fault time, first..last by step.
 //   Parameter study (Fig. 4): a grid of n_var x (n_obsv - n_var) x alpha at one fault time.
 //   Noise study (3.C): N noise seeds for a stern plane jam, a rudder jam and no fault.
+// With a calibration (experiment/residual_detection.h) every run is also judged by the
+// calibrated residual methods, beside the paper's detector.
 
 #include <atomic>
 #include <cstdint>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "detect/campaign_statistics.h"
+#include "experiment/robust_evaluation.h"
 #include "experiment/run_experiment.h"
 
 namespace subfdc::experiment {
@@ -59,6 +62,10 @@ struct CampaignRun {
   std::optional<std::uint64_t> noise_seed;
   detect::RunRecord record;
   std::string error;  ///< Non-empty when this run failed (the campaign goes on).
+  /// With CampaignOptions::calibration: each calibrated method's verdict on the same real
+  /// vehicle (JudgeRun with the run's noise seed and faults), in the calibration's method order.
+  /// Empty without a calibration and for a failed run.
+  std::vector<MethodVerdict> residual_verdicts;
 };
 
 struct CampaignResult {
@@ -66,6 +73,11 @@ struct CampaignResult {
   detect::CampaignSummary summary;
   bool cancelled = false;
   std::size_t planned_runs = 0;
+  /// With CampaignOptions::calibration: its method names and, per method, the summary of its
+  /// verdicts over the runs (SummarizeEvaluation: no-fault runs give the false alarms, each jam
+  /// kind its outcomes and delays; a campaign has no "unseen" category, every jam counts).
+  std::vector<std::string> residual_methods;
+  std::vector<MethodSummary> residual_summaries;
 };
 
 struct CampaignOptions {
@@ -73,6 +85,12 @@ struct CampaignOptions {
   /// Called after each finished run with (finished, total), from worker threads, serialized.
   std::function<void(std::size_t, std::size_t)> on_progress;
   const std::atomic<bool>* cancel = nullptr;
+  /// When set, every run is also judged by this calibration's methods after the campaign's runs
+  /// (on_progress has reached the total by then and is called again with the same figures
+  /// after each judged run; the judging takes about as long again as naive runs). The
+  /// plan's scenarios must be the calibrated one apart from faults and noise seed: the caller
+  /// checks that (api::ScenarioHash), since the verdicts fly the calibrated scenario.
+  const Calibration* calibration = nullptr;
 };
 
 /// The requests a campaign runs, in index order, each with its CampaignRun parameters filled.

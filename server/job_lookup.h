@@ -32,6 +32,13 @@ std::shared_ptr<const experiment::Calibration> FindCalibration(App& app, const s
                                                                const httplib::Request& req,
                                                                httplib::Response& res);
 
+/// FindCalibration for a request that runs `scenario` (at JSON pointer `scenario_pointer`) under
+/// the calibration: also answers 422 and returns nullptr when the scenario differs from the
+/// calibrated one apart from faults and noise seed (api::ScenarioHash).
+std::shared_ptr<const experiment::Calibration> FindCalibrationFor(
+    App& app, const std::string& id, const std::string& pointer, const sim::Scenario& scenario,
+    const std::string& scenario_pointer, const httplib::Request& req, httplib::Response& res);
+
 /// Whether a job has reached a final state, read under its lock (a queued job that was cancelled).
 inline bool LockedIsFinal(const Job& job) {
   std::lock_guard<std::mutex> lock(job.mutex);

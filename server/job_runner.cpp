@@ -109,12 +109,14 @@ void ExecuteCampaign(CampaignJob& job, int threads, double max_wall_s, JobStore&
   if (!store.TransitionFrom(job, JobState::kQueued, JobState::kRunning)) return;
   WallClockLimit limit{std::chrono::steady_clock::now(), max_wall_s};
   std::vector<experiment::PlannedRun> plan;
+  std::shared_ptr<const experiment::Calibration> calibration;
   {
     std::lock_guard<std::mutex> lock(job.mutex);
     plan.swap(job.plan);
+    calibration = job.calibration;
   }
-  const auto options =
-      ParallelOptions<experiment::CampaignOptions>(job, job.runs_done, limit, threads);
+  auto options = ParallelOptions<experiment::CampaignOptions>(job, job.runs_done, limit, threads);
+  options.calibration = calibration.get();
   try {
     auto result = std::make_shared<experiment::CampaignResult>(
         experiment::RunCampaign(std::move(plan), options));

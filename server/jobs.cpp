@@ -202,9 +202,15 @@ CampaignJob::CampaignJob(std::string id, api::CampaignSpec s, std::vector<experi
       plan(std::move(p)),
       runs_total(plan.size()) {}
 
+void CampaignJob::SetCalibrationId(const std::string& id) {
+  calibration_id = id;
+  request_json["base"]["detector"]["calibration_id"] = id;
+}
+
 std::size_t CampaignJob::MemoryBytes() const {
   std::size_t bytes = sizeof(CampaignJob) + PlotBytes() + request_body.size() +
                       sealed_status.size() + records_json.size() + records_csv.size() +
+                      residual_records_json.size() +
                       plan.capacity() * (sizeof(experiment::PlannedRun) + 512);
   if (result) bytes += result->runs.capacity() * (sizeof(experiment::CampaignRun) + 64);
   return bytes;
@@ -227,8 +233,12 @@ json CampaignJob::StatusJson() const {
 }
 
 void CampaignJob::SealResults() {
+  calibration.reset();
   if (result && state == JobState::kSucceeded) {
-    summary_json = api::CampaignSummaryToJson(result->summary);
+    summary_json = api::CampaignResultSummaryToJson(*result);
+    if (!result->residual_methods.empty()) {
+      residual_records_json = DumpJson(api::CampaignResidualRunsToJson(*result));
+    }
   }
   if (result) {
     has_records = true;
@@ -240,12 +250,14 @@ void CampaignJob::SealResults() {
 StoredJob CampaignJob::ToStored() const {
   StoredJob row = Job::ToStored();
   if (!IsFinal(state)) return row;
-  row.results = json{
-      {"summary", summary_json},
-      {"has_records", has_records},
-      {"runs_done", runs_done.load()},
-      {"runs_total",
-       runs_total}}.dump();
+  row.results =
+      json{{"summary", summary_json},
+           {"has_records", has_records},
+           {"runs_done", runs_done.load()},
+           {"runs_total", runs_total},
+           {"residual_detection",
+            residual_records_json.empty() ? json(nullptr) : json::parse(residual_records_json)}}
+          .dump();
   row.records_json = records_json;
   row.records_csv = records_csv;
   return row;
@@ -330,7 +342,7 @@ json EvaluationJob::StatusJson() const {
 void EvaluationJob::SealResults() {
   calibration.reset();
   if (result && state == JobState::kSucceeded) {
-    summary_json = {{"methods", api::EvaluationSummariesToJson(*result)}};
+    summary_json = {{"methods", api::MethodSummariesToJson(result->summaries)}};
     runs_json = DumpJson(api::EvaluationRunsToJson(*result));
     runs_csv = api::EvaluationRunsToCsv(*result);
   }
@@ -361,7 +373,7 @@ std::shared_ptr<Job> RestoredJob(const StoredJob& row) {
   if (row.kind == "run") {
     json run_request = request;
     std::vector<api::FieldProblem> problems;
-    const auto calibration_id = api::TakeCalibrationId(run_request, &problems);
+    const auto calibration_id = api::TakeCalibrationId(run_request, "", &problems);
     auto run = std::make_shared<RunJob>(row.id, api::ParseRunRequest(run_request), row.request);
     if (calibration_id) {
       run->calibration_id = *calibration_id;
@@ -376,9 +388,18 @@ std::shared_ptr<Job> RestoredJob(const StoredJob& row) {
     for (std::string line; std::getline(lines, line);) run->block_lines.push_back(line);
     job = run;
   } else if (row.kind == "campaign") {
+    json campaign_request = request;
+    std::vector<api::FieldProblem> problems;
+    std::optional<std::string> calibration_id;
+    if (campaign_request.contains("base")) {
+      calibration_id = api::TakeCalibrationId(campaign_request["base"], "/base", &problems);
+    }
     auto campaign = std::make_shared<CampaignJob>(
-        row.id, api::ParseCampaignSpec(request, std::numeric_limits<std::size_t>::max()),
+        row.id, api::ParseCampaignSpec(campaign_request, std::numeric_limits<std::size_t>::max()),
         std::vector<experiment::PlannedRun>{}, row.request);
+    if (calibration_id) campaign->SetCalibrationId(*calibration_id);
+    const json residual = results.value("residual_detection", json(nullptr));
+    if (!residual.is_null()) campaign->residual_records_json = DumpJson(residual);
     campaign->summary_json = results.value("summary", json(nullptr));
     campaign->has_records = results.value("has_records", false);
     campaign->runs_done = results.value("runs_done", std::size_t{0});

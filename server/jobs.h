@@ -111,14 +111,22 @@ struct CampaignJob : Job {
   api::CampaignSpec spec;
   nlohmann::json request_json;
   std::vector<experiment::PlannedRun> plan;  ///< Released when the campaign starts.
+  /// base.detector.calibration_id of the request, and that calibration while the campaign has
+  /// not finished: its methods also judge every run.
+  std::string calibration_id;
+  std::shared_ptr<const experiment::Calibration> calibration;
   std::size_t runs_total = 0;
   std::atomic<std::size_t> runs_done{0};
   std::shared_ptr<const experiment::CampaignResult> result;  ///< Once succeeded or cancelled.
-  /// Sealed documents: CampaignSummaryToJson (succeeded only), and the runs done as a JSON array
-  /// and as CSV (also partial ones, when cancelled or over the wall-time limit).
+  /// Sealed documents: CampaignResultSummaryToJson (succeeded only), the runs done as a JSON
+  /// array and as CSV (also partial ones, when cancelled or over the wall-time limit), and with a
+  /// calibration its methods' verdicts per run (CampaignResidualRunsToJson, succeeded only).
   nlohmann::json summary_json;
   bool has_records = false;
-  std::string records_json, records_csv;
+  std::string records_json, records_csv, residual_records_json;
+
+  /// Records the calibration the request names (also in request_json).
+  void SetCalibrationId(const std::string& id);
 
   std::size_t MemoryBytes() const override;
   nlohmann::json StatusJson() const override;
@@ -158,7 +166,7 @@ struct EvaluationJob : Job {
   /// meanwhile does not pull it away), released when final.
   std::shared_ptr<const experiment::Calibration> calibration;
   std::shared_ptr<const experiment::Evaluation> result;  ///< Once succeeded, until sealed.
-  /// Sealed documents (succeeded only): {methods: api::EvaluationSummariesToJson} and the runs
+  /// Sealed documents (succeeded only): {methods: api::MethodSummariesToJson} and the runs
   /// as a JSON array and as CSV.
   nlohmann::json summary_json;
   std::string runs_json, runs_csv;

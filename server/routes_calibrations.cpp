@@ -42,6 +42,24 @@ std::shared_ptr<const experiment::Calibration> FindCalibration(App& app, const s
   return calibration;
 }
 
+std::shared_ptr<const experiment::Calibration> FindCalibrationFor(
+    App& app, const std::string& id, const std::string& pointer, const sim::Scenario& scenario,
+    const std::string& scenario_pointer, const httplib::Request& req, httplib::Response& res) {
+  auto calibration = FindCalibration(app, id, pointer, req, res);
+  if (!calibration) return nullptr;
+  const std::string calibrated = api::ScenarioHash(calibration->scenario);
+  const std::string requested = api::ScenarioHash(scenario);
+  if (calibrated == requested) return calibration;
+  SendProblem(res, 422,
+              "the scenario differs from the one calibration '" + id +
+                  "' was made for (apart from faults and noise seed)",
+              {{scenario_pointer, requested,
+                "must have the calibrated scenario's hash " + calibrated +
+                    " (GET /v1/calibrations/" + id + " shows its scenario)"}},
+              0, req.path);
+  return nullptr;
+}
+
 namespace {
 
 void CreateCalibration(const httplib::Request& req, httplib::Response& res, App& app) {

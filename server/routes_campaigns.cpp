@@ -1,6 +1,7 @@
 // /v1/campaigns: sweeps, parameter studies and noise studies as jobs; status, cancel/remove,
 // per-run records (JSON or CSV), the summary and the plot.
 
+#include "api/calibration_json.h"
 #include "api/campaign_json.h"
 #include "api/results_json.h"
 #include "server/app.h"
@@ -26,8 +27,15 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
   if (!body) return;
   api::CampaignSpec spec;
   std::vector<experiment::PlannedRun> plan;
+  std::optional<std::string> calibration_id;
   try {
-    spec = api::ParseCampaignSpec(*body, app.options.max_campaign_runs);
+    nlohmann::json doc = *body;
+    std::vector<api::FieldProblem> problems;
+    if (doc.is_object() && doc.contains("base")) {
+      calibration_id = api::TakeCalibrationId(doc["base"], "/base", &problems);
+    }
+    if (!problems.empty()) throw api::RequestError(std::move(problems));
+    spec = api::ParseCampaignSpec(doc, app.options.max_campaign_runs);
     CheckRunDuration(app, spec.base.scenario.maneuver.duration_s,
                      "/base/scenario/maneuver/duration_s");
     plan = api::PlanCampaign(spec, app.options.max_campaign_runs);
@@ -35,9 +43,23 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
     SendRequestError(res, e, req.path);
     return;
   }
+  std::shared_ptr<const experiment::Calibration> calibration;
+  if (calibration_id) {
+    calibration = FindCalibrationFor(app, *calibration_id, "/base/detector/calibration_id",
+                                     spec.base.scenario, "/base/scenario", req, res);
+    if (!calibration) return;
+  }
   SubmitManyRunJob(
       app, req, res, "/v1/campaigns",
-      [&] { return app.store.AddCampaign(std::move(spec), std::move(plan), body->dump()); },
+      [&] {
+        auto job = app.store.AddCampaign(std::move(spec), std::move(plan), body->dump());
+        if (calibration_id) {
+          std::lock_guard<std::mutex> lock(job->mutex);
+          job->SetCalibrationId(*calibration_id);
+          job->calibration = std::move(calibration);
+        }
+        return job;
+      },
       ExecuteCampaign);
 }
 
@@ -54,12 +76,13 @@ void RegisterCampaignRoutes(httplib::Server& server, App& app) {
     const bool csv = *wants_csv;
     bool partial = true;  // cancelled, or failed over max_job_wall_s: the runs done so far
     bool has_records = false;
-    std::string records;
+    std::string records, residual;
     {
       std::lock_guard<std::mutex> lock(job->mutex);
       partial = job->state != JobState::kSucceeded;
       has_records = job->has_records;
       if (has_records) records = csv ? job->records_csv : job->records_json;
+      if (!csv) residual = job->residual_records_json;
     }
     if (!has_records) {
       SendProblem(res, 409, "the campaign has not finished; records exist once it has", {}, 0,
@@ -70,9 +93,12 @@ void RegisterCampaignRoutes(httplib::Server& server, App& app) {
       res.set_header("X-Subfdc-Partial", partial ? "true" : "false");
       res.set_content(records, "text/csv; charset=utf-8");
     } else {
-      // The sealed array as it is, not parsed and dumped again (a 2,500-run campaign is ~1 MB).
+      // The sealed arrays as they are, not parsed and dumped again (a 2,500-run campaign is
+      // ~1 MB).
       res.status = 200;
-      res.set_content("{\"runs\":" + records + ",\"partial\":" + (partial ? "true" : "false") + "}",
+      res.set_content("{\"runs\":" + records +
+                          (residual.empty() ? "" : ",\"residual_detection\":" + residual) +
+                          ",\"partial\":" + (partial ? "true" : "false") + "}",
                       "application/json");
     }
   });

@@ -32,7 +32,7 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
   try {
     nlohmann::json run_request = *body;
     std::vector<api::FieldProblem> problems;
-    calibration_id = api::TakeCalibrationId(run_request, &problems);
+    calibration_id = api::TakeCalibrationId(run_request, "", &problems);
     request = api::ParseRunRequest(run_request, "", &problems);
     if (!problems.empty()) throw api::RequestError(std::move(problems));
     CheckRunDuration(app, request.scenario.maneuver.duration_s, "/scenario/maneuver/duration_s");
@@ -42,20 +42,9 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
   }
   std::shared_ptr<const experiment::Calibration> calibration;
   if (calibration_id) {
-    calibration = FindCalibration(app, *calibration_id, "/detector/calibration_id", req, res);
+    calibration = FindCalibrationFor(app, *calibration_id, "/detector/calibration_id",
+                                     request.scenario, "/scenario", req, res);
     if (!calibration) return;
-    const std::string calibrated = api::ScenarioHash(calibration->scenario);
-    const std::string requested = api::ScenarioHash(request.scenario);
-    if (calibrated != requested) {
-      SendProblem(res, 422,
-                  "the run's scenario differs from the one calibration '" + *calibration_id +
-                      "' was made for (apart from faults and noise seed)",
-                  {{"/scenario", requested,
-                    "must have the calibrated scenario's hash " + calibrated +
-                        " (GET /v1/calibrations/" + *calibration_id + " shows its scenario)"}},
-                  0, req.path);
-      return;
-    }
   }
   std::shared_ptr<RunJob> job;
   try {

@@ -206,7 +206,7 @@ TEST(CalibrationJson, EvaluationRunsAsJsonAndCsvAgree) {
             "method,alarm_time_s,detection_time_s,detected_class,outcome,delay_s,"
             "decided_by_margin,jam_time_estimate_s,jam_angle_estimate_deg");
   EXPECT_EQ(rows[methods]["fault_kind"], "stern_plane_jam");
-  const json summaries = EvaluationSummariesToJson(ev);
+  const json summaries = MethodSummariesToJson(ev.summaries);
   ASSERT_EQ(summaries.size(), methods);
   EXPECT_EQ(summaries[0]["no_fault_runs"], 1);
   EXPECT_EQ(summaries[0]["kinds"][0]["runs"], 1);
@@ -218,15 +218,15 @@ TEST(CalibrationJson, EvaluationRunsAsJsonAndCsvAgree) {
 TEST(CalibrationJson, TakeCalibrationIdLeavesTheRunRequest) {
   json doc = {{"detector", {{"calibration_id", "cal-1"}, {"n_obsv", 16}}}};
   std::vector<FieldProblem> problems;
-  EXPECT_EQ(TakeCalibrationId(doc, &problems), std::optional<std::string>("cal-1"));
+  EXPECT_EQ(TakeCalibrationId(doc, "", &problems), std::optional<std::string>("cal-1"));
   EXPECT_TRUE(problems.empty());
   EXPECT_EQ(doc, (json{{"detector", {{"n_obsv", 16}}}}));
   json bad = {{"detector", {{"calibration_id", 5}}}};
-  EXPECT_EQ(TakeCalibrationId(bad, &problems), std::nullopt);
+  EXPECT_EQ(TakeCalibrationId(bad, "", &problems), std::nullopt);
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_EQ(problems[0].pointer, "/detector/calibration_id");
   json none = json::object();
-  EXPECT_EQ(TakeCalibrationId(none, &problems), std::nullopt);
+  EXPECT_EQ(TakeCalibrationId(none, "", &problems), std::nullopt);
 }
 
 }  // namespace

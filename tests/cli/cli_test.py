@@ -200,6 +200,23 @@ class CalibrateAndEvaluate(unittest.TestCase):
         with open(broken, "w") as f:
             json.dump({**stored, "version": 7}, f)
         self.assertIn("/version", run(*evaluate, "--calibration", broken, expect=1).stderr)
+        # A noise study judged by the same calibration: one verdict per method for each run.
+        residual = os.path.join(folder, "residual.json")
+        study = ("noise-study", "--seeds", "1", "--first-seed", "7001", "--fault-time-s", "100",
+                 "--calibration", model)
+        printed = run(*study, *flags, "--residual-out", residual).stdout
+        self.assertIn("residual methods of", printed)
+        with open(residual) as f:
+            judged = json.load(f)
+        names = [m["name"] for m in stored["methods"]]
+        self.assertEqual([m["name"] for m in judged["methods"]], names)
+        self.assertEqual([r["index"] for r in judged["runs"]], [0, 1, 2])
+        for r in judged["runs"]:
+            self.assertEqual([v["method"] for v in r["verdicts"]], names)
+        self.assertEqual(judged["methods"][0]["no_fault_runs"], 1)
+        # Flags that give another scenario than the calibrated one are refused.
+        other = run(*study, "--duration-s", "150", "--depth-noise-ft", "0.224", expect=2).stderr
+        self.assertIn("another scenario", other)
 
 
 class BadInput(unittest.TestCase):

@@ -595,6 +595,38 @@ describe('calibrations and evaluations', () => {
     assert.equal(bad.json.errors[0].pointer, '/detector/calibration_id');
   });
 
+  test('a campaign names the calibration and every run gets its residual detection', async () => {
+    const body = { base: { scenario: calScenario, detector: { calibration_id: cal } }, noise_study: { seeds: 2, first_seed: 6001, fault_time_s: 100, cases: ['rudder_jam', 'none'] } };
+    const r = await call(contract, S.base, 'POST', '/v1/campaigns', { body, expect: 201 });
+    assert.equal(r.json.request.base.detector.calibration_id, cal);
+    const done = await waitJob(S, 'campaigns', r.json.id);
+    assert.equal(done.state, 'succeeded', done.error);
+    const summary = await call(contract, S.base, 'GET', `/v1/campaigns/${r.json.id}/summary`, { template: '/v1/campaigns/{id}/summary', expect: 200 });
+    const methods = summary.json.residual_detection;
+    assert.ok(methods.length >= 1);
+    for (const m of methods) {
+      assert.equal(m.no_fault_runs, 2);
+      assert.equal(m.kinds.length, 1);
+      assert.equal(m.kinds[0].kind, 'rudder_jam');
+      assert.equal(m.kinds[0].runs, 2);
+    }
+    const records = await call(contract, S.base, 'GET', `/v1/campaigns/${r.json.id}/records`, { template: '/v1/campaigns/{id}/records', expect: 200 });
+    assert.equal(records.json.runs.length, 4);
+    assert.deepEqual(records.json.residual_detection.map((x) => x.index), [0, 1, 2, 3]);
+    for (const x of records.json.residual_detection) {
+      assert.deepEqual(x.verdicts.map((v) => v.method), methods.map((m) => m.name));
+    }
+    // The rudder jams (runs 0 and 2) as the summary counts them.
+    const correct = records.json.residual_detection.filter((x) => x.index % 2 === 0 && x.verdicts[0].outcome === 'correct').length;
+    assert.equal(correct, methods[0].kinds[0].correct);
+    const other = await call(contract, S.base, 'POST', '/v1/campaigns', { body: { ...body, base: { scenario: { maneuver: { duration_s: 150 }, noise: calScenario.noise }, detector: { calibration_id: cal } } }, expect: 422 });
+    assert.equal(other.json.errors[0].pointer, '/base/scenario');
+    const missing = await call(contract, S.base, 'POST', '/v1/campaigns', { body: { ...body, base: { scenario: calScenario, detector: { calibration_id: 'cal-999' } } }, expect: 404 });
+    assert.equal(missing.json.errors[0].pointer, '/base/detector/calibration_id');
+    const bad = await call(contract, S.base, 'POST', '/v1/campaigns', { body: { ...body, base: { detector: { calibration_id: '' } } }, expect: 422 });
+    assert.equal(bad.json.errors[0].pointer, '/base/detector/calibration_id');
+  });
+
   test('bad requests: 400, 413, 415, 422 with pointers, 404 and 409', async () => {
     const cases = [
       [calRequest({ model_runs: 5 }), '/calibration/model_runs'],
@@ -634,6 +666,7 @@ describe('calibrations and evaluations', () => {
     const early = await call(contract, S.base, 'POST', '/v1/evaluations', { body: { calibration_id: id }, expect: 409 });
     assert.equal(early.json.errors[0].pointer, '/calibration_id');
     await call(contract, S.base, 'POST', '/v1/runs', { body: { scenario: calScenario, detector: { calibration_id: id } }, expect: 409 });
+    await call(contract, S.base, 'POST', '/v1/campaigns', { body: { base: { scenario: calScenario, detector: { calibration_id: id } }, noise_study: { seeds: 1, fault_time_s: 100 } }, expect: 409 });
     const gone = await call(contract, S.base, 'DELETE', `/v1/calibrations/${id}`, { template: '/v1/calibrations/{id}', expect: 202 });
     assert.equal(gone.json.id, id);
     const done = await waitJob(S, 'calibrations', id);

@@ -175,6 +175,8 @@ db.commit()`, path.join(dataDir, 'jobs.sqlite3'), next], { encoding: 'utf8' });
     const evaluation = { calibration_id: cal, evaluation: { first_seed: 5001, seeds: 2, fault_seeds: 1, kinds: ['stern_plane_jam'], first_fault_s: 80, last_fault_s: 120 } };
     const ev = await post(first, 'evaluation', evaluation);
     await waitState(first, 'evaluation', ev, ['succeeded']);
+    const campaign = await post(first, 'campaign', { base: { scenario, detector: { calibration_id: cal } }, noise_study: { seeds: 1, fault_time_s: 100 } });
+    await waitState(first, 'campaign', campaign, ['succeeded']);
     const get = (server, p, template, headers = {}) =>
       call(contract, server.base, 'GET', p, { template, headers, expect: 200 }).then((r) => r.buffer);
     const documents = async (server) => ({
@@ -183,6 +185,9 @@ db.commit()`, path.join(dataDir, 'jobs.sqlite3'), next], { encoding: 'utf8' });
       evaluation: (await status(server, 'evaluation', ev)).text,
       runs: await get(server, `/v1/evaluations/${ev}/runs`, '/v1/evaluations/{id}/runs'),
       runsCsv: await get(server, `/v1/evaluations/${ev}/runs?format=csv`, '/v1/evaluations/{id}/runs'),
+      campaign: (await status(server, 'campaign', campaign)).text,
+      campaignSummary: await get(server, `/v1/campaigns/${campaign}/summary`, '/v1/campaigns/{id}/summary'),
+      campaignRecords: await get(server, `/v1/campaigns/${campaign}/records`, '/v1/campaigns/{id}/records'),
     });
     const before = await documents(first);
     // A calibration still running when the server dies.

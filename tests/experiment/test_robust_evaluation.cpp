@@ -5,6 +5,7 @@
 #include <boost/math/distributions/binomial.hpp>
 
 #include "../detect/robust_reference.h"
+#include "experiment/campaign.h"
 #include "experiment/real_vehicle.h"
 #include "experiment/robust_evaluation.h"
 
@@ -122,6 +123,54 @@ TEST(RobustEvaluation, BranchedRunsEqualRunsFromTheStart) {
           << ev.method_names[j];
     }
   }
+}
+
+// A noise study judged by a calibration: every run carries the verdicts JudgeRun gives its seed
+// and jam, and the summary counts them.
+TEST(RobustEvaluation, CampaignRunsAreJudgedByTheCalibration) {
+  const Calibration cal = Calibrate(ShortNoisyScenario(), SmallCalibration());
+  RunRequest base = PaperRunRequest();
+  base.scenario = ShortNoisyScenario();
+  NoiseStudy study;
+  study.seeds = 3;
+  study.first_seed = 40001;
+  study.fault_time_s = 100.0;
+  study.cases = {sim::FaultKind::kSternPlaneJam, sim::FaultKind::kBowPlaneJam, std::nullopt};
+  CampaignOptions options;
+  options.calibration = &cal;
+  const CampaignResult result = RunCampaign(PlanNoiseStudy(base, study), options);
+  ASSERT_EQ(result.runs.size(), 9u);
+  ASSERT_EQ(result.residual_methods.size(), cal.methods.size());
+  ASSERT_EQ(result.residual_summaries.size(), cal.methods.size());
+  std::vector<int> false_alarms(cal.methods.size(), 0), correct(cal.methods.size(), 0);
+  for (const auto& run : result.runs) {
+    std::vector<sim::Fault> faults;
+    if (run.fault_kind) faults.push_back({*run.fault_kind, *run.fault_time_s, std::nullopt});
+    const std::vector<MethodVerdict> direct = JudgeRun(cal, base.detector, *run.noise_seed, faults);
+    ASSERT_EQ(run.residual_verdicts.size() + 1, direct.size());  // without the paper's verdict
+    for (std::size_t j = 0; j < run.residual_verdicts.size(); ++j) {
+      const auto& rec = run.residual_verdicts[j].record;
+      EXPECT_EQ(rec.detection_time_s, direct[j].record.detection_time_s);
+      EXPECT_EQ(rec.detected_class, direct[j].record.detected_class);
+      if (!run.fault_kind && rec.detection_time_s) ++false_alarms[j];
+      if (rec.outcome == detect::RunOutcome::kCorrect) ++correct[j];
+    }
+  }
+  for (std::size_t j = 0; j < cal.methods.size(); ++j) {
+    const MethodSummary& m = result.residual_summaries[j];
+    EXPECT_EQ(m.name, cal.methods[j].method.name);
+    EXPECT_EQ(m.no_fault_runs, 3);
+    EXPECT_EQ(m.false_alarms, false_alarms[j]);
+    EXPECT_EQ(m.correct, correct[j]);
+    ASSERT_EQ(m.kinds.size(), 2u);
+    EXPECT_EQ(m.kinds[0].kind, sim::FaultKind::kSternPlaneJam);
+    EXPECT_EQ(m.kinds[1].kind, sim::FaultKind::kBowPlaneJam);
+    EXPECT_EQ(m.kinds[0].runs, 3);
+  }
+  // Without a calibration nothing is judged.
+  const CampaignResult plain = RunCampaign(PlanNoiseStudy(base, study));
+  EXPECT_TRUE(plain.residual_methods.empty());
+  for (const auto& run : plain.runs) EXPECT_TRUE(run.residual_verdicts.empty());
 }
 
 // The real vehicle of one seed, simulated alone, is the one TwinSimulation flies for that seed:
