@@ -16,7 +16,6 @@ using nlohmann::json;
 
 constexpr const char* kModelFormat = "subfdc-calibration";
 constexpr int kModelVersion = 1;
-constexpr std::size_t kMaxIdLength = 64;
 const Bounds kAnyNumber{-DBL_MAX, DBL_MAX};
 const Bounds kProbability{0.0, 1.0, true, true};
 const Bounds kLambda{0.0, 1.0, true};
@@ -509,7 +508,7 @@ EvaluationRequest ParseEvaluationRequest(const json& doc, bool need_id, std::siz
   EvaluationRequest out;
   {
     FieldReader root(&doc, "", &problems);
-    if (!root.String("calibration_id", 1, kMaxIdLength, &out.calibration_id) && need_id &&
+    if (!root.String("calibration_id", 1, kMaxJobIdLength, &out.calibration_id) && need_id &&
         !root.Has("calibration_id")) {
       root.Problem("/calibration_id", nullptr, "is required: the id of a finished calibration");
     }
@@ -707,7 +706,8 @@ std::optional<std::string> TakeCalibrationId(json& doc, const std::string& point
   if (detector == doc.end() || !detector->is_object()) return std::nullopt;
   const auto it = detector->find("calibration_id");
   if (it == detector->end()) return std::nullopt;
-  const auto id = ReadString(*it, pointer + "/detector/calibration_id", 1, kMaxIdLength, problems);
+  const auto id =
+      ReadString(*it, pointer + "/detector/calibration_id", 1, kMaxJobIdLength, problems);
   detector->erase(it);
   return id;
 }

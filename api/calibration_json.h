@@ -27,6 +27,9 @@
 
 namespace subfdc::api {
 
+/// Longest job id a request may name (calibration_id); ids the server makes are far shorter.
+inline constexpr std::size_t kMaxJobIdLength = 64;
+
 struct CalibrationRequest {
   sim::Scenario scenario;  ///< As parsed (faults, if any, are ignored by the calibration).
   experiment::CalibrationSettings settings;

@@ -3,9 +3,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include "api/calibration_json.h"
 #include "api/field_reader.h"
 #include "api/results_json.h"
 #include "api/run_request_json.h"
+#include "api/units.h"
 
 namespace subfdc::api {
 
@@ -188,6 +190,96 @@ json MonitorResultToJson(const MonitorRequest& request, const detect::DetectionR
   return {{"samples", request.real.rows()},
           {"blocks", blocks},
           {"detection", DetectionToJson(run.detection, names)}};
+}
+
+bool NamesCalibration(const json& doc) {
+  return doc.is_object() && doc.contains("calibration_id");
+}
+
+const std::vector<std::string>& MonitorCalibratedColumns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c;
+    for (int v = 0; v < sim::kMeasuredVariableCount; ++v) {
+      c.push_back(std::string(sim::kMeasuredVariableKeys[v]) + "_" +
+                  MeasuredVariableUnit(v).suffix);
+    }
+    for (const char* surface : {"rudder", "stern_plane", "bow_plane"}) {
+      c.push_back(std::string(surface) + "_command_deg");
+    }
+    return c;
+  }();
+  return columns;
+}
+
+CalibratedMonitorRequest ParseCalibratedMonitorRequest(const json& doc) {
+  std::vector<FieldProblem> problems;
+  CalibratedMonitorRequest request;
+  const auto& wanted = MonitorCalibratedColumns();
+  std::vector<int> slot;  // per document column: its index in `wanted`
+  Eigen::MatrixXd rows;
+  {
+    FieldReader root(&doc, "", &problems);
+    for (const char* key : {"calibration_id", "columns", "new"}) {
+      if (!root.Has(key)) root.Problem(root.PointerTo(key), nullptr, "is required");
+    }
+    root.String("calibration_id", 1, kMaxJobIdLength, &request.calibration_id);
+    for (const char* key : {"basis", "t_s", "detector"}) {
+      if (root.Has(key)) {
+        root.Problem(root.PointerTo(key), nullptr,
+                     "must be absent with calibration_id (the calibration's scenario gives the "
+                     "basis, the times and the detectors)");
+        root.Get(key);
+      }
+    }
+    std::vector<bool> seen(wanted.size(), false);
+    if (const json* columns = root.Array("columns", wanted.size(), wanted.size())) {
+      for (std::size_t i = 0; i < columns->size(); ++i) {
+        const auto pointer = AppendPointer(root.PointerTo("columns"), i);
+        const auto name = ReadString((*columns)[i], pointer, 1, kMaxNameLength, &problems);
+        if (!name) continue;
+        const int index = ColumnIndex(wanted, *name);
+        if (index < 0) {
+          std::string all;
+          for (const auto& w : wanted) all += (all.empty() ? "" : ", ") + w;
+          problems.push_back({pointer, *name, "must be one of " + all});
+        } else if (seen[static_cast<std::size_t>(index)]) {
+          problems.push_back({pointer, *name, "column names must be unique"});
+        } else {
+          seen[static_cast<std::size_t>(index)] = true;
+          slot.push_back(index);
+        }
+      }
+    }
+    rows = ReadMatrix(root, "new", slot.size() == wanted.size() ? wanted.size() : 0);
+  }
+  if (!problems.empty()) throw RequestError(std::move(problems));
+  const int n_measured = sim::kMeasuredVariableCount;
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) {
+    sim::Measurement m = sim::Measurement::Zero();
+    sim::SurfaceAngles c{};
+    for (std::size_t j = 0; j < slot.size(); ++j) {
+      const double value = rows(i, static_cast<Eigen::Index>(j));
+      const int k = slot[j];
+      if (k < n_measured) {
+        m(k) = value * MeasuredVariableUnit(k).factor;
+      } else {
+        c[static_cast<std::size_t>(k - n_measured)] = value * kDeg;
+      }
+    }
+    request.measured.push_back(m);
+    request.commanded_rad.push_back(c);
+  }
+  return request;
+}
+
+json CalibratedMonitorResultToJson(const CalibratedMonitorRequest& request,
+                                   const std::vector<std::string>& names,
+                                   const std::vector<experiment::MethodVerdict>& verdicts) {
+  json judged = VerdictsToJson(names, verdicts);
+  for (auto& v : judged) v.erase("outcome");
+  return {{"samples", request.measured.size()},
+          {"calibration_id", request.calibration_id},
+          {"residual_detection", judged}};
 }
 
 }  // namespace subfdc::api

@@ -1,6 +1,8 @@
 #include "cli/robust_report.h"
 
 #include <algorithm>
+#include <array>
+#include <boost/math/distributions/normal.hpp>
 #include <cstdio>
 #include <sstream>
 
@@ -187,41 +189,71 @@ GoalCheck CheckDelays(const experiment::MethodSummary& m, const RobustGoals& g) 
   return c;
 }
 
-/// Where jams were missed: how far the healthy autopilot would have moved the jammed surface
-/// away from the jam angle in the window after the fault (the jam's signal), against the
-/// noise-equivalent angle (the healthy surface's own jitter), for the runs the method with the
-/// most correct runs missed and for those it found.
+/// Where jams were missed, for the method with the most correct runs: how far the healthy
+/// autopilot would have moved the jammed surface away from the jam angle in the window after the
+/// fault, against the noise-equivalent angle; and the jam's signature-to-noise ratio in each
+/// residual (EvaluationRun::signature_snr) against what a test that knew the signature would
+/// need, for the runs the method did not name correctly and for those it did.
 std::string MissedJams(const RobustCaseResult& c) {
   const auto& summaries = c.evaluation.summaries;
   std::size_t best = 0;
   for (std::size_t j = 1; j + 1 < summaries.size(); ++j) {
     if (summaries[j].correct > summaries[best].correct) best = j;
   }
+  const auto& es = c.evaluation.settings;
+  const double alpha = c.calibration.settings.false_alarm_per_run;
+  const std::size_t samples = c.calibration.scenario.SampleCount();
+  // A matched filter for one known signature, scanned over every start sample at a false-alarm
+  // probability alpha per run (Bonferroni over the starts), alarms when its standardized output
+  // exceeds this; a signature of exactly this delta is then found half the time.
+  const double needed = boost::math::quantile(
+      boost::math::complement(boost::math::normal(), alpha / static_cast<double>(samples)));
   std::ostringstream out;
   out << "Signal against noise for `" << summaries[best].name
-      << "` (the method with the most correct runs): per jam kind, the median over runs of the "
+      << "` (the method with the most correct runs), per jam kind, for the detectable runs it "
+         "missed or misclassified and for those it named correctly: the median over runs of the "
          "largest departure of the healthy command from the jam angle in the "
-      << General(c.evaluation.settings.undetectable_window_s)
-      << " s after the fault, for the detectable runs it missed or misclassified and for those "
-         "it named correctly, beside the noise-equivalent angle.\n\n"
-         "| jam | noise-equivalent angle (deg) | not correct: runs | median departure (deg) | "
-         "correct: runs | median departure (deg) |\n|---|---|---|---|---|---|\n";
-  for (sim::FaultKind kind : c.evaluation.settings.kinds) {
-    std::vector<double> wrong, right;
+      << General(es.undetectable_window_s)
+      << " s after the fault, beside the noise-equivalent angle; and the median of the jam's "
+         "signature-to-noise ratio delta over the same window in each residual (the "
+         "innovation-whitened difference between the faulted run and the no-fault run of the "
+         "same seed, which share noise and model error: delta^2 is the noncentrality a test "
+         "that knew the signature exactly would see). Such a test, scanning each of the "
+      << samples << " sample times for the jam's start at a false-alarm probability of "
+      << General(alpha) << " per run, needs delta >= " << Fixed(needed, 2)
+      << " to find a jam half the time; the share of runs below that is a bound no detector on "
+         "that residual can beat by much.\n\n"
+         "| jam | noise-equivalent angle (deg) | outcome | runs | median departure (deg) | median "
+         "delta, closed-loop twin | delta < "
+      << Fixed(needed, 2) << " | median delta, command-following twin | delta < "
+      << Fixed(needed, 2) << " |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (sim::FaultKind kind : es.kinds) {
+    std::array<std::vector<const experiment::EvaluationRun*>, 2> groups;  // not correct, correct
     for (const auto& run : c.evaluation.runs) {
       if (run.kind != kind || run.undetectable || best >= run.verdicts.size()) continue;
-      const double deg = run.healthy_departure_rad / sim::kDegToRad;
-      (run.verdicts[best].record.outcome == detect::RunOutcome::kCorrect ? right : wrong)
-          .push_back(deg);
+      groups[run.verdicts[best].record.outcome == detect::RunOutcome::kCorrect].push_back(&run);
     }
-    const auto median = [](std::vector<double> v) {
-      return v.empty() ? std::string("-") : General(experiment::SummarizeDelays(v).median_s);
-    };
     const int s = sim::Index(sim::JammedSurface(kind));
-    out << "| " << sim::FaultKindName(kind) << " | "
-        << General(c.calibration.noise_equivalent_angle_rad[s] / sim::kDegToRad) << " | "
-        << wrong.size() << " | " << median(wrong) << " | " << right.size() << " | " << median(right)
-        << " |\n";
+    for (int g = 0; g < 2; ++g) {
+      const auto& runs = groups[static_cast<std::size_t>(g)];
+      const auto median = [&](auto value) {
+        std::vector<double> v;
+        for (const auto* run : runs) v.push_back(value(*run));
+        return v.empty() ? std::string("-") : General(experiment::SummarizeDelays(v).median_s);
+      };
+      const auto below = [&](std::size_t source) {
+        int count = 0;
+        for (const auto* run : runs) count += run->signature_snr[source] < needed;
+        return runs.empty() ? std::string("-") : Percent(count, static_cast<int>(runs.size()));
+      };
+      out << "| " << (g == 0 ? std::string(sim::FaultKindName(kind)) : "") << " | "
+          << (g == 0 ? General(c.calibration.noise_equivalent_angle_rad[s] / sim::kDegToRad) : "")
+          << " | " << (g == 0 ? "not correct" : "correct") << " | " << runs.size() << " | "
+          << median([](const auto& r) { return r.healthy_departure_rad / sim::kDegToRad; }) << " | "
+          << median([](const auto& r) { return r.signature_snr[0]; }) << " | " << below(0) << " | "
+          << median([](const auto& r) { return r.signature_snr[1]; }) << " | " << below(1)
+          << " |\n";
+    }
   }
   return out.str();
 }

@@ -291,18 +291,31 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
         // The no-fault run, kept whole: the faulted runs branch from it.
         CommandFollowingTwin follower(twin.vehicle(), calibration.scenario);
         RunJudge judge(calibration, settings.paper, curves, n);
-        const RealTrajectory healthy =
-            SimulateReal(twin, calibration.scenario, seed, basis, 0, nullptr, {}, true, n,
-                         [&](std::size_t k, const sim::VehicleSample& y) {
-                           for (std::size_t c = 0; c < fault_k.size(); ++c) {
-                             if (fault_k[c] == k) {
-                               saved_judge[c].emplace(judge);
-                               saved_twin[c] = follower.Snapshot();
-                             }
-                           }
-                           judge.Push(k, basis, y, follower);
-                           return false;
-                         });
+        // Its residuals, for the faulted runs' signatures.
+        std::array<Eigen::MatrixXd, kResidualSourceCount> healthy_rows;
+        if (kinds > 0) {
+          for (auto& rows : healthy_rows) {
+            rows.resize(static_cast<Eigen::Index>(n),
+                        static_cast<Eigen::Index>(cal.channels.size()));
+          }
+        }
+        const RealTrajectory healthy = SimulateReal(
+            twin, calibration.scenario, seed, basis, 0, nullptr, {}, true, n,
+            [&](std::size_t k, const sim::VehicleSample& y) {
+              for (std::size_t c = 0; c < fault_k.size(); ++c) {
+                if (fault_k[c] == k) {
+                  saved_judge[c].emplace(judge);
+                  saved_twin[c] = follower.Snapshot();
+                }
+              }
+              judge.Push(k, basis, y, follower);
+              if (kinds > 0) {
+                for (int r = 0; r < kResidualSourceCount; ++r) {
+                  healthy_rows[r].row(static_cast<Eigen::Index>(k)) = judge.row[r].transpose();
+                }
+              }
+              return false;
+            });
         EvaluationRun& none = out.runs[i * per_seed];
         none.seed = seed;
         none.verdicts = Verdicts(calibration, basis, judge, classifier, std::nullopt, "");
@@ -339,11 +352,43 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
           RunJudge& branch = *saved_judge[c];
           follower.Restore(saved_twin[c]);
           const std::vector<sim::Fault> faults = {sim::Fault{kind, fault_s[c], std::nullopt}};
+          // The signature: both runs whitened alike (the whitening is affine, so the difference
+          // of the whitened residuals is the whitened difference), over the window.
+          std::array<Eigen::VectorXd, kResidualSourceCount> previous, z_faulted, z_healthy;
+          std::array<double, kResidualSourceCount> energy{};
+          for (int r = 0; r < kResidualSourceCount; ++r) {
+            if (k_fault > 0) {
+              previous[r] = healthy_rows[r].row(static_cast<Eigen::Index>(k_fault) - 1).transpose();
+            }
+          }
           SimulateReal(twin, calibration.scenario, seed, basis, k_fault, &healthy.state[k_fault],
                        faults, false, n, [&](std::size_t k, const sim::VehicleSample& y) {
                          branch.Push(k, basis, y, follower);
-                         return branch.Decided(k, classifier.WaitSamples());
+                         if (k <= k_last) {
+                           for (int r = 0; r < kResidualSourceCount; ++r) {
+                             const auto& w = calibration.whitening[r];
+                             const auto kk = static_cast<long>(k);
+                             const bool first = k == 0;
+                             const Eigen::VectorXd healthy_now =
+                                 healthy_rows[r].row(static_cast<Eigen::Index>(k)).transpose();
+                             const Eigen::VectorXd healthy_before =
+                                 first ? healthy_now
+                                       : Eigen::VectorXd(healthy_rows[r]
+                                                             .row(static_cast<Eigen::Index>(k) - 1)
+                                                             .transpose());
+                             w.Whiten(detect::WhiteningForm::kInnovation, kk, branch.row[r],
+                                      first ? nullptr : &previous[r], z_faulted[r]);
+                             w.Whiten(detect::WhiteningForm::kInnovation, kk, healthy_now,
+                                      first ? nullptr : &healthy_before, z_healthy[r]);
+                             energy[r] += (z_faulted[r] - z_healthy[r]).squaredNorm();
+                             previous[r] = branch.row[r];
+                           }
+                         }
+                         return k >= k_last && branch.Decided(k, classifier.WaitSamples());
                        });
+          for (int r = 0; r < kResidualSourceCount; ++r) {
+            run.signature_snr[r] = std::sqrt(energy[r]);
+          }
           run.verdicts = Verdicts(calibration, basis, branch, classifier, fault_s[c],
                                   std::string(sim::FaultKindName(kind)));
           run.curve_alarm_s = branch.curve_alarm;
@@ -390,6 +435,33 @@ std::vector<MethodVerdict> JudgeRun(const Calibration& calibration, const Detect
     expected = std::string(sim::FaultKindName(first->kind));
   }
   return Verdicts(calibration, basis, judge, classifier, fault_time_s, expected);
+}
+
+std::vector<MethodVerdict> JudgeMeasurements(const Calibration& calibration,
+                                             const DetectorSettings& paper,
+                                             const std::vector<sim::Measurement>& measured,
+                                             const std::vector<sim::SurfaceAngles>& commanded_rad) {
+  paper.Validate();
+  const sim::TwinSimulation twin(calibration.scenario);
+  const BasisTrajectory basis = SimulateBasis(twin);
+  const std::size_t n = basis.t_s.size();
+  if (measured.size() != commanded_rad.size() || measured.empty() || measured.size() > n) {
+    throw std::invalid_argument("JudgeMeasurements: " + std::to_string(measured.size()) +
+                                " measurements and " + std::to_string(commanded_rad.size()) +
+                                " commands: must be as many, from 1 to the scenario's " +
+                                std::to_string(n) + " samples");
+  }
+  SignatureClassifier classifier(twin, basis.t_s, calibration);
+  CommandFollowingTwin follower(twin.vehicle(), calibration.scenario);
+  const CurveThresholds curves(calibration, paper);
+  RunJudge judge(calibration, paper, curves, n);
+  sim::VehicleSample y;
+  for (std::size_t k = 0; k < measured.size(); ++k) {
+    y.measured = measured[k];
+    y.commanded_rad = commanded_rad[k];
+    judge.Push(k, basis, y, follower);
+  }
+  return Verdicts(calibration, basis, judge, classifier, std::nullopt, "");
 }
 
 std::vector<MethodSummary> SummarizeEvaluation(const std::vector<std::string>& method_names,

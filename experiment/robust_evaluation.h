@@ -67,6 +67,12 @@ struct EvaluationRun {
   double jam_angle_rad = 0.0;
   /// Largest |healthy command - jam angle| over the window after the fault.
   double healthy_departure_rad = 0.0;
+  /// Per ResidualSource: the jam's signature-to-noise ratio over the same window,
+  /// delta = sqrt(sum_k |z_k(faulted) - z_k(healthy)|^2), z the innovation-whitened residual of
+  /// the calibration. The faulted run and the no-fault run of one seed share their noise and
+  /// model error, so the difference is the jam's own effect on what the charts see: the
+  /// noncentrality a test that knew the signature exactly would work with. 0 without a fault.
+  std::array<double, kResidualSourceCount> signature_snr{};
   std::vector<MethodVerdict> verdicts;  ///< Calibration methods in order, then "paper".
   /// Per method (then "paper") and curve point: the first time the statistic exceeded that
   /// point's threshold (class not considered).
@@ -142,6 +148,19 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
 std::vector<MethodVerdict> JudgeRun(const Calibration& calibration, const DetectorSettings& paper,
                                     std::uint64_t seed, const std::vector<sim::Fault>& faults,
                                     std::vector<std::vector<double>>* statistics = nullptr);
+
+/// Every method's verdict on measurements a client brings instead of a simulated run: rows
+/// k = 0 .. n-1 of the real vehicle of the calibrated scenario at its sample times (t_k = k x the
+/// sample period), `measured` on all sim::MeasuredVariable (SI, as the sensors report them) and
+/// `commanded_rad` the autopilot's saturated commands; n <= the scenario's sample count. Nothing
+/// is known of faults, so each record is judged as a no-fault run (a detection is a
+/// "false_alarm"; the class and times are what counts). A record shorter than the scenario is
+/// judged on what it has: a diagnosis still waiting at its end names its best class then.
+/// Throws std::invalid_argument for sizes that differ or exceed the scenario's.
+std::vector<MethodVerdict> JudgeMeasurements(const Calibration& calibration,
+                                             const DetectorSettings& paper,
+                                             const std::vector<sim::Measurement>& measured,
+                                             const std::vector<sim::SurfaceAngles>& commanded_rad);
 
 /// The summaries of `runs` (exposed for tests).
 std::vector<MethodSummary> SummarizeEvaluation(const std::vector<std::string>& method_names,

@@ -1,40 +1,32 @@
 // Service routes: health, readiness, metrics, the OpenAPI document, the preset scenarios (paper,
-// realistic), and the monitor (the detector on client data, computed on the worker pool).
+// realistic), and the monitor (the detector, or a calibration's methods, on client data, computed
+// on the worker pool).
 
+#include <functional>
 #include <future>
 
+#include "api/calibration_json.h"
 #include "api/monitor_json.h"
 #include "api/openapi.h"
 #include "api/run_request_json.h"
 #include "server/app.h"
 #include "server/http_util.h"
+#include "server/job_lookup.h"
 
 namespace subfdc::server {
 
 namespace {
 
-void Monitor(const httplib::Request& req, httplib::Response& res, App& app) {
-  if (app.stopping) {
-    SendProblem(res, 503, "the server is stopping", {}, kRetryAfterS, req.path);
-    return;
-  }
-  const auto body = ReadJsonBody(req, res);
-  if (!body) return;
-  std::shared_ptr<api::MonitorRequest> request;
-  try {
-    request = std::make_shared<api::MonitorRequest>(api::ParseMonitorRequest(*body));
-  } catch (const api::RequestError& e) {
-    SendRequestError(res, e, req.path);
-    return;
-  }
+// Computes `compute` on the worker pool and answers its document, or 429 (queue full), 503
+// (longer than monitor_timeout_s, or stopping) or 422 (the domain refused the input).
+void AnswerFromPool(const httplib::Request& req, httplib::Response& res, App& app,
+                    std::function<nlohmann::json()> compute) {
   auto promise = std::make_shared<std::promise<nlohmann::json>>();
   auto future = promise->get_future();
   const bool queued = app.pool.TrySubmit(
-      {[request, promise] {
+      {[compute = std::move(compute), promise] {
          try {
-           const auto run =
-               detect::DetectAll(request->basis, request->real, request->t_s, request->config);
-           promise->set_value(api::MonitorResultToJson(*request, run));
+           promise->set_value(compute());
          } catch (...) {
            promise->set_exception(std::current_exception());
          }
@@ -59,6 +51,62 @@ void Monitor(const httplib::Request& req, httplib::Response& res, App& app) {
   } catch (const std::exception& e) {
     SendProblem(res, 503, e.what(), {}, kRetryAfterS, req.path);
   }
+}
+
+// The calibrated form: the calibration's methods on the client's record of a real vehicle.
+void MonitorCalibrated(const nlohmann::json& body, const httplib::Request& req,
+                       httplib::Response& res, App& app) {
+  std::shared_ptr<api::CalibratedMonitorRequest> request;
+  try {
+    request =
+        std::make_shared<api::CalibratedMonitorRequest>(api::ParseCalibratedMonitorRequest(body));
+  } catch (const api::RequestError& e) {
+    SendRequestError(res, e, req.path);
+    return;
+  }
+  auto calibration = FindCalibration(app, request->calibration_id, "/calibration_id", req, res);
+  if (!calibration) return;
+  const std::size_t samples = calibration->scenario.SampleCount();
+  if (request->measured.size() > samples) {
+    SendProblem(res, 422, "more rows than the calibrated scenario has samples",
+                {{"/new", nullptr,
+                  "must have at most " + std::to_string(samples) +
+                      " rows (the calibrated scenario's samples, from t = 0)"}},
+                0, req.path);
+    return;
+  }
+  AnswerFromPool(req, res, app, [request, calibration] {
+    const auto verdicts =
+        experiment::JudgeMeasurements(*calibration, experiment::PaperDetectorSettings(),
+                                      request->measured, request->commanded_rad);
+    return api::CalibratedMonitorResultToJson(*request, api::VerdictMethodNames(*calibration),
+                                              verdicts);
+  });
+}
+
+void Monitor(const httplib::Request& req, httplib::Response& res, App& app) {
+  if (app.stopping) {
+    SendProblem(res, 503, "the server is stopping", {}, kRetryAfterS, req.path);
+    return;
+  }
+  const auto body = ReadJsonBody(req, res);
+  if (!body) return;
+  if (api::NamesCalibration(*body)) {
+    MonitorCalibrated(*body, req, res, app);
+    return;
+  }
+  std::shared_ptr<api::MonitorRequest> request;
+  try {
+    request = std::make_shared<api::MonitorRequest>(api::ParseMonitorRequest(*body));
+  } catch (const api::RequestError& e) {
+    SendRequestError(res, e, req.path);
+    return;
+  }
+  AnswerFromPool(req, res, app, [request] {
+    const auto run =
+        detect::DetectAll(request->basis, request->real, request->t_s, request->config);
+    return api::MonitorResultToJson(*request, run);
+  });
 }
 
 }  // namespace

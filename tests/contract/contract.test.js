@@ -595,6 +595,40 @@ describe('calibrations and evaluations', () => {
     assert.equal(bad.json.errors[0].pointer, '/detector/calibration_id');
   });
 
+  test('the monitor judges a record the client brings by the calibration, as the run that made it', async () => {
+    const body = { scenario: { ...calScenario, faults: [{ kind: 'stern_plane_jam', time_s: 120 }], noise: { ...calScenario.noise, seed: 778 } }, detector: { calibration_id: cal } };
+    const r = await call(contract, S.base, 'POST', '/v1/runs', { body, expect: 201 });
+    const done = await waitFinal(S, 'run', r.json.id);
+    assert.equal(done.state, 'succeeded', done.error);
+    const samples = await call(contract, S.base, 'GET', `/v1/runs/${r.json.id}/samples`, { template: '/v1/runs/{id}/samples', expect: 200 });
+    const columns = ['bow_plane_command_deg', 'depth_ft', 'pitch_deg', 'depth_rate_ft_s', 'pitch_rate_deg_s', 'roll_deg', 'yaw_deg', 'roll_rate_deg_s', 'yaw_rate_deg_s', 'rudder_command_deg', 'stern_plane_command_deg'];
+    const at = columns.map((c) => samples.json.columns.indexOf(`real_${c}`));
+    assert.ok(at.every((i) => i >= 0), 'the samples carry every column the monitor needs');
+    const record = samples.json.rows.map((row) => at.map((i) => row[i]));
+    const m = await call(contract, S.base, 'POST', '/v1/monitor', { body: { calibration_id: cal, columns, new: record }, expect: 200 });
+    assert.equal(m.json.samples, record.length);
+    assert.deepEqual(m.json.residual_detection.map((v) => v.method), done.residual_detection.map((v) => v.method));
+    for (let j = 0; j < done.residual_detection.length; ++j) {
+      assert.equal(m.json.residual_detection[j].detected_class, done.residual_detection[j].detected_class);
+      assert.equal(m.json.residual_detection[j].alarm_time_s, done.residual_detection[j].alarm_time_s);
+    }
+    assert.equal(m.json.residual_detection[0].detected_class, 'stern_plane_jam');
+    // Problems name their field.
+    const cases = [
+      [{ calibration_id: cal, columns: columns.slice(1), new: record }, '/columns'],
+      [{ calibration_id: cal, columns: [...columns.slice(1), 'depth_m'], new: record }, '/columns/10'],
+      [{ calibration_id: cal, columns, new: record, basis: record }, '/basis'],
+      [{ calibration_id: cal, columns, new: [...record, ...record] }, '/new'],
+      [{ calibration_id: cal, columns, new: [record[0].slice(1)] }, '/new/0'],
+    ];
+    for (const [bad, pointer] of cases) {
+      const e = await call(contract, S.base, 'POST', '/v1/monitor', { body: bad, expect: 422 });
+      assert.equal(e.json.errors[0].pointer, pointer, JSON.stringify(e.json));
+    }
+    const missing = await call(contract, S.base, 'POST', '/v1/monitor', { body: { calibration_id: 'cal-999', columns, new: record.slice(0, 3) }, expect: 404 });
+    assert.equal(missing.json.errors[0].pointer, '/calibration_id');
+  });
+
   test('a campaign names the calibration and every run gets its residual detection', async () => {
     const body = { base: { scenario: calScenario, detector: { calibration_id: cal } }, noise_study: { seeds: 2, first_seed: 6001, fault_time_s: 100, cases: ['rudder_jam', 'none'] } };
     const r = await call(contract, S.base, 'POST', '/v1/campaigns', { body, expect: 201 });
@@ -667,6 +701,7 @@ describe('calibrations and evaluations', () => {
     assert.equal(early.json.errors[0].pointer, '/calibration_id');
     await call(contract, S.base, 'POST', '/v1/runs', { body: { scenario: calScenario, detector: { calibration_id: id } }, expect: 409 });
     await call(contract, S.base, 'POST', '/v1/campaigns', { body: { base: { scenario: calScenario, detector: { calibration_id: id } }, noise_study: { seeds: 1, fault_time_s: 100 } }, expect: 409 });
+    await call(contract, S.base, 'POST', '/v1/monitor', { body: { calibration_id: id, columns: ['depth_ft', 'pitch_deg', 'depth_rate_ft_s', 'pitch_rate_deg_s', 'roll_deg', 'yaw_deg', 'roll_rate_deg_s', 'yaw_rate_deg_s', 'rudder_command_deg', 'stern_plane_command_deg', 'bow_plane_command_deg'], new: [Array(11).fill(0)] }, expect: 409 });
     const gone = await call(contract, S.base, 'DELETE', `/v1/calibrations/${id}`, { template: '/v1/calibrations/{id}', expect: 202 });
     assert.equal(gone.json.id, id);
     const done = await waitJob(S, 'calibrations', id);

@@ -125,6 +125,62 @@ TEST(RobustEvaluation, BranchedRunsEqualRunsFromTheStart) {
   }
 }
 
+// The signature-to-noise ratio of a jam, as Evaluate finds it on its branched run, equals the one
+// computed from the whole faulted and no-fault runs simulated apart.
+TEST(RobustEvaluation, SignatureToNoiseRatioIsTheWhitenedDifferenceOfTheTwoRuns) {
+  const Calibration cal = Calibrate(ShortNoisyScenario(), SmallCalibration());
+  EvaluationSettings e;
+  e.first_seed = 30001;
+  e.seeds = 1;
+  e.first_fault_s = 80.0;
+  e.last_fault_s = 120.0;
+  const Evaluation ev = Evaluate(cal, e);
+  const sim::TwinSimulation twin(cal.scenario);
+  const BasisTrajectory basis = SimulateBasis(twin);
+  const std::size_t n = basis.t_s.size();
+  const RealTrajectory healthy =
+      SimulateReal(twin, cal.scenario, e.first_seed, basis, 0, nullptr, {}, false, n);
+  const RunResiduals h =
+      ComputeResiduals(twin.vehicle(), cal.scenario, basis, healthy, cal.settings.channels);
+  const auto window =
+      static_cast<std::size_t>(e.undetectable_window_s / cal.scenario.sample_time_s);
+  int faulted = 0;
+  for (const auto& run : ev.runs) {
+    if (!run.kind) {
+      EXPECT_EQ(run.signature_snr[0], 0.0);
+      continue;
+    }
+    ++faulted;
+    const std::vector<sim::Fault> faults = {{*run.kind, *run.fault_time_s, std::nullopt}};
+    const RealTrajectory real =
+        SimulateReal(twin, cal.scenario, run.seed, basis, 0, nullptr, faults, false, n);
+    const RunResiduals f =
+        ComputeResiduals(twin.vehicle(), cal.scenario, basis, real, cal.settings.channels);
+    // The sample whose interval the fault falls in: the branch starts there.
+    std::size_t k_fault = 0;
+    while (k_fault + 1 < n && basis.t_s[k_fault + 1] <= *run.fault_time_s) ++k_fault;
+    for (int r = 0; r < kResidualSourceCount; ++r) {
+      double energy = 0.0;
+      Eigen::VectorXd zf, zh;
+      for (std::size_t k = k_fault; k <= std::min(n - 1, k_fault + window); ++k) {
+        const auto i = static_cast<Eigen::Index>(k);
+        const Eigen::VectorXd ef = f.rows[r].row(i).transpose(), eh = h.rows[r].row(i).transpose();
+        const Eigen::VectorXd pf = f.rows[r].row(i - 1).transpose(),
+                              ph = h.rows[r].row(i - 1).transpose();
+        cal.whitening[r].Whiten(detect::WhiteningForm::kInnovation, static_cast<long>(k), ef, &pf,
+                                zf);
+        cal.whitening[r].Whiten(detect::WhiteningForm::kInnovation, static_cast<long>(k), eh, &ph,
+                                zh);
+        energy += (zf - zh).squaredNorm();
+      }
+      EXPECT_GT(energy, 0.0);
+      EXPECT_NEAR(run.signature_snr[r], std::sqrt(energy), 1e-9 * std::sqrt(energy))
+          << sim::FaultKindName(*run.kind) << " residual " << r;
+    }
+  }
+  EXPECT_EQ(faulted, 3);
+}
+
 // A noise study judged by a calibration: every run carries the verdicts JudgeRun gives its seed
 // and jam, and the summary counts them.
 TEST(RobustEvaluation, CampaignRunsAreJudgedByTheCalibration) {
@@ -171,6 +227,47 @@ TEST(RobustEvaluation, CampaignRunsAreJudgedByTheCalibration) {
   const CampaignResult plain = RunCampaign(PlanNoiseStudy(base, study));
   EXPECT_TRUE(plain.residual_methods.empty());
   for (const auto& run : plain.runs) EXPECT_TRUE(run.residual_verdicts.empty());
+}
+
+// Measurements brought from outside (here: the real vehicle's, recorded) are judged as the run
+// that made them, and a record cut short is judged on what it has.
+TEST(RobustEvaluation, MeasurementsAreJudgedAsTheRunThatMadeThem) {
+  const Calibration cal = Calibrate(ShortNoisyScenario(), SmallCalibration());
+  const sim::TwinSimulation twin(cal.scenario);
+  const BasisTrajectory basis = SimulateBasis(twin);
+  const std::vector<sim::Fault> faults = {{sim::FaultKind::kRudderJam, 100.0, std::nullopt}};
+  const std::uint64_t seed = 50001;
+  const RealTrajectory real =
+      SimulateReal(twin, cal.scenario, seed, basis, 0, nullptr, faults, false, basis.t_s.size());
+  const DetectorSettings paper = PaperDetectorSettings();
+  const auto brought = JudgeMeasurements(cal, paper, real.measured, real.commanded_rad);
+  const auto direct = JudgeRun(cal, paper, seed, faults);
+  ASSERT_EQ(brought.size(), direct.size());
+  for (std::size_t j = 0; j < direct.size(); ++j) {
+    EXPECT_EQ(brought[j].record.detection_time_s, direct[j].record.detection_time_s);
+    EXPECT_EQ(brought[j].record.detected_class, direct[j].record.detected_class);
+  }
+  ASSERT_TRUE(brought[0].record.detection_time_s.has_value());
+  EXPECT_EQ(brought[0].record.detected_class, "rudder_jam");
+  // The first 101.5 s only: the charts are causal, so each alarm is the whole record's when that
+  // came by then, and none otherwise.
+  const std::size_t cut = 813;
+  const std::vector<sim::Measurement> early(real.measured.begin(), real.measured.begin() + cut);
+  const std::vector<sim::SurfaceAngles> early_cmd(real.commanded_rad.begin(),
+                                                  real.commanded_rad.begin() + cut);
+  const auto cut_short = JudgeMeasurements(cal, paper, early, early_cmd);
+  int alarms_by_then = 0;
+  for (std::size_t j = 0; j + 1 < direct.size(); ++j) {
+    const auto& whole = brought[j].alarm_time_s;
+    if (whole && *whole <= basis.t_s[cut - 1]) {
+      ++alarms_by_then;
+      EXPECT_EQ(cut_short[j].alarm_time_s, whole);
+    } else {
+      EXPECT_FALSE(cut_short[j].alarm_time_s.has_value());
+    }
+  }
+  EXPECT_GT(alarms_by_then, 0);
+  EXPECT_THROW(JudgeMeasurements(cal, paper, early, real.commanded_rad), std::invalid_argument);
 }
 
 // The real vehicle of one seed, simulated alone, is the one TwinSimulation flies for that seed:
