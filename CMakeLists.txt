@@ -3,7 +3,8 @@ project(subfdc VERSION 0.1.0 LANGUAGES C CXX)
 
 # subfdc: T^2 fault detection and classification for a simulated submarine.
 # Libraries: sim (vehicle, autopilot, maneuver), detect (PCA / T^2), render (offscreen plots);
-# api maps JSON to them, server hosts it over HTTP, cli runs the same work offline.
+# api maps JSON to them, server hosts it over HTTP (with the browser page of web/), cli runs the
+# same work offline.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -48,6 +49,7 @@ add_subdirectory(detect)
 add_subdirectory(render)
 add_subdirectory(experiment)
 add_subdirectory(api)
+add_subdirectory(web)
 add_subdirectory(server)
 add_subdirectory(cli)
 

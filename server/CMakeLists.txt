@@ -1,6 +1,6 @@
 # subfdc-server: the HTTP/JSON service over api/ (cpp-httplib, prometheus-cpp core). Hosting only:
 # requests, jobs on a bounded worker pool (kept in SQLite), streams, cached artifacts, metrics,
-# limits. Everything
+# limits, and the browser page's files (web/). Everything
 # but main.cpp forms subfdc_server_core, which tests/server links.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(prometheus-cpp CONFIG REQUIRED)
@@ -11,7 +11,7 @@ list(REMOVE_ITEM SERVER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(subfdc_server_core STATIC ${SERVER_SOURCES})
 target_include_directories(subfdc_server_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(subfdc_server_core
-  PUBLIC subfdc_api PkgConfig::HTTPLIB prometheus-cpp::core SQLite::SQLite3 Threads::Threads
+  PUBLIC subfdc_api subfdc_web PkgConfig::HTTPLIB prometheus-cpp::core SQLite::SQLite3 Threads::Threads
   PRIVATE subfdc_warnings)
 
 add_executable(subfdc-server main.cpp)

@@ -32,7 +32,9 @@ std::string_view BearerToken(std::string_view authorization) {
 bool NeedsToken(const AccessPolicy& policy, std::string_view method, std::string_view path) {
   if (policy.token.empty() || method == "OPTIONS") return false;
   if (method != "GET" && method != "HEAD") return true;
-  return policy.protect_reads && path != "/healthz" && path != "/readyz";
+  // The page and its files hold no data, and must load before the page can ask for the token.
+  const bool page = path == "/" || path == "/docs" || path.starts_with("/ui/");
+  return policy.protect_reads && path != "/healthz" && path != "/readyz" && !page;
 }
 
 std::string AllowedOrigin(const AccessPolicy& policy, std::string_view origin) {

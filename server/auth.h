@@ -10,7 +10,7 @@ namespace subfdc::server {
 
 struct AccessPolicy {
   std::string token;           ///< Empty: no token configured, every request is allowed.
-  bool protect_reads = false;  ///< GET/HEAD need the token too (except /healthz and /readyz).
+  bool protect_reads = false;  ///< GET/HEAD need the token too (but the probes and the page).
   /// Allowed CORS origins; "*" allows any. Empty: no Access-Control-Allow-Origin at all.
   std::vector<std::string> cors_origins;
 };
@@ -26,8 +26,8 @@ std::string_view BearerToken(std::string_view authorization);
 
 /// Whether a request with `method` on `path` must carry the token under `policy`: everything
 /// that creates, changes or deletes (any method but GET, HEAD, OPTIONS), and with protect_reads
-/// every read but the probes. CORS preflights (OPTIONS) never need it: browsers send no
-/// credentials with them.
+/// every read but the probes and the browser page's files (/, /docs, /ui/...). CORS preflights
+/// (OPTIONS) never need it: browsers send no credentials with them.
 bool NeedsToken(const AccessPolicy& policy, std::string_view method, std::string_view path);
 
 /// The Access-Control-Allow-Origin value for a request from `origin` ("" when the request had

@@ -25,6 +25,9 @@ struct Route {
 const std::vector<Route>& Routes() {
   static const std::vector<Route> routes = [] {
     const std::vector<std::tuple<const char*, const char*, const char*>> table = {
+        {"/", "/", "GET"},
+        {"/docs", "/docs", "GET"},
+        {"/ui/[^/]+", "/ui/{file}", "GET"},
         {"/healthz", "/healthz", "GET"},
         {"/readyz", "/readyz", "GET"},
         {"/metrics", "/metrics", "GET"},

@@ -1,5 +1,6 @@
-// Service routes: health, readiness, metrics, the OpenAPI document, the preset scenarios (paper,
-// realistic), and the monitor (the detector on client data, computed on the worker pool).
+// Service routes: health, readiness, metrics, the OpenAPI document, the browser page and its
+// assets, the preset scenarios (paper, realistic), and the monitor (the detector on client data,
+// computed on the worker pool).
 
 #include <future>
 
@@ -8,6 +9,7 @@
 #include "api/run_request_json.h"
 #include "server/app.h"
 #include "server/http_util.h"
+#include "web/assets.h"
 
 namespace subfdc::server {
 
@@ -61,6 +63,18 @@ void Monitor(const httplib::Request& req, httplib::Response& res, App& app) {
   }
 }
 
+/// Answers a file of the page. The policy lets the page load nothing from another origin (it has
+/// no CDN, font or image from elsewhere) and run no inline script; images may be blob: URLs,
+/// since figures are fetched with the bearer token and shown from memory.
+void SendAsset(const web::Asset& asset, httplib::Response& res) {
+  res.set_header("Content-Security-Policy",
+                 "default-src 'self'; img-src 'self' blob: data:; style-src 'self' "
+                 "'unsafe-inline'; frame-ancestors 'none'; base-uri 'none'; form-action 'none'");
+  res.set_header("X-Content-Type-Options", "nosniff");
+  res.set_header("Cache-Control", "no-cache");
+  res.set_content(std::string(asset.body), std::string(asset.content_type));
+}
+
 }  // namespace
 
 void RegisterServiceRoutes(httplib::Server& server, App& app) {
@@ -83,6 +97,14 @@ void RegisterServiceRoutes(httplib::Server& server, App& app) {
   });
   server.Get("/openapi.json", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(std::string(api::OpenApiText()), "application/json");
+  });
+  server.Get(R"(/|/docs|/ui/[^/]+)", [](const httplib::Request& req, httplib::Response& res) {
+    const web::Asset* asset = web::FindAsset(req.path);
+    if (asset) {
+      SendAsset(*asset, res);
+    } else {
+      SendProblem(res, 404, "no such file of the page: " + req.path, {}, 0, req.path);
+    }
   });
   server.Get("/v1/scenarios/paper", [](const httplib::Request&, httplib::Response& res) {
     SendJson(res, 200, api::ToJson(experiment::PaperRunRequest()));

@@ -49,6 +49,17 @@ TEST(NeedsToken, WritesAlwaysReadsOnlyWhenProtected) {
   EXPECT_FALSE(NeedsToken(p, "OPTIONS", "/v1/runs"));
 }
 
+TEST(NeedsToken, ThePageLoadsWithoutTheTokenItAsksFor) {
+  const AccessPolicy p{"secret", true, {}};
+  EXPECT_FALSE(NeedsToken(p, "GET", "/"));
+  EXPECT_FALSE(NeedsToken(p, "GET", "/docs"));
+  EXPECT_FALSE(NeedsToken(p, "GET", "/ui/app.js"));
+  EXPECT_TRUE(NeedsToken(p, "GET", "/openapi.json"));
+  EXPECT_TRUE(NeedsToken(p, "GET", "/v1/scenarios/paper"));
+  EXPECT_TRUE(NeedsToken(p, "GET", "/docs/x"));
+  EXPECT_TRUE(NeedsToken(p, "POST", "/ui/app.js"));
+}
+
 TEST(AllowedOrigin, StarListedOrNone) {
   EXPECT_EQ(AllowedOrigin({"", false, {"*"}}, ""), "*");
   const AccessPolicy listed{"t", false, {"https://a.example", "https://b.example"}};
