@@ -1,5 +1,6 @@
-# API contract tests (Node's test runner, ajv, @readme/openapi-parser): they start the built
-# subfdc-server on free loopback ports. scripts/test.sh runs `npm ci` here first.
+# API contract tests (Node's test runner, ajv, @readme/openapi-parser) and the linters of the page
+# and the document (ESLint, Spectral; lint.test.js): they start the built subfdc-server on free
+# loopback ports. scripts/test.sh runs `npm ci` here first.
 find_program(SUBFDC_NODE node)
 if(SUBFDC_NODE)
   add_test(NAME contract_tests COMMAND ${SUBFDC_NODE} --test
@@ -9,4 +10,18 @@ if(SUBFDC_NODE)
     TIMEOUT 300)
 else()
   message(WARNING "node not found: the API contract tests are not registered")
+endif()
+
+# The page at / in headless Chromium (browser/page.js, puppeteer-core). Its screenshot after the
+# run goes to the build tree; docs/figures/page.png is a copy of it.
+find_program(SUBFDC_CHROMIUM chromium)
+if(SUBFDC_NODE AND SUBFDC_CHROMIUM)
+  add_test(NAME browser_tests COMMAND ${SUBFDC_NODE} --test browser/page.js
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(browser_tests PROPERTIES
+    ENVIRONMENT
+      "SUBFDC_SERVER_BIN=$<TARGET_FILE:subfdc-server>;SUBFDC_CHROMIUM=${SUBFDC_CHROMIUM};SUBFDC_PAGE_SCREENSHOT=${CMAKE_BINARY_DIR}/page.png"
+    TIMEOUT 120)
+else()
+  message(STATUS "node or chromium not found: the browser test of the page is not registered")
 endif()

@@ -1,0 +1,201 @@
+// The page at / in headless Chromium (Debian's chromium, driven by puppeteer-core): the paper's
+// scenario with a stern plane jam at 250 s goes through the form, the chart receives every block
+// of the stream, the decision and the three figures show, a 422 shows beside its field, a sweep
+// finishes with its summary and figure, a noise study is cancelled; /docs renders the document
+// by tag; with a token and --protect-reads the page asks for it. No console error and no request
+// outside the server's origin anywhere. Writes a screenshot after the run to
+// SUBFDC_PAGE_SCREENSHOT (when set) and prints the page's size and first paint.
+// Run: SUBFDC_SERVER_BIN=build/bin/subfdc-server node --test browser/page.js (CTest does).
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import { after, before, test } from 'node:test';
+import puppeteer from 'puppeteer-core';
+
+import { startServer } from '../lib/server.js';
+
+const chromium = process.env.SUBFDC_CHROMIUM ?? '/usr/bin/chromium';
+let browser;
+let S;
+
+before(async () => {
+  S = await startServer();
+  browser = await puppeteer.launch({
+    executablePath: chromium,
+    headless: true,
+    // Root in CI: Chromium's sandbox needs an unprivileged user.
+    args: ['--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-extensions'],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+  if (S) assert.equal((await S.stop()).code, 0);
+});
+
+/// A page that records console errors (with the step they came in) and every request that
+/// leaves `origin`.
+async function openPage(origin) {
+  const page = await browser.newPage();
+  await page.setViewport({ width: 1280, height: 800 });
+  const watch = { step: 'load', errors: [], outside: [], pageFiles: [] };
+  page.on('console', (msg) => {
+    if (msg.type() === 'error') watch.errors.push({ step: watch.step, text: msg.text() });
+  });
+  page.on('pageerror', (e) => watch.errors.push({ step: watch.step, text: String(e) }));
+  page.on('request', (req) => {
+    const url = req.url();
+    if (!url.startsWith(`${origin}/`) && !url.startsWith('blob:') && !url.startsWith('data:')) watch.outside.push(url);
+  });
+  page.on('response', async (res) => {
+    const { pathname } = new URL(res.url());
+    if (res.url().startsWith(origin) && (pathname === '/' || pathname.startsWith('/ui/'))) {
+      // Sent size (gzip when the browser accepts it) and decoded size.
+      const sent = Number(res.headers()['content-length']);
+      watch.pageFiles.push({ pathname, sent, bytes: (await res.buffer()).length });
+    }
+  });
+  return { page, watch };
+}
+
+/// Sets a generated field (by its JSON pointer) as typing would, then leaves it.
+async function setField(page, pointer, value) {
+  const selector = `[data-pointer="${pointer}"]`;
+  await page.waitForSelector(selector);
+  const tag = await page.$eval(selector, (el) => el.tagName);
+  if (tag === 'SELECT') {
+    await page.select(selector, String(value));
+    return;
+  }
+  await page.$eval(selector, (el) => { el.value = ''; });
+  await page.type(selector, String(value));
+  await page.keyboard.press('Tab');
+}
+
+async function json(path) {
+  const res = await fetch(S.base + path);
+  assert.equal(res.status, 200, path);
+  return res.json();
+}
+
+function onlyExpectedErrors(watch, expected) {
+  const unexpected = watch.errors.filter((e) => !(expected[e.step] && expected[e.step].test(e.text)));
+  assert.deepEqual(unexpected, [], 'console errors');
+  assert.deepEqual(watch.outside, [], 'requests outside the server');
+}
+
+test('the page runs the paper scenario, shows 422s, runs and cancels campaigns', async (t) => {
+  const { page, watch } = await openPage(S.base);
+  await page.goto(`${S.base}/`, { waitUntil: 'load' });
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 15000 });
+
+  // Size of the page's own files (bodies as sent) and first contentful paint, from this first,
+  // cold load.
+  const paint = await page.evaluate(() => performance.getEntriesByName('first-contentful-paint')[0]?.startTime);
+  const sum = (key) => watch.pageFiles.reduce((n, f) => n + f[key], 0);
+  const load = { files: watch.pageFiles.length, bytes_sent: sum('sent'), bytes: sum('bytes'), first_contentful_paint_ms: paint };
+  t.diagnostic(`page: ${JSON.stringify(load)}`);
+  assert.equal(load.files, 5, 'the page loads its five files');
+  assert.ok(load.bytes > 0 && load.first_contentful_paint_ms > 0);
+
+  // The form holds the paper's values, each with its unit.
+  const paper = await json('/v1/scenarios/paper');
+  const length = await page.$eval('[data-pointer="/scenario/vehicle/length_m"]', (el) => ({ value: el.value, label: el.labels[0].textContent }));
+  assert.equal(Number(length.value), paper.scenario.vehicle.length_m);
+  assert.match(length.label, /\(m\)/);
+
+  watch.step = 'run';
+  await page.click('button[data-add="/scenario/faults"]');
+  await setField(page, '/scenario/faults/0/kind', 'stern_plane_jam');
+  await setField(page, '/scenario/faults/0/time_s', 250);
+  await page.focus('#run-submit');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => document.querySelector('#decision').dataset.state !== undefined, { timeout: 30000 });
+  const decision = await page.$eval('#decision', (el) => el.textContent);
+  assert.match(decision, /stern plane jam at 254\.875 s/);
+  const runId = await page.$eval('#chart', (el) => el.dataset.run);
+  const run = await json(`/v1/runs/${runId}`);
+  assert.equal(run.state, 'succeeded');
+  assert.deepEqual(run.request.scenario.faults, [{ kind: 'stern_plane_jam', time_s: 250 }]);
+  const charted = await page.$eval('#chart', (el) => Number(el.dataset.blocks));
+  assert.equal(charted, run.summary.blocks, 'the chart has every block of the run');
+  assert.ok(charted > 0);
+  await page.waitForFunction(() => {
+    const imgs = [...document.querySelectorAll('#plots img')];
+    return imgs.length === 3 && imgs.every((i) => i.complete && i.naturalWidth > 0);
+  }, { timeout: 30000 });
+  if (process.env.SUBFDC_PAGE_SCREENSHOT) {
+    await page.evaluate(() => window.scrollTo(0, 0));
+    await page.screenshot({ path: process.env.SUBFDC_PAGE_SCREENSHOT, fullPage: true });
+  }
+
+  // A bad value: the server's 422 shows beside the field its pointer names.
+  watch.step = '422';
+  await setField(page, '/scenario/faults/0/time_s', -5);
+  await page.click('#run-submit');
+  const slot = '[data-error-for="/scenario/faults/0/time_s"]';
+  await page.waitForFunction((s) => document.querySelector(s).textContent !== '', {}, slot);
+  const shown = await page.$eval(slot, (el) => ({
+    text: el.textContent,
+    besideInput: el.parentElement.querySelector('[data-pointer="/scenario/faults/0/time_s"]')?.getAttribute('aria-invalid'),
+  }));
+  assert.match(shown.text, /-5/);
+  assert.equal(shown.besideInput, 'true');
+  await setField(page, '/scenario/faults/0/time_s', 250);
+
+  // A sweep runs to its summary and figure.
+  watch.step = 'campaigns';
+  await page.select('#campaign-kind', 'sweep');
+  await page.click('#campaign-submit');
+  await page.waitForFunction(() => document.querySelector('#campaign-view').dataset.state === 'succeeded', { timeout: 30000 });
+  await page.waitForFunction(() => {
+    const img = document.querySelector('#campaign-view img');
+    return img && img.complete && img.naturalWidth > 0 && document.querySelector('#campaign-view table');
+  }, { timeout: 30000 });
+
+  // A noise study (the base gets the paper's depth noise) is cancelled from the page.
+  await page.click('button[data-add="/scenario/noise/variables"]');
+  await page.select('#campaign-kind', 'noise_study');
+  await setField(page, '/noise_study/seeds', 500);
+  await page.click('#campaign-submit');
+  const cancel = await page.waitForSelector('button[data-cancel-campaign]', { timeout: 10000 });
+  const campaignId = await cancel.evaluate((el) => el.dataset.cancelCampaign);
+  await cancel.click();
+  await page.waitForFunction(() => document.querySelector('#campaign-view').dataset.state === 'cancelled', { timeout: 20000 });
+  const campaign = await json(`/v1/campaigns/${campaignId}`);
+  assert.equal(campaign.state, 'cancelled');
+  assert.ok(campaign.progress.runs_done < campaign.progress.runs_total);
+
+  onlyExpectedErrors(watch, { 422: /status of 422/ });
+  await page.close();
+});
+
+test('/docs renders the document grouped by tag, from this server only', async () => {
+  const { page, watch } = await openPage(S.base);
+  await page.goto(`${S.base}/docs`, { waitUntil: 'load' });
+  await page.waitForSelector('.opblock-tag', { timeout: 15000 });
+  const tags = await page.$$eval('.opblock-tag', (els) => els.map((e) => e.dataset.tag));
+  const spec = await json('/openapi.json');
+  assert.deepEqual(tags, spec.tags.map((tg) => tg.name));
+  onlyExpectedErrors(watch, {});
+  await page.close();
+});
+
+test('with a token and --protect-reads the page asks for it and sends it', async () => {
+  const tokenFile = `${fs.mkdtempSync('/tmp/subfdc-page-')}/token`;
+  fs.writeFileSync(tokenFile, 'page-secret\n');
+  const T = await startServer(['--token-file', tokenFile, '--protect-reads']);
+  try {
+    const { page, watch } = await openPage(T.base);
+    await page.goto(`${T.base}/`, { waitUntil: 'load' });
+    await page.waitForSelector('#token-dialog[open]', { timeout: 10000 });
+    watch.step = 'token';
+    await page.type('#token-input', 'page-secret');
+    await page.keyboard.press('Enter');
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 15000 });
+    assert.ok(await page.$('[data-pointer="/scenario/vehicle/length_m"]'));
+    onlyExpectedErrors(watch, { load: /status of 401/ });
+    await page.close();
+  } finally {
+    await T.stop();
+  }
+});
