@@ -1,17 +1,23 @@
-// The API reference at /docs: Swagger UI renders /openapi.json, grouped by tag. The token the
-// page asked for (if any) goes with every request, the document's own fetch included; no
-// validator badge (it would call a service elsewhere).
+// The API reference at /docs: Swagger UI renders /openapi.json, grouped by tag, with "Try it out"
+// aimed at this server (the document names the default address; the page may be served from
+// another). The token the page asked for (if any) goes with every request; no validator badge
+// (it would call a service elsewhere).
 /* global SwaggerUIBundle */
 'use strict';
 
-SwaggerUIBundle({
-  url: '/openapi.json',
-  dom_id: '#reference',
-  validatorUrl: null,
-  deepLinking: true,
-  requestInterceptor: (request) => {
-    const token = sessionStorage.getItem('subfdc-token');
-    if (token) request.headers.Authorization = `Bearer ${token}`;
-    return request;
-  },
-});
+(async () => {
+  const token = sessionStorage.getItem('subfdc-token');
+  const headers = token ? { Authorization: `Bearer ${token}` } : {};
+  const spec = await (await fetch('/openapi.json', { headers })).json();
+  spec.servers = [{ url: location.origin, description: 'this server' }];
+  SwaggerUIBundle({
+    spec,
+    dom_id: '#reference',
+    validatorUrl: null,
+    deepLinking: true,
+    requestInterceptor: (request) => {
+      if (token) request.headers.Authorization = `Bearer ${token}`;
+      return request;
+    },
+  });
+})();

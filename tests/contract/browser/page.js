@@ -165,6 +165,26 @@ test('the page runs the paper scenario, shows 422s, runs and cancels campaigns',
   assert.equal(campaign.state, 'cancelled');
   assert.ok(campaign.progress.runs_done < campaign.progress.runs_total);
 
+  // A second run (a rudder jam), then the two side by side.
+  watch.step = 'compare';
+  await setField(page, '/scenario/faults/0/kind', 'rudder_jam');
+  await page.click('#run-submit');
+  await page.waitForFunction((first) => document.querySelector('#chart').dataset.run !== first && document.querySelector('#decision').dataset.state !== undefined, { timeout: 30000 }, runId);
+  await page.click('#runs-refresh');
+  await page.waitForFunction(() => document.querySelectorAll('#runs-table tbody input[type=checkbox]').length === 2);
+  // In one task: the list may be redrawn between two clicks.
+  await page.evaluate(() => {
+    for (const box of document.querySelectorAll('#runs-table tbody input[type=checkbox]')) box.click();
+    document.querySelector('#runs-compare').click();
+  });
+  await page.waitForFunction(() => {
+    const imgs = [...document.querySelectorAll('#compare img')];
+    return imgs.length === 4 && imgs.every((i) => i.complete && i.naturalWidth > 0);
+  }, { timeout: 30000 });
+  const columns = await page.$$eval('#compare > div p', (ps) => ps.map((p) => p.textContent));
+  assert.match(columns.join('\n'), /rudder jam at 250 s/);
+  assert.match(columns.join('\n'), /stern plane jam at 254\.875 s/);
+
   onlyExpectedErrors(watch, { 422: /status of 422/ });
   await page.close();
 });
