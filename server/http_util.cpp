@@ -1,5 +1,8 @@
 #include "server/http_util.h"
 
+#include <algorithm>
+#include <cctype>
+
 #include "api/json_body.h"
 #include "server/request_params.h"
 
@@ -112,6 +115,37 @@ std::optional<bool> WantsCsv(const httplib::Request& req, httplib::Response& res
 httplib::Headers CorsHeaders() {
   return {
       {"Access-Control-Expose-Headers", "Location, Retry-After, Content-Type, WWW-Authenticate"}};
+}
+
+std::string WithoutBrotli(std::string_view accept_encoding) {
+  const auto trim = [](std::string_view v) {
+    while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
+    while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.remove_suffix(1);
+    return v;
+  };
+  std::string out;
+  for (std::size_t start = 0; start <= accept_encoding.size();) {
+    const std::size_t comma = std::min(accept_encoding.find(',', start), accept_encoding.size());
+    const std::string_view entry = trim(accept_encoding.substr(start, comma - start));
+    start = comma + 1;
+    const std::string_view coding = trim(entry.substr(0, entry.find(';')));
+    // httplib picks Brotli when "br" occurs anywhere in the header.
+    std::string lower(coding);
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    const bool brotli = lower.find("br") != std::string::npos;
+    if (entry.empty() || brotli) continue;
+    if (!out.empty()) out += ", ";
+    out += entry;
+  }
+  return out;
+}
+
+void OfferNoBrotli(httplib::Request& request) {
+  if (!request.has_header("Accept-Encoding")) return;
+  const std::string offered = WithoutBrotli(request.get_header_value("Accept-Encoding"));
+  request.headers.erase("Accept-Encoding");
+  if (!offered.empty()) request.headers.emplace("Accept-Encoding", offered);
 }
 
 }  // namespace subfdc::server

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "api/problem.h"
@@ -37,6 +38,17 @@ void SendRequestError(httplib::Response& res, const api::RequestError& e,
 /// Whether the client asked for CSV: ?format=csv, or Accept naming text/csv (and format absent).
 /// nullopt after answering 422 when format is neither json nor csv.
 std::optional<bool> WantsCsv(const httplib::Request& req, httplib::Response& res);
+
+/// `accept_encoding` (an Accept-Encoding value) without its entries whose coding holds "br".
+/// httplib compresses with Brotli at quality 11 whenever a request accepts it, which takes
+/// seconds per megabyte (a 1000 s run's samples, 5.7 MB of JSON: 36.5 s for Chromium's
+/// Accept-Encoding, 1.0 s with gzip; curl on loopback), and every browser accepts it; so the
+/// server offers gzip at most.
+std::string WithoutBrotli(std::string_view accept_encoding);
+
+/// Applies WithoutBrotli to the request's Accept-Encoding (dropping the header when nothing is
+/// left), before httplib chooses the answer's encoding.
+void OfferNoBrotli(httplib::Request& request);
 
 /// Access-Control-Expose-Headers, which every answer carries (the allowed origin depends on the
 /// request: see AllowedOrigin).

@@ -77,6 +77,14 @@ after(async () => {
 });
 
 describe('service', () => {
+  test('a browser\'s Accept-Encoding gets gzip, never Brotli', async () => {
+    const r = await call(contract, S.base, 'GET', '/v1/scenarios/paper', {
+      headers: { 'Accept-Encoding': 'gzip, deflate, br' }, expect: 200,
+    });
+    assert.equal(r.headers.get('content-encoding'), 'gzip');
+    assert.equal(r.json.scenario.name, 'paper');
+  });
+
   test('openapi.json is served as built and is a valid OpenAPI 3.1 document', async () => {
     const r = await call(contract, S.base, 'GET', '/openapi.json', { expect: 200 });
     assert.deepEqual(r.json, JSON.parse(specText));

@@ -1,6 +1,7 @@
 // The connection options, and the stream httplib reads a request through: the buffered head, how
-// much of the declared body was consumed, the body-rate deadline. Over a socketpair; the whole
-// server's behaviour on real connections is tests/connections'.
+// much of the declared body was consumed, the body-rate deadline (over a socketpair; the whole
+// server's behaviour on real connections is tests/connections'); the encodings a request may be
+// answered in.
 
 #include <gtest/gtest.h>
 #include <sys/socket.h>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "server/connection.h"
+#include "server/http_util.h"
 #include "server/options.h"
 
 namespace subfdc::server {
@@ -127,6 +129,31 @@ TEST_F(StreamTest, ABodySlowerThanTheMinimumRateFailsAtItsDeadline) {
   EXPECT_TRUE(s.BodyTooSlow());
   EXPECT_GE(took, 0.06 - 0.002);  // poll's millisecond rounding
   EXPECT_LT(took, 1.0);
+}
+
+TEST(WithoutBrotli, DropsOnlyBrotliEntries) {
+  EXPECT_EQ(WithoutBrotli("gzip, deflate, br"), "gzip, deflate");  // Chromium's
+  EXPECT_EQ(WithoutBrotli("gzip, deflate, br, zstd"), "gzip, deflate, zstd");
+  EXPECT_EQ(WithoutBrotli("br;q=1.0, gzip;q=0.8"), "gzip;q=0.8");
+  EXPECT_EQ(WithoutBrotli(" BR ,gzip"), "gzip");
+  EXPECT_EQ(WithoutBrotli("br"), "");
+  EXPECT_EQ(WithoutBrotli("identity"), "identity");
+  EXPECT_EQ(WithoutBrotli(""), "");
+  EXPECT_EQ(WithoutBrotli("gzip,,brotli"), "gzip");  // httplib would take it for br
+}
+
+TEST(OfferNoBrotli, RewritesOrDropsTheHeader) {
+  httplib::Request a;
+  a.headers.emplace("Accept-Encoding", "gzip, deflate, br");
+  OfferNoBrotli(a);
+  EXPECT_EQ(a.get_header_value("Accept-Encoding"), "gzip, deflate");
+  httplib::Request b;
+  b.headers.emplace("Accept-Encoding", "br");
+  OfferNoBrotli(b);
+  EXPECT_FALSE(b.has_header("Accept-Encoding"));
+  httplib::Request c;
+  OfferNoBrotli(c);
+  EXPECT_FALSE(c.has_header("Accept-Encoding"));
 }
 
 }  // namespace
