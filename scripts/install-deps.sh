@@ -18,9 +18,9 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-scipy
 )
-# Headless Chromium runs the browser test of the page at / (tests/contract/browser/page.js);
-# CMake registers that test only where it is installed.
-packages+=(chromium)
+# Headless Chromium and Firefox run the browser test of the page at / (tests/contract/browser/
+# page.js); CMake registers that test only where Chromium is installed, with Firefox if it is.
+packages+=(chromium firefox-esr)
 # Node.js (with npm) runs the API contract tests. Debian's nodejs and npm packages are used when no
 # Node.js is installed; a machine that already has one (e.g. with npm bundled) keeps it.
 if ! command -v node >/dev/null 2>&1; then packages+=(nodejs); fi

@@ -553,6 +553,7 @@
     $('#chart').dataset.blocks = '0';
     $('#chart').dataset.run = runId;
     $('#decision').textContent = '';
+    delete $('#decision').dataset.state;
     $('#plots').replaceChildren();
     $('#downloads').replaceChildren();
     const first = await apiJson(`/v1/runs/${runId}`);

@@ -15,6 +15,10 @@
     dom_id: '#reference',
     validatorUrl: null,
     deepLinking: true,
+    // Tags collapsed and the schema list hidden: the document's 50 schemas take seconds to draw,
+    // and each operation shows its own.
+    docExpansion: 'none',
+    defaultModelsExpandDepth: -1,
     requestInterceptor: (request) => {
       if (token) request.headers.Authorization = `Bearer ${token}`;
       return request;

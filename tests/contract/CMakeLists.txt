@@ -12,16 +12,24 @@ else()
   message(WARNING "node not found: the API contract tests are not registered")
 endif()
 
-# The page at / in headless Chromium (browser/page.js, puppeteer-core). Its screenshot after the
-# run goes to the build tree; docs/figures/page.png is a copy of it.
+# The page at / in headless Chromium, and in Firefox where it is installed (browser/page.js,
+# puppeteer-core). Its screenshot after the run goes to the build tree; docs/figures/page.png is a
+# copy of it (scripts/make-figures.sh).
 find_program(SUBFDC_CHROMIUM chromium)
+find_program(SUBFDC_FIREFOX NAMES firefox-esr firefox)
 if(SUBFDC_NODE AND SUBFDC_CHROMIUM)
+  set(browser_env
+    "SUBFDC_SERVER_BIN=$<TARGET_FILE:subfdc-server>"
+    "SUBFDC_CHROMIUM=${SUBFDC_CHROMIUM}"
+    "SUBFDC_PAGE_SCREENSHOT=${CMAKE_BINARY_DIR}/page.png")
+  if(SUBFDC_FIREFOX)
+    list(APPEND browser_env "SUBFDC_FIREFOX=${SUBFDC_FIREFOX}")
+  else()
+    message(STATUS "firefox not found: the browser test runs in Chromium only")
+  endif()
   add_test(NAME browser_tests COMMAND ${SUBFDC_NODE} --test browser/page.js
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(browser_tests PROPERTIES
-    ENVIRONMENT
-      "SUBFDC_SERVER_BIN=$<TARGET_FILE:subfdc-server>;SUBFDC_CHROMIUM=${SUBFDC_CHROMIUM};SUBFDC_PAGE_SCREENSHOT=${CMAKE_BINARY_DIR}/page.png"
-    TIMEOUT 120)
+  set_tests_properties(browser_tests PROPERTIES ENVIRONMENT "${browser_env}" TIMEOUT 180)
 else()
   message(STATUS "node or chromium not found: the browser test of the page is not registered")
 endif()

@@ -1,11 +1,13 @@
-// The page at / in headless Chromium (Debian's chromium, driven by puppeteer-core): the paper's
-// scenario with a stern plane jam at 250 s goes through the form, the chart receives every block
-// of the stream, the decision and the three figures show, a 422 shows beside its field, a sweep
-// finishes with its summary and figure, a noise study is cancelled; /docs renders the document
-// by tag; with a token and --protect-reads the page asks for it. No console error and no request
-// outside the server's origin anywhere. Writes a screenshot after the run to
+// The page at / in headless Chromium and Firefox (Debian's chromium and firefox-esr, driven by
+// puppeteer-core): the paper's scenario with a stern plane jam at 250 s goes through the form,
+// the chart receives every block of the stream, the decision and the three figures show, a 422
+// shows beside its field, a sweep finishes with its summary and figure, a noise study is
+// cancelled, two runs show side by side; in Chromium also: /docs renders the document by tag, and
+// with a token and --protect-reads the page asks for it. No console error and no request outside
+// the server's origin anywhere. Chromium writes a screenshot after the run to
 // SUBFDC_PAGE_SCREENSHOT (when set) and prints the page's size and first paint.
-// Run: SUBFDC_SERVER_BIN=build/bin/subfdc-server node --test browser/page.js (CTest does).
+// Run: SUBFDC_SERVER_BIN=build/bin/subfdc-server node --test browser/page.js (CTest does; Firefox
+// runs when SUBFDC_FIREFOX names it).
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import { after, before, test } from 'node:test';
@@ -13,28 +15,32 @@ import puppeteer from 'puppeteer-core';
 
 import { startServer } from '../lib/server.js';
 
-const chromium = process.env.SUBFDC_CHROMIUM ?? '/usr/bin/chromium';
-let browser;
+const chromiumPath = process.env.SUBFDC_CHROMIUM ?? '/usr/bin/chromium';
+const firefoxPath = process.env.SUBFDC_FIREFOX;
+let chromium;
+let firefox;
 let S;
 
 before(async () => {
   S = await startServer();
-  browser = await puppeteer.launch({
-    executablePath: chromium,
+  chromium = await puppeteer.launch({
+    executablePath: chromiumPath,
     headless: true,
     // Root in CI: Chromium's sandbox needs an unprivileged user.
     args: ['--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-extensions'],
   });
+  if (firefoxPath) firefox = await puppeteer.launch({ browser: 'firefox', executablePath: firefoxPath, headless: true });
 });
 
 after(async () => {
-  await browser?.close();
+  await chromium?.close();
+  await firefox?.close();
   if (S) assert.equal((await S.stop()).code, 0);
 });
 
 /// A page that records console errors (with the step they came in) and every request that
 /// leaves `origin`.
-async function openPage(origin) {
+async function openPage(browser, origin) {
   const page = await browser.newPage();
   await page.setViewport({ width: 1280, height: 800 });
   const watch = { step: 'load', errors: [], outside: [], pageFiles: [] };
@@ -46,7 +52,7 @@ async function openPage(origin) {
     const url = req.url();
     if (!url.startsWith(`${origin}/`) && !url.startsWith('blob:') && !url.startsWith('data:')) watch.outside.push(url);
   });
-  page.on('response', async (res) => {
+  if (browser === chromium) page.on('response', async (res) => {
     const { pathname } = new URL(res.url());
     if (res.url().startsWith(origin) && (pathname === '/' || pathname.startsWith('/ui/'))) {
       // Sent size (gzip when the browser accepts it) and decoded size.
@@ -71,8 +77,8 @@ async function setField(page, pointer, value) {
   await page.keyboard.press('Tab');
 }
 
-async function json(path) {
-  const res = await fetch(S.base + path);
+async function json(base, path) {
+  const res = await fetch(base + path);
   assert.equal(res.status, 200, path);
   return res.json();
 }
@@ -83,22 +89,34 @@ function onlyExpectedErrors(watch, expected) {
   assert.deepEqual(watch.outside, [], 'requests outside the server');
 }
 
-test('the page runs the paper scenario, shows 422s, runs and cancels campaigns', async (t) => {
-  const { page, watch } = await openPage(S.base);
+/// The page's whole walk in `browser`, on a server of its own (the runs list starts empty).
+async function walkThrough(t, browser) {
+  const S = await startServer();
+  try {
+    await walk(t, browser, S);
+  } finally {
+    assert.equal((await S.stop()).code, 0);
+  }
+}
+
+async function walk(t, browser, S) {
+  const { page, watch } = await openPage(browser, S.base);
   await page.goto(`${S.base}/`, { waitUntil: 'load' });
   await page.waitForSelector('body[data-ready="true"]', { timeout: 15000 });
 
   // Size of the page's own files (bodies as sent) and first contentful paint, from this first,
   // cold load.
-  const paint = await page.evaluate(() => performance.getEntriesByName('first-contentful-paint')[0]?.startTime);
-  const sum = (key) => watch.pageFiles.reduce((n, f) => n + f[key], 0);
-  const load = { files: watch.pageFiles.length, bytes_sent: sum('sent'), bytes: sum('bytes'), first_contentful_paint_ms: paint };
-  t.diagnostic(`page: ${JSON.stringify(load)}`);
-  assert.equal(load.files, 5, 'the page loads its five files');
-  assert.ok(load.bytes > 0 && load.first_contentful_paint_ms > 0);
+  if (browser === chromium) {
+    const paint = await page.evaluate(() => performance.getEntriesByName('first-contentful-paint')[0]?.startTime);
+    const sum = (key) => watch.pageFiles.reduce((n, f) => n + f[key], 0);
+    const load = { files: watch.pageFiles.length, bytes_sent: sum('sent'), bytes: sum('bytes'), first_contentful_paint_ms: paint };
+    t.diagnostic(`page: ${JSON.stringify(load)}`);
+    assert.equal(load.files, 5, 'the page loads its five files');
+    assert.ok(load.bytes > 0 && load.first_contentful_paint_ms > 0);
+  }
 
   // The form holds the paper's values, each with its unit.
-  const paper = await json('/v1/scenarios/paper');
+  const paper = await json(S.base, '/v1/scenarios/paper');
   const length = await page.$eval('[data-pointer="/scenario/vehicle/length_m"]', (el) => ({ value: el.value, label: el.labels[0].textContent }));
   assert.equal(Number(length.value), paper.scenario.vehicle.length_m);
   assert.match(length.label, /\(m\)/);
@@ -113,7 +131,7 @@ test('the page runs the paper scenario, shows 422s, runs and cancels campaigns',
   const decision = await page.$eval('#decision', (el) => el.textContent);
   assert.match(decision, /stern plane jam at 254\.875 s/);
   const runId = await page.$eval('#chart', (el) => el.dataset.run);
-  const run = await json(`/v1/runs/${runId}`);
+  const run = await json(S.base, `/v1/runs/${runId}`);
   assert.equal(run.state, 'succeeded');
   assert.deepEqual(run.request.scenario.faults, [{ kind: 'stern_plane_jam', time_s: 250 }]);
   const charted = await page.$eval('#chart', (el) => Number(el.dataset.blocks));
@@ -123,7 +141,7 @@ test('the page runs the paper scenario, shows 422s, runs and cancels campaigns',
     const imgs = [...document.querySelectorAll('#plots img')];
     return imgs.length === 3 && imgs.every((i) => i.complete && i.naturalWidth > 0);
   }, { timeout: 30000 });
-  if (process.env.SUBFDC_PAGE_SCREENSHOT) {
+  if (browser === chromium && process.env.SUBFDC_PAGE_SCREENSHOT) {
     await page.evaluate(() => window.scrollTo(0, 0));
     await page.screenshot({ path: process.env.SUBFDC_PAGE_SCREENSHOT, fullPage: true });
   }
@@ -161,7 +179,7 @@ test('the page runs the paper scenario, shows 422s, runs and cancels campaigns',
   const campaignId = await cancel.evaluate((el) => el.dataset.cancelCampaign);
   await cancel.click();
   await page.waitForFunction(() => document.querySelector('#campaign-view').dataset.state === 'cancelled', { timeout: 20000 });
-  const campaign = await json(`/v1/campaigns/${campaignId}`);
+  const campaign = await json(S.base, `/v1/campaigns/${campaignId}`);
   assert.equal(campaign.state, 'cancelled');
   assert.ok(campaign.progress.runs_done < campaign.progress.runs_total);
 
@@ -187,14 +205,17 @@ test('the page runs the paper scenario, shows 422s, runs and cancels campaigns',
 
   onlyExpectedErrors(watch, { 422: /status of 422/ });
   await page.close();
-});
+}
+
+test('Chromium: the page runs the paper scenario, shows 422s, runs, compares and cancels', (t) => walkThrough(t, chromium));
+test('Firefox: the same', { skip: !firefoxPath && 'SUBFDC_FIREFOX is not set' }, (t) => walkThrough(t, firefox));
 
 test('/docs renders the document grouped by tag, from this server only', async () => {
-  const { page, watch } = await openPage(S.base);
+  const { page, watch } = await openPage(chromium, S.base);
   await page.goto(`${S.base}/docs`, { waitUntil: 'load' });
   await page.waitForSelector('.opblock-tag', { timeout: 15000 });
   const tags = await page.$$eval('.opblock-tag', (els) => els.map((e) => e.dataset.tag));
-  const spec = await json('/openapi.json');
+  const spec = await json(S.base, '/openapi.json');
   assert.deepEqual(tags, spec.tags.map((tg) => tg.name));
   onlyExpectedErrors(watch, {});
   await page.close();
@@ -205,7 +226,7 @@ test('with a token and --protect-reads the page asks for it and sends it', async
   fs.writeFileSync(tokenFile, 'page-secret\n');
   const T = await startServer(['--token-file', tokenFile, '--protect-reads']);
   try {
-    const { page, watch } = await openPage(T.base);
+    const { page, watch } = await openPage(chromium, T.base);
     await page.goto(`${T.base}/`, { waitUntil: 'load' });
     await page.waitForSelector('#token-dialog[open]', { timeout: 10000 });
     watch.step = 'token';
