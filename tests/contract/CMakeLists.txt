@@ -29,7 +29,8 @@ if(SUBFDC_NODE AND SUBFDC_CHROMIUM)
   endif()
   add_test(NAME browser_tests COMMAND ${SUBFDC_NODE} --test browser/page.js
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(browser_tests PROPERTIES ENVIRONMENT "${browser_env}" TIMEOUT 180)
+  set_tests_properties(browser_tests PROPERTIES ENVIRONMENT "${browser_env}" TIMEOUT 180
+                                                LABELS browser)
 else()
   message(STATUS "node or chromium not found: the browser test of the page is not registered")
 endif()

@@ -221,7 +221,7 @@ test('/docs renders the document grouped by tag, from this server only', async (
   await page.close();
 });
 
-test('with a token and --protect-reads the page asks for it and sends it', async () => {
+test('with a token and --protect-reads the page asks for it once and sends it everywhere', async () => {
   const tokenFile = `${fs.mkdtempSync('/tmp/subfdc-page-')}/token`;
   fs.writeFileSync(tokenFile, 'page-secret\n');
   const T = await startServer(['--token-file', tokenFile, '--protect-reads']);
@@ -234,6 +234,16 @@ test('with a token and --protect-reads the page asks for it and sends it', async
     await page.keyboard.press('Enter');
     await page.waitForSelector('body[data-ready="true"]', { timeout: 15000 });
     assert.ok(await page.$('[data-pointer="/scenario/vehicle/length_m"]'));
+    // The stream, the status and the figures all carry the token.
+    await page.click('button[data-add="/scenario/faults"]');
+    await page.click('#run-submit');
+    await page.waitForFunction(() => document.querySelector('#decision').dataset.state === 'succeeded', { timeout: 30000 });
+    assert.match(await page.$eval('#decision', (el) => el.textContent), /stern plane jam at 254\.875 s/);
+    await page.waitForFunction(() => {
+      const imgs = [...document.querySelectorAll('#plots img')];
+      return imgs.length === 3 && imgs.every((i) => i.complete && i.naturalWidth > 0);
+    }, { timeout: 30000 });
+    assert.equal(await page.$('#token-dialog[open]'), null, 'asked once');
     onlyExpectedErrors(watch, { load: /status of 401/ });
     await page.close();
   } finally {
