@@ -10,31 +10,38 @@
 // runs when SUBFDC_FIREFOX names it).
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { after, before, test } from 'node:test';
+import { after, before, describe, test } from 'node:test';
 import puppeteer from 'puppeteer-core';
 
 import { startServer } from '../lib/server.js';
 
 const chromiumPath = process.env.SUBFDC_CHROMIUM ?? '/usr/bin/chromium';
 const firefoxPath = process.env.SUBFDC_FIREFOX;
-let chromium;
-let firefox;
 let S;
+const browsers = [];
+
+/// A browser of the test's own: the tests run at once, and a page in a background tab of a shared
+/// browser would not paint.
+async function launch(kind) {
+  const browser = kind === 'firefox'
+    ? await puppeteer.launch({ browser: 'firefox', executablePath: firefoxPath, headless: true })
+    : await puppeteer.launch({
+      executablePath: chromiumPath,
+      headless: true,
+      // Root in CI: Chromium's sandbox needs an unprivileged user.
+      args: ['--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-extensions'],
+    });
+  browser.kind = kind;
+  browsers.push(browser);
+  return browser;
+}
 
 before(async () => {
   S = await startServer();
-  chromium = await puppeteer.launch({
-    executablePath: chromiumPath,
-    headless: true,
-    // Root in CI: Chromium's sandbox needs an unprivileged user.
-    args: ['--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-extensions'],
-  });
-  if (firefoxPath) firefox = await puppeteer.launch({ browser: 'firefox', executablePath: firefoxPath, headless: true });
 });
 
 after(async () => {
-  await chromium?.close();
-  await firefox?.close();
+  for (const b of browsers) await b.close();
   if (S) assert.equal((await S.stop()).code, 0);
 });
 
@@ -52,7 +59,7 @@ async function openPage(browser, origin) {
     const url = req.url();
     if (!url.startsWith(`${origin}/`) && !url.startsWith('blob:') && !url.startsWith('data:')) watch.outside.push(url);
   });
-  if (browser === chromium) page.on('response', async (res) => {
+  if (browser.kind === 'chromium') page.on('response', async (res) => {
     const { pathname } = new URL(res.url());
     if (res.url().startsWith(origin) && (pathname === '/' || pathname.startsWith('/ui/'))) {
       // Sent size (gzip when the browser accepts it) and decoded size.
@@ -89,8 +96,10 @@ function onlyExpectedErrors(watch, expected) {
   assert.deepEqual(watch.outside, [], 'requests outside the server');
 }
 
-/// The page's whole walk in `browser`, on a server of its own (the runs list starts empty).
-async function walkThrough(t, browser) {
+/// The page's whole walk in a browser of `kind`, on a server of its own (the runs list starts
+/// empty).
+async function walkThrough(t, kind) {
+  const browser = await launch(kind);
   const S = await startServer();
   try {
     await walk(t, browser, S);
@@ -106,7 +115,7 @@ async function walk(t, browser, S) {
 
   // Size of the page's own files (bodies as sent) and first contentful paint, from this first,
   // cold load.
-  if (browser === chromium) {
+  if (browser.kind === 'chromium') {
     const paint = await page.evaluate(() => performance.getEntriesByName('first-contentful-paint')[0]?.startTime);
     const sum = (key) => watch.pageFiles.reduce((n, f) => n + f[key], 0);
     const load = { files: watch.pageFiles.length, bytes_sent: sum('sent'), bytes: sum('bytes'), first_contentful_paint_ms: paint };
@@ -141,7 +150,7 @@ async function walk(t, browser, S) {
     const imgs = [...document.querySelectorAll('#plots img')];
     return imgs.length === 3 && imgs.every((i) => i.complete && i.naturalWidth > 0);
   }, { timeout: 30000 });
-  if (browser === chromium && process.env.SUBFDC_PAGE_SCREENSHOT) {
+  if (browser.kind === 'chromium' && process.env.SUBFDC_PAGE_SCREENSHOT) {
     await page.evaluate(() => window.scrollTo(0, 0));
     await page.screenshot({ path: process.env.SUBFDC_PAGE_SCREENSHOT, fullPage: true });
   }
@@ -175,9 +184,13 @@ async function walk(t, browser, S) {
   await page.select('#campaign-kind', 'noise_study');
   await setField(page, '/noise_study/seeds', 500);
   await page.click('#campaign-submit');
-  const cancel = await page.waitForSelector('button[data-cancel-campaign]', { timeout: 10000 });
-  const campaignId = await cancel.evaluate((el) => el.dataset.cancelCampaign);
-  await cancel.click();
+  await page.waitForSelector('button[data-cancel-campaign]', { timeout: 10000 });
+  // Found and clicked in one task: the view is redrawn every 300 ms while the campaign runs.
+  const campaignId = await page.evaluate(() => {
+    const cancel = document.querySelector('button[data-cancel-campaign]');
+    cancel.click();
+    return cancel.dataset.cancelCampaign;
+  });
   await page.waitForFunction(() => document.querySelector('#campaign-view').dataset.state === 'cancelled', { timeout: 20000 });
   const campaign = await json(S.base, `/v1/campaigns/${campaignId}`);
   assert.equal(campaign.state, 'cancelled');
@@ -207,46 +220,50 @@ async function walk(t, browser, S) {
   await page.close();
 }
 
-test('Chromium: the page runs the paper scenario, shows 422s, runs, compares and cancels', (t) => walkThrough(t, chromium));
-test('Firefox: the same', { skip: !firefoxPath && 'SUBFDC_FIREFOX is not set' }, (t) => walkThrough(t, firefox));
+// The four at once: each mostly waits for the server (runs, figures), so together they take
+// little more than the longest.
+describe('the page', { concurrency: true }, () => {
+  test('Chromium: the page runs the paper scenario, shows 422s, runs, compares and cancels', (t) => walkThrough(t, 'chromium'));
+  test('Firefox: the same', { skip: !firefoxPath && 'SUBFDC_FIREFOX is not set' }, (t) => walkThrough(t, 'firefox'));
 
-test('/docs renders the document grouped by tag, from this server only', async () => {
-  const { page, watch } = await openPage(chromium, S.base);
-  await page.goto(`${S.base}/docs`, { waitUntil: 'load' });
-  await page.waitForSelector('.opblock-tag', { timeout: 15000 });
-  const tags = await page.$$eval('.opblock-tag', (els) => els.map((e) => e.dataset.tag));
-  const spec = await json(S.base, '/openapi.json');
-  assert.deepEqual(tags, spec.tags.map((tg) => tg.name));
-  onlyExpectedErrors(watch, {});
-  await page.close();
-});
-
-test('with a token and --protect-reads the page asks for it once and sends it everywhere', async () => {
-  const tokenFile = `${fs.mkdtempSync('/tmp/subfdc-page-')}/token`;
-  fs.writeFileSync(tokenFile, 'page-secret\n');
-  const T = await startServer(['--token-file', tokenFile, '--protect-reads']);
-  try {
-    const { page, watch } = await openPage(chromium, T.base);
-    await page.goto(`${T.base}/`, { waitUntil: 'load' });
-    await page.waitForSelector('#token-dialog[open]', { timeout: 10000 });
-    watch.step = 'token';
-    await page.type('#token-input', 'page-secret');
-    await page.keyboard.press('Enter');
-    await page.waitForSelector('body[data-ready="true"]', { timeout: 15000 });
-    assert.ok(await page.$('[data-pointer="/scenario/vehicle/length_m"]'));
-    // The stream, the status and the figures all carry the token.
-    await page.click('button[data-add="/scenario/faults"]');
-    await page.click('#run-submit');
-    await page.waitForFunction(() => document.querySelector('#decision').dataset.state === 'succeeded', { timeout: 30000 });
-    assert.match(await page.$eval('#decision', (el) => el.textContent), /stern plane jam at 254\.875 s/);
-    await page.waitForFunction(() => {
-      const imgs = [...document.querySelectorAll('#plots img')];
-      return imgs.length === 3 && imgs.every((i) => i.complete && i.naturalWidth > 0);
-    }, { timeout: 30000 });
-    assert.equal(await page.$('#token-dialog[open]'), null, 'asked once');
-    onlyExpectedErrors(watch, { load: /status of 401/ });
+  test('/docs renders the document grouped by tag, from this server only', async () => {
+    const { page, watch } = await openPage(await launch('chromium'), S.base);
+    await page.goto(`${S.base}/docs`, { waitUntil: 'load' });
+    await page.waitForSelector('.opblock-tag', { timeout: 15000 });
+    const tags = await page.$$eval('.opblock-tag', (els) => els.map((e) => e.dataset.tag));
+    const spec = await json(S.base, '/openapi.json');
+    assert.deepEqual(tags, spec.tags.map((tg) => tg.name));
+    onlyExpectedErrors(watch, {});
     await page.close();
-  } finally {
-    await T.stop();
-  }
+  });
+
+  test('with a token and --protect-reads the page asks for it once and sends it everywhere', async () => {
+    const tokenFile = `${fs.mkdtempSync('/tmp/subfdc-page-')}/token`;
+    fs.writeFileSync(tokenFile, 'page-secret\n');
+    const T = await startServer(['--token-file', tokenFile, '--protect-reads']);
+    try {
+      const { page, watch } = await openPage(await launch('chromium'), T.base);
+      await page.goto(`${T.base}/`, { waitUntil: 'load' });
+      await page.waitForSelector('#token-dialog[open]', { timeout: 10000 });
+      watch.step = 'token';
+      await page.type('#token-input', 'page-secret');
+      await page.keyboard.press('Enter');
+      await page.waitForSelector('body[data-ready="true"]', { timeout: 15000 });
+      assert.ok(await page.$('[data-pointer="/scenario/vehicle/length_m"]'));
+      // The stream, the status and the figures all carry the token.
+      await page.click('button[data-add="/scenario/faults"]');
+      await page.click('#run-submit');
+      await page.waitForFunction(() => document.querySelector('#decision').dataset.state === 'succeeded', { timeout: 30000 });
+      assert.match(await page.$eval('#decision', (el) => el.textContent), /stern plane jam at 254\.875 s/);
+      await page.waitForFunction(() => {
+        const imgs = [...document.querySelectorAll('#plots img')];
+        return imgs.length === 3 && imgs.every((i) => i.complete && i.naturalWidth > 0);
+      }, { timeout: 30000 });
+      assert.equal(await page.$('#token-dialog[open]'), null, 'asked once');
+      onlyExpectedErrors(watch, { load: /status of 401/ });
+      await page.close();
+    } finally {
+      await T.stop();
+    }
+  });
 });
