@@ -113,17 +113,6 @@ async function walk(t, browser, S) {
   await page.goto(`${S.base}/`, { waitUntil: 'load' });
   await page.waitForSelector('body[data-ready="true"]', { timeout: 15000 });
 
-  // Size of the page's own files (bodies as sent) and first contentful paint, from this first,
-  // cold load.
-  if (browser.kind === 'chromium') {
-    const paint = await page.evaluate(() => performance.getEntriesByName('first-contentful-paint')[0]?.startTime);
-    const sum = (key) => watch.pageFiles.reduce((n, f) => n + f[key], 0);
-    const load = { files: watch.pageFiles.length, bytes_sent: sum('sent'), bytes: sum('bytes'), first_contentful_paint_ms: paint };
-    t.diagnostic(`page: ${JSON.stringify(load)}`);
-    assert.equal(load.files, 5, 'the page loads its five files');
-    assert.ok(load.bytes > 0 && load.first_contentful_paint_ms > 0);
-  }
-
   // The form holds the paper's values, each with its unit.
   const paper = await json(S.base, '/v1/scenarios/paper');
   const length = await page.$eval('[data-pointer="/scenario/vehicle/length_m"]', (el) => ({ value: el.value, label: el.labels[0].textContent }));
@@ -219,6 +208,22 @@ async function walk(t, browser, S) {
   onlyExpectedErrors(watch, { 422: /status of 422/ });
   await page.close();
 }
+
+// Alone, before the others start: the page's own files (bodies as sent, and decoded) and its
+// first contentful paint on a cold load.
+test('the page\'s size and first paint', async (t) => {
+  const { page, watch } = await openPage(await launch('chromium'), S.base);
+  await page.goto(`${S.base}/`, { waitUntil: 'load' });
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 15000 });
+  const paint = await page.evaluate(() => performance.getEntriesByName('first-contentful-paint')[0]?.startTime);
+  const sum = (key) => watch.pageFiles.reduce((n, f) => n + f[key], 0);
+  const load = { files: watch.pageFiles.length, bytes_sent: sum('sent'), bytes: sum('bytes'), first_contentful_paint_ms: paint };
+  t.diagnostic(`page: ${JSON.stringify(load)}`);
+  assert.equal(load.files, 5, 'the page loads its five files');
+  assert.ok(load.bytes > load.bytes_sent && load.first_contentful_paint_ms > 0);
+  onlyExpectedErrors(watch, {});
+  await page.close();
+});
 
 // The four at once: each mostly waits for the server (runs, figures), so together they take
 // little more than the longest.
