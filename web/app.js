@@ -164,11 +164,15 @@
     return s;
   }
 
-  /// The branch of a oneOf whose `variable` enum holds the item's variable (noise variables).
+  /// The branch of a oneOf whose `variable` enum holds the item's variable (noise variables),
+  /// with every branch's variable offered, so that the item can change branch.
   function branch(schema, value) {
     if (!schema.oneOf) return schema;
     const options = schema.oneOf.map(resolve);
-    return options.find((o) => o.properties?.variable?.enum?.includes(value?.variable)) ?? options[0];
+    const chosen = options.find((o) => o.properties?.variable?.enum?.includes(value?.variable)) ?? options[0];
+    if (!chosen.properties?.variable) return chosen;
+    const variables = options.flatMap((o) => o.properties?.variable?.enum ?? []);
+    return { ...chosen, properties: { ...chosen.properties, variable: { ...chosen.properties.variable, enum: variables } } };
   }
 
   const unitOf = (key) => UNITS.find(([suffix]) => String(key).endsWith(suffix))?.[1] ?? '';
@@ -610,10 +614,10 @@
     return f;
   }
 
-  async function submitRun(event) {
-    event.preventDefault();
+  async function submitRun() {
     const form = $('#run-form');
     clearProblems(form, $('#run-form-error'));
+    $('#page-error').textContent = '';
     const r = await postJson('/v1/runs', pruned(state.doc));
     if (r.status !== 201) {
       showProblem(form, $('#run-form-error'), r.body);
@@ -623,12 +627,20 @@
     await watchRun(r.body.id);
   }
 
+  /// An event handler that reports a failure (a dropped connection, a server gone) on the page
+  /// instead of leaving it to the console.
+  const safely = (handler) => (event) => {
+    Promise.resolve(handler(event)).catch((e) => {
+      $('#page-error').textContent = `Something failed: ${e.message}`;
+    });
+  };
+
   function button(text, onClick, data = {}) {
     const b = document.createElement('button');
     b.type = 'button';
     b.textContent = text;
     Object.assign(b.dataset, data);
-    b.addEventListener('click', onClick);
+    b.addEventListener('click', safely(onClick));
     return b;
   }
 
@@ -691,8 +703,7 @@
 
   // --- Campaigns ----------------------------------------------------------------------------
 
-  async function submitCampaign(event) {
-    event.preventDefault();
+  async function submitCampaign() {
     const form = $('#campaign-form');
     clearProblems(form, $('#campaign-form-error'));
     clearProblems($('#run-form'), $('#run-form-error'));
@@ -789,7 +800,10 @@
     state.campaign = { [state.campaignKind]: CAMPAIGNS[state.campaignKind].value() };
     renderRunForm();
     renderCampaignForm();
-    $('#run-form').addEventListener('submit', submitRun);
+    $('#run-form').addEventListener('submit', (event) => {
+      event.preventDefault();
+      safely(submitRun)(event);
+    });
     $('#run-reset').addEventListener('click', () => {
       state.doc = structuredClone(state.paper);
       clearProblems($('#run-form'), $('#run-form-error'));
@@ -800,10 +814,13 @@
       state.campaign = { [state.campaignKind]: CAMPAIGNS[state.campaignKind].value() };
       renderCampaignForm();
     });
-    $('#campaign-form').addEventListener('submit', submitCampaign);
-    $('#runs-refresh').addEventListener('click', refreshRuns);
-    $('#runs-compare').addEventListener('click', compareRuns);
-    $('#campaigns-refresh').addEventListener('click', refreshCampaigns);
+    $('#campaign-form').addEventListener('submit', (event) => {
+      event.preventDefault();
+      safely(submitCampaign)(event);
+    });
+    $('#runs-refresh').addEventListener('click', safely(refreshRuns));
+    $('#runs-compare').addEventListener('click', safely(compareRuns));
+    $('#campaigns-refresh').addEventListener('click', safely(refreshCampaigns));
     $('#log-scale').addEventListener('change', () => {
       if (state.series) makeChart(state.series.groups);
     });

@@ -170,6 +170,10 @@ async function walk(t, browser, S) {
 
   // A noise study (the base gets the paper's depth noise) is cancelled from the page.
   await page.click('button[data-add="/scenario/noise/variables"]');
+  // A noise variable's fields carry its unit: choosing pitch renames them, keeping the level.
+  await page.select('[data-pointer="/scenario/noise/variables/0/variable"]', 'pitch');
+  await page.waitForSelector('[data-pointer="/scenario/noise/variables/0/amplitude_deg"]');
+  assert.equal(await page.$eval('[data-pointer="/scenario/noise/variables/0/amplitude_deg"]', (el) => el.value), '0.224');
   await page.select('#campaign-kind', 'noise_study');
   await setField(page, '/noise_study/seeds', 500);
   await page.click('#campaign-submit');
