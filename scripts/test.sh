@@ -33,5 +33,5 @@ if [[ "${SUBFDC_SANITIZE:-1}" != 0 ]]; then
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1" \
     LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900 -LE generated-docs
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900 -LE "generated-docs|browser"
 fi
