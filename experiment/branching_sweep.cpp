@@ -69,6 +69,7 @@ std::size_t LastSampleAtOrBefore(const std::vector<double>& t_s, double time_s) 
 struct FirstDecision {
   std::optional<double> t_s;
   std::string fault_class;
+  std::vector<std::optional<double>> margins;
 };
 
 /// Everything the runs share, read-only once built.
@@ -82,6 +83,7 @@ struct Shared {
   /// First block at which the no-fault run decides a fault (blocks.size() if none), and its class.
   std::size_t no_fault_detection_block = 0;
   std::string no_fault_detection_class;
+  std::vector<std::optional<double>> no_fault_detection_margins;
 
   long BlockEnd(std::size_t b) const {
     return first_block_start + static_cast<long>(b + 1) * n_obsv - 1;
@@ -113,7 +115,7 @@ FirstDecision RunOne(const Shared& shared, const std::vector<sim::Fault>& faults
   }
   if (shared.no_fault_detection_block < b) {
     return {tr.t_s[static_cast<std::size_t>(shared.BlockEnd(shared.no_fault_detection_block))],
-            shared.no_fault_detection_class};
+            shared.no_fault_detection_class, shared.no_fault_detection_margins};
   }
   w.loop.Restore(tr.real_state[k_fault], tr.t_s[k_fault], faults);
   for (std::size_t k = k_fault; k < n_samples; ++k) {
@@ -132,7 +134,7 @@ FirstDecision RunOne(const Shared& shared, const std::vector<sim::Fault>& faults
     if (last < shared.BlockEnd(b)) continue;
     shared.evaluator.Evaluate(shared.blocks[b], w.block, w.detector, w.decision);
     if (w.decision.kind == detect::DecisionKind::kFault) {
-      return {tr.t_s[k], w.decision.fault_class};
+      return {tr.t_s[k], w.decision.fault_class, DecidingMargins(w.detector.results)};
     }
     ++b;
   }
@@ -148,6 +150,7 @@ Shared Prepare(const sim::TwinSimulation& twin, const DetectorSettings& settings
                 config.first_block_start,
                 config.n_obsv,
                 0,
+                {},
                 {}};
   const auto n_samples = static_cast<long>(shared.trajectory.t_s.size());
   const long usable = n_samples - shared.first_block_start;
@@ -165,6 +168,7 @@ Shared Prepare(const sim::TwinSimulation& twin, const DetectorSettings& settings
     if (w.decision.kind == detect::DecisionKind::kFault) {
       shared.no_fault_detection_block = b;
       shared.no_fault_detection_class = w.decision.fault_class;
+      shared.no_fault_detection_margins = DecidingMargins(w.detector.results);
     }
   }
   return shared;
@@ -195,11 +199,13 @@ CampaignResult RunBranchingSweep(const std::vector<PlannedRun>& plan,
 
   return RunInParallel(plan, options, [&]() -> CampaignWorker {
     auto w = std::make_shared<Workspace>(shared);  // one per worker thread
-    return [&, w](const PlannedRun& planned) -> std::optional<detect::RunRecord> {
+    return [&, w](const PlannedRun& planned, CampaignRun& run) {
       const sim::Fault& fault = planned.request.scenario.faults.front();
-      const FirstDecision d = RunOne(shared, planned.request.scenario.faults, *w);
-      return detect::MakeRunRecord(fault.time_s, std::string(sim::FaultKindName(fault.kind)), d.t_s,
-                                   d.fault_class, d.t_s ? duration_s : last_t_s);
+      FirstDecision d = RunOne(shared, planned.request.scenario.faults, *w);
+      run.record = detect::MakeRunRecord(fault.time_s, std::string(sim::FaultKindName(fault.kind)),
+                                         d.t_s, d.fault_class, d.t_s ? duration_s : last_t_s);
+      run.deciding_margins = std::move(d.margins);
+      return true;
     };
   });
 }

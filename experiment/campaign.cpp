@@ -143,10 +143,17 @@ CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOpti
     run_options.keep_samples = false;
     run_options.stop_at_detection = true;
     run_options.cancel = options.cancel;
-    return [run_options](const PlannedRun& planned) -> std::optional<detect::RunRecord> {
+    return [run_options](const PlannedRun& planned, CampaignRun& run) {
       const RunResult r = RunExperiment(planned.request, run_options);
-      if (r.cancelled) return std::nullopt;
-      return r.record;
+      if (r.cancelled) return false;
+      run.record = r.record;
+      if (r.detection) {
+        for (const auto& block : r.blocks) {
+          if (block.t_end_s == r.detection->t_s)
+            run.deciding_margins = DecidingMargins(block.groups);
+        }
+      }
+      return true;
     };
   });
 }

@@ -58,6 +58,9 @@ struct CampaignRun {
   double alpha = 0.0;
   std::optional<std::uint64_t> noise_seed;
   detect::RunRecord record;
+  /// At the block that decided, per group in the detector's order: T^2_sum minus its threshold
+  /// (nullopt where the group's statistic is undefined). Empty without a detection.
+  std::vector<std::optional<double>> deciding_margins;
   std::string error;  ///< Non-empty when this run failed (the campaign goes on).
 };
 

@@ -7,6 +7,17 @@
 
 namespace subfdc::experiment {
 
+std::vector<std::optional<double>> DecidingMargins(
+    const std::vector<detect::GroupBlockResult>& groups) {
+  std::vector<std::optional<double>> margins;
+  margins.reserve(groups.size());
+  for (const auto& g : groups) {
+    margins.push_back(g.t2_sum && g.threshold ? std::optional<double>(*g.t2_sum - *g.threshold)
+                                              : std::nullopt);
+  }
+  return margins;
+}
+
 CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const CampaignOptions& options,
                              const std::function<CampaignWorker()>& make_worker) {
   std::vector<std::optional<CampaignRun>> finished(plan.size());
@@ -21,9 +32,7 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
     for (std::size_t i = next++; i < plan.size() && !cancelled(); i = next++) {
       CampaignRun run = plan[i].run;
       try {
-        const std::optional<detect::RunRecord> record = worker_fn(plan[i]);
-        if (!record) break;
-        run.record = *record;
+        if (!worker_fn(plan[i], run)) break;
       } catch (const std::exception& e) {
         run.error = e.what();
       }

@@ -7,16 +7,23 @@
 #include <optional>
 #include <vector>
 
+#include "detect/block_result.h"
 #include "experiment/campaign.h"
 
 namespace subfdc::experiment {
 
-/// A worker: runs one planned run and returns its record, or nullopt when it was cancelled midway.
-/// An exception becomes the run's error; the campaign goes on.
-using CampaignWorker = std::function<std::optional<detect::RunRecord>(const PlannedRun&)>;
+/// A worker: runs one planned run and fills the record and deciding margins of `run` (which
+/// holds the plan's parameters), or returns false when it was cancelled midway. An exception
+/// becomes the run's error; the campaign goes on.
+using CampaignWorker = std::function<bool(const PlannedRun&, CampaignRun& run)>;
 
 /// Runs `plan` on options.threads workers, each with the CampaignWorker that `make_worker` gives it
 /// (its own workspace), and summarizes the finished runs.
+/// T^2_sum minus its threshold per group of a block (nullopt where the statistic is undefined):
+/// CampaignRun::deciding_margins of the block that decided.
+std::vector<std::optional<double>> DecidingMargins(
+    const std::vector<detect::GroupBlockResult>& groups);
+
 CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const CampaignOptions& options,
                              const std::function<CampaignWorker()>& make_worker);
 

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# Regenerates the figures the README shows, from real runs of the built tool:
+# Regenerates docs/reproduction.md and every figure of docs/figures/ it and the README show, from
+# real runs of the built tool (CTest docs.reproduction_is_current fails when the committed copies
+# differ from what it writes):
 #   docs/figures/{trajectory,statistics,timeseries}.png   a stern plane jam at 250 s
 #   docs/figures/reproduction_*.png and docs/reproduction.md   every experiment of the paper
+# The operating-curve figures robust_*.png belong to `subfdc robust-report` (docs/robust-detection.md).
 # Usage: scripts/make-figures.sh   (after scripts/test.sh or a build into build/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-subfdc=build/bin/subfdc
-mkdir -p docs/figures
-"$subfdc" run --fault stern_plane_jam@250 --plot-dir docs/figures
-"$subfdc" reproduce --out docs/reproduction.md --figures-dir docs/figures
+build/bin/subfdc reproduce --out docs/reproduction.md --figures-dir docs/figures

@@ -1,14 +1,17 @@
-# Regenerates a document and its figures with `subfdc robust-report` into the build tree and fails,
-# showing the difference, when the document or any figure it links differs from the committed copy.
-# Run with -DSUBFDC=... -DCOMMITTED=path/of/committed.md -DGENERATED=path/of/generated.md; the
-# figures go to figures/ beside GENERATED, as the committed ones lie in figures/ beside COMMITTED.
+# Regenerates a document and its figures with `subfdc COMMAND` into the build tree and fails,
+# showing the difference, when the document or any figure the command wrote differs from the
+# committed copy. Run with -DSUBFDC=... -DCOMMAND=robust-report (or reproduce)
+# -DCOMMITTED=path/of/committed.md -DGENERATED=path/of/generated.md; the figures go to a fresh
+# figures/ beside GENERATED, as the committed ones lie in figures/ beside COMMITTED.
 get_filename_component(generated_dir ${GENERATED} DIRECTORY)
 get_filename_component(committed_dir ${COMMITTED} DIRECTORY)
-execute_process(COMMAND ${SUBFDC} robust-report --quiet --out ${GENERATED}
+# Emptied first, so that only what this command writes is compared.
+file(REMOVE_RECURSE ${generated_dir}/figures)
+execute_process(COMMAND ${SUBFDC} ${COMMAND} --quiet --out ${GENERATED}
                         --figures-dir ${generated_dir}/figures
                 RESULT_VARIABLE status)
 if(NOT status EQUAL 0)
-  message(FATAL_ERROR "subfdc robust-report failed with status ${status}")
+  message(FATAL_ERROR "subfdc ${COMMAND} failed with status ${status}")
 endif()
 set(stale "")
 execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${COMMITTED} ${GENERATED}
@@ -19,7 +22,7 @@ if(different)
 endif()
 file(GLOB figures RELATIVE ${generated_dir}/figures ${generated_dir}/figures/*.png)
 if(NOT figures)
-  message(FATAL_ERROR "subfdc robust-report wrote no figure")
+  message(FATAL_ERROR "subfdc ${COMMAND} wrote no figure")
 endif()
 foreach(figure ${figures})
   execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${committed_dir}/figures/${figure}
@@ -31,5 +34,5 @@ foreach(figure ${figures})
 endforeach()
 if(stale)
   message(FATAL_ERROR "not what the code produces: ${stale}; regenerate with "
-                      "`build/bin/subfdc robust-report` and commit")
+                      "`build/bin/subfdc ${COMMAND}` and commit")
 endif()

@@ -26,6 +26,14 @@ void ExpectSameRecords(const CampaignResult& naive, const CampaignResult& fast) 
     EXPECT_EQ(a.record.outcome, b.record.outcome);
     EXPECT_EQ(a.record.run_end_s, b.record.run_end_s);
     EXPECT_EQ(a.record.expected_class, b.record.expected_class);
+    EXPECT_EQ(a.deciding_margins, b.deciding_margins);
+    // One margin per group exactly when there is a detection, and the deciding group's is > 0.
+    EXPECT_EQ(a.deciding_margins.size(), a.record.detection_time_s ? 2u : 0u);
+    if (a.record.detection_time_s) {
+      const int group = a.record.detected_class == "stern_plane_jam" ? 0 : 1;
+      ASSERT_TRUE(a.deciding_margins[group].has_value());
+      EXPECT_GT(*a.deciding_margins[group], 0.0);
+    }
     detected += a.record.detection_time_s.has_value();
   }
   EXPECT_GT(detected, 0);  // The comparison covers detections, not only misses.
