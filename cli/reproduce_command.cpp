@@ -300,6 +300,10 @@ ReproductionResults RunEverything(const ReproduceOptions& o, std::ostream& err) 
   r.rudder250 = Probe(WithFault(base, sim::FaultKind::kRudderJam, 250.0), false);
   r.stern600 = Probe(WithFault(base, sim::FaultKind::kSternPlaneJam, 600.0), true);
   r.noise_false_alarm = Probe(noisy, false);
+  experiment::RunRequest noisy_one = noisy;
+  noisy_one.detector.components = detect::FixedComponents{1};
+  r.noisy_stern250 = Probe(WithFault(noisy_one, sim::FaultKind::kSternPlaneJam, 250.0), false);
+  r.noisy_rudder250 = Probe(WithFault(noisy_one, sim::FaultKind::kRudderJam, 250.0), false);
   experiment::RunRequest resolved = WithFault(base, sim::FaultKind::kSternPlaneJam, 600.0);
   SetResolution(resolved.detector, {0.01, 0.01});
   r.stern600_resolved = Probe(resolved, false);
@@ -440,15 +444,12 @@ void WriteFigures(const ReproduceOptions& o, const ReproductionResults& r) {
   write("reproduction_fig5_thresholds.png", renderer.RenderStatisticsPng(fig5, {}));
 
   // Figs. 6 and 7: the jams under the paper's depth noise with one retained component.
-  for (const auto& [kind, name, title] :
-       {std::tuple{sim::FaultKind::kSternPlaneJam, "reproduction_fig6_noisy_stern_jam.png",
+  for (const auto& [probe, name, title] :
+       {std::tuple{&r.noisy_stern250, "reproduction_fig6_noisy_stern_jam.png",
                    "Fig. 6: stern plane jam at 250 s, noisy depth, n_{var} = 1"},
-        std::tuple{sim::FaultKind::kRudderJam, "reproduction_fig7_noisy_rudder_jam.png",
+        std::tuple{&r.noisy_rudder250, "reproduction_fig7_noisy_rudder_jam.png",
                    "Fig. 7: rudder jam at 250 s, noisy depth, n_{var} = 1"}}) {
-    experiment::RunRequest request = WithFault(r.noise_false_alarm.request, kind, 250.0);
-    request.detector.components = detect::FixedComponents{1};
-    const auto noisy_run = experiment::RunExperiment(request);
-    auto figure = experiment::StatisticsFigure(noisy_run, request.detector);
+    auto figure = experiment::StatisticsFigure(probe->run, probe->request.detector);
     figure.title = title;
     write(name, renderer.RenderStatisticsPng(figure, {}));
   }

@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "cli/report_format.h"
 #include "sim/environment.h"
 
 namespace subfdc::cli {
@@ -16,27 +17,13 @@ namespace {
 constexpr int kDepth = sim::Index(sim::MeasuredVariable::kDepth);
 constexpr int kPitch = sim::Index(sim::MeasuredVariable::kPitch);
 
-std::string Fixed(double x, int digits = 2) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
-  return buf;
-}
-
-/// Two significant digits in scientific notation, e.g. "7.6e-08".
+/// Two significant digits, e.g. "7.6e-08".
 std::string Sci(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2g", x);
-  return buf;
+  return Significant(x, 2);
 }
 
 std::string General(double x) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
-
-std::string Percent(int n, int total) {
-  return total ? Fixed(100.0 * n / total, 1) + " %" : "-";
+  return Significant(x, 4);
 }
 
 double Ft(double m) {
@@ -425,6 +412,37 @@ void StudySection(std::ostream& md, const ReproductionResults& r) {
         "fault falls in its block.\n\n";
 }
 
+/// What a noisy jam run's statistics do around its fault: until when some group exceeded before
+/// it, and the first block after it where the jam's own group exceeded.
+std::string NoisyJamAccount(const DetectionProbe& p, std::size_t group, const char* what) {
+  const double fault_s = p.request.scenario.faults.front().time_s;
+  std::optional<double> last_before, first_after;
+  std::string named;
+  for (const auto& b : p.run.blocks) {
+    bool any = false;
+    for (const auto& g : b.groups) any = any || g.exceeded;
+    if (b.t_end_s < fault_s) {
+      if (any) last_before = b.t_end_s;
+    } else if (!first_after && group < b.groups.size() && b.groups[group].exceeded) {
+      first_after = b.t_end_s;
+      named = b.decision.kind == detect::DecisionKind::kFault ? b.decision.fault_class : "nothing";
+    }
+  }
+  std::ostringstream out;
+  out << "In the " << what << ", a statistic exceeds its threshold in blocks up to "
+      << (last_before ? General(*last_before) + " s" : std::string("none")) << " and in none "
+      << "after that until the fault at " << General(fault_s) << " s; the jam's own statistic "
+      << "exceeds again at ";
+  if (first_after) {
+    out << General(*first_after) << " s (" << Fixed(*first_after - fault_s)
+        << " s after the fault), where the decision would name " << named;
+  } else {
+    out << "no block";
+  }
+  out << ".";
+  return out.str();
+}
+
 std::string NoiseRow(const NoiseStudyCase& c, const char* kind) {
   std::vector<detect::RunRecord> records;
   for (const auto& run : c.result.runs) {
@@ -439,6 +457,37 @@ std::string NoiseRow(const NoiseStudyCase& c, const char* kind) {
   return row.str();
 }
 
+/// The premature detections and false alarms of noise studies: how many, named as what, when.
+struct EarlyAlarms {
+  int count = 0;
+  std::map<std::string, int> classes;
+  double first_s = 0.0, last_s = 0.0;
+
+  std::string ByClass() const {
+    std::string out;
+    for (const auto& [name, n] : classes) {
+      out += (out.empty() ? "" : ", ") + std::to_string(n) + " as " + name;
+    }
+    return out;
+  }
+};
+
+EarlyAlarms CountEarlyAlarms(const std::vector<NoiseStudyCase>& cases) {
+  EarlyAlarms a;
+  for (const auto& c : cases) {
+    for (const auto& run : c.result.runs) {
+      const auto o = run.record.outcome;
+      if (o != detect::RunOutcome::kPremature && o != detect::RunOutcome::kFalseAlarm) continue;
+      const double t = *run.record.detection_time_s;
+      a.first_s = a.count == 0 ? t : std::min(a.first_s, t);
+      a.last_s = a.count == 0 ? t : std::max(a.last_s, t);
+      ++a.count;
+      ++a.classes[run.record.detected_class];
+    }
+  }
+  return a;
+}
+
 void NoiseSection(std::ostream& md, const ReproductionResults& r) {
   md << "## Section 3.C measurement noise\n\n"
         "Uniform noise of +-0.224 ft on depth, fed to the controller; "
@@ -451,29 +500,18 @@ void NoiseSection(std::ostream& md, const ReproductionResults& r) {
         "| n_var | case | correct | misclassified | missed | premature | false alarm | true "
         "negative | mean delay, correct (s) | max delay, correct (s) |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n";
-  std::map<std::string, int> classes;
-  double first_t = 1e300, last_t = -1e300;
-  int alarms = 0;
   for (const auto& c : r.noise) {
     for (const char* kind : {"stern_plane_jam", "rudder_jam", ""}) {
       md << "| " << c.n_var << " | " << (*kind ? kind : "no fault") << " | " << NoiseRow(c, kind)
          << " |\n";
     }
-    for (const auto& run : c.result.runs) {
-      const auto o = run.record.outcome;
-      if (o != detect::RunOutcome::kPremature && o != detect::RunOutcome::kFalseAlarm) continue;
-      ++alarms;
-      ++classes[run.record.detected_class];
-      first_t = std::min(first_t, *run.record.detection_time_s);
-      last_t = std::max(last_t, *run.record.detection_time_s);
-    }
   }
   md << '\n';
-  if (alarms == 0) return;
-  std::string by_class;
-  for (const auto& [name, n] : classes) {
-    by_class += (by_class.empty() ? "" : ", ") + std::to_string(n) + " as " + name;
-  }
+  const EarlyAlarms early = CountEarlyAlarms(r.noise);
+  if (early.count == 0) return;
+  const int alarms = early.count;
+  const double first_t = early.first_s, last_t = early.last_s;
+  const std::string by_class = early.ByClass();
   const double dt = r.base.scenario.sample_time_s;
   const int n_obsv = r.base.detector.n_obsv;
   const double start = std::min(r.base.scenario.maneuver.depth_m.start_s,
@@ -513,9 +551,14 @@ void NoiseSection(std::ostream& md, const ReproductionResults& r) {
         "The paper's Figs. 6 and 7 show the stern plane statistic of a noisy stern plane jam and "
         "the rudder statistic of a noisy rudder jam up to their detections. Ours, above, are "
         "the same runs (seed "
-     << r.noise_false_alarm.request.scenario.noise_seed
-     << ", n_var = 1) over the whole 1000 s: the vertical statistic sits above its threshold "
-        "from the first decidable block, whatever the fault.\n\n";
+     << r.noisy_stern250.request.scenario.noise_seed
+     << ", n_var = 1) over the whole run, both statistics drawn. "
+     << NoisyJamAccount(r.noisy_stern250, 0, "stern plane jam") << ' '
+     << NoisyJamAccount(r.noisy_rudder250, 1, "rudder jam")
+     << " In these two runs, then, it is the first blocks of the maneuver, where the noise-free "
+        "basis barely moves, that raise the early alarm; past them the runs behave as the "
+        "paper's figures show, detecting and naming the jam with longer delays than without "
+        "noise.\n\n";
 }
 
 void FiguresSection(std::ostream& md, const ReproductionResults& r) {
@@ -731,13 +774,18 @@ void NoiseGridSection(std::ostream& md, const ReproductionResults& r) {
     correct += c.result.summary.correct;
   }
   md << "\n"
-     << (correct == 0
-             ? "No block length or alpha tried gives a single correct detection: at every length "
-               "the basis block is noise-free, so its covariance stays far smaller than the noise "
-               "of the real block it is compared with."
-             : std::to_string(correct) +
-                   " runs of the grid are correct; the table shows at which settings.")
-     << "\n\n";
+     << (correct == 0 ? "No block length or alpha tried gives a single correct detection."
+                      : std::to_string(correct) + " runs of the grid are correct.");
+  const EarlyAlarms early = CountEarlyAlarms(r.noise_grid);
+  if (early.count > 0) {
+    md << " " << early.count << " runs alarmed before their fault or without one ("
+       << early.ByClass() << "), between " << General(early.first_s) << " and "
+       << General(early.last_s)
+       << " s: a longer block does not help here, because the alarms come from the first blocks "
+          "of the maneuver, where the noise-free basis barely moves, not from the noise "
+          "averaging out too little.";
+  }
+  md << "\n\n";
 }
 
 void NoisyBasisSection(std::ostream& md, const ReproductionResults& r) {
@@ -758,10 +806,9 @@ void NoisyBasisSection(std::ostream& md, const ReproductionResults& r) {
          << " |\n";
     }
   }
-  md << "\nThe rows of a block are not independent draws: they follow the maneuver, which both "
-        "runs share, so the spread of a basis block is mostly the trajectory's own motion over "
-        "the block and the noise sits on top of it in some directions only. The rates above, "
-        "not alpha, are what the threshold gives on such data.\n\n";
+  md << "\nThe rows of a block are neither independent nor drawn from one distribution, as Eqs. "
+        "(6)-(7) assume: they follow the maneuver, and each run's autopilot responds to its own "
+        "noise. The rates above, not alpha, are what the threshold gives on such data.\n\n";
 }
 
 void SensitivitySection(std::ostream& md, const ReproductionResults& r) {

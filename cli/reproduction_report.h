@@ -91,6 +91,8 @@ struct ReproductionResults {
   DetectionProbe stern250, rudder250, stern600;
   /// The first noisy no-fault run (n_var = 2), examined at its false alarm.
   DetectionProbe noise_false_alarm;
+  /// Figs. 6 and 7: the jams at 250 s under the paper's noise with n_var = 1 (seed 1).
+  DetectionProbe noisy_stern250, noisy_rudder250;
   /// The 600 s stern plane jam with a resolution of 0.01 ft and 0.01 deg.
   DetectionProbe stern600_resolved;
   std::vector<ResolutionSweeps> resolution_sweeps;  ///< The first is resolution 0.

@@ -4,26 +4,15 @@
 #include <cstdio>
 #include <sstream>
 
+#include "cli/report_format.h"
 #include "sim/environment.h"
 
 namespace subfdc::cli {
 
 namespace {
 
-std::string Fixed(double value, int digits) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", digits, value);
-  return buffer;
-}
-
 std::string General(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.3g", value);
-  return buffer;
-}
-
-std::string Percent(int part, int whole) {
-  return whole > 0 ? Fixed(100.0 * part / whole, 1) + " %" : "-";
+  return Significant(value, 3);
 }
 
 std::string Delays(const experiment::DelaySummary& d) {
