@@ -689,19 +689,22 @@ void ParallelSection(std::ostream& md, const ReproductionResults& r) {
   // Components kept per block in the no-fault run.
   const auto& blocks = r.parallel_no_fault.run.blocks;
   const auto& groups = r.parallel_no_fault.request.detector.groups;
-  md << "\nComponents parallel analysis kept in the blocks of the no-fault run:\n\n| group | "
-        "blocks | 0 (not run) | 1 | 2 |\n|---|---|---|---|---|\n";
+  md << "\nComponents parallel analysis kept in the blocks of the no-fault run (0: it could not "
+        "run, the group's statistic being undefined there, `detect/README.md`):\n\n| group | "
+        "blocks | 0 | 1 | 2 | blocks with 0, ending at (s) |\n|---|---|---|---|---|---|\n";
+  const double block_s = r.base.detector.n_obsv * r.base.scenario.sample_time_s;
   for (std::size_t g = 0; g < groups.size(); ++g) {
     std::array<int, 3> count{};
+    std::vector<double> none;
     for (const auto& b : blocks) {
-      if (g < b.groups.size())
-        ++count[static_cast<std::size_t>(std::clamp(b.groups[g].n_var, 0, 2))];
+      if (g >= b.groups.size()) continue;
+      ++count[static_cast<std::size_t>(std::clamp(b.groups[g].n_var, 0, 2))];
+      if (b.groups[g].n_var == 0) none.push_back(b.t_end_s);
     }
     md << "| " << groups[g].name << " | " << blocks.size() << " | " << count[0] << " | " << count[1]
-       << " | " << count[2] << " |\n";
+       << " | " << count[2] << " | " << Ranges(none, block_s) << " |\n";
   }
-  md << "\n(\"not run\": blocks whose basis has a constant column, before the maneuver and in "
-        "the steady tail.) With parallel analysis B.1 has a mean delay of "
+  md << "\nWith parallel analysis B.1 has a mean delay of "
      << Fixed(r.parallel_b1.summary.correct_delay.mean_s) << " s and "
      << r.parallel_b1.summary.misclassified << " misclassified runs, B.2 a mean of "
      << Fixed(r.parallel_b2.summary.correct_delay.mean_s)
