@@ -328,8 +328,11 @@ void PrecisionSection(std::ostream& md, const ReproductionResults& r) {
         "second direction has a variance of "
      << Sci(1.0 - std::abs(late.block_correlation))
      << ". The T² of a real block that leaves that line (Eq. 4 divides by the variance) is "
-        "huge although its difference is no larger than the block's own spread, and no depth "
-        "gauge or attitude sensor could resolve it.\n\n";
+        "huge although its differences are "
+     << Fixed(depth_diff / late.block_depth_sd_m) << " and "
+     << Fixed(std::abs(late.pitch_difference_rad) / late.block_pitch_sd_rad)
+     << " times the block's own spread in depth and pitch, and no depth gauge or attitude sensor "
+        "could resolve them.\n\n";
   const double early_delay = early.run.detection->t_s - 250.0;
   md << "The same holds, less extremely, for the jams the headline numbers are made of: the "
         "stern plane jam at 250 s is detected "
@@ -783,10 +786,13 @@ void NoiseGridSection(std::ostream& md, const ReproductionResults& r) {
   if (early.count > 0) {
     md << " " << early.count << " runs alarmed before their fault or without one ("
        << early.ByClass() << "), between " << General(early.first_s) << " and "
-       << General(early.last_s)
-       << " s: a longer block does not help here, because the alarms come from the first blocks "
-          "of the maneuver, where the noise-free basis barely moves, not from the noise "
-          "averaging out too little.";
+       << General(early.last_s) << " s";
+    if (early.last_s < r.noise_grid.front().result.runs.front().fault_time_s.value_or(0.0)) {
+      md << ": a longer block does not help here, because the alarms come from the first blocks "
+            "of the maneuver, where the noise-free basis barely moves, not from the noise "
+            "averaging out too little";
+    }
+    md << ".";
   }
   md << "\n\n";
 }
