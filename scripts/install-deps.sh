@@ -1,7 +1,17 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package that building, running and testing subfdc needs.
 # Idempotent: packages already present are left as they are. Needs root (or sudo).
+# Usage: scripts/install-deps.sh               what scripts/test.sh and scripts/serve.sh need
+#        scripts/install-deps.sh --container   also the container tools tests/container/ uses
 set -euo pipefail
+
+container=0
+for arg in "$@"; do
+  case "$arg" in
+    --container) container=1 ;;
+    *) echo "install-deps: unknown option $arg (only --container)" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   # toolchain
@@ -22,6 +32,12 @@ packages=(
 # Node.js is installed; a machine that already has one (e.g. with npm bundled) keeps it.
 if ! command -v node >/dev/null 2>&1; then packages+=(nodejs); fi
 if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi
+# The container test: podman with runc (crun cannot start containers on some hosts), netavark
+# for the bridge network and iptables for its port forwarding, debootstrap for a local Debian
+# base image when no registry is reachable, podman-compose for docker/compose.yaml.
+if ((container)); then
+  packages+=(podman runc netavark iptables debootstrap podman-compose)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
