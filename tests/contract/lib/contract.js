@@ -3,15 +3,18 @@
 // documented, body valid; each NDJSON line and SSE event too) and records which
 // (method, path, status) triples the tests exercised.
 import assert from 'node:assert/strict';
-import { validate, dereference } from '@readme/openapi-parser';
+import OpenAPIParser from '@readme/openapi-parser';
 import Ajv2020 from 'ajv/dist/2020.js';
 import addFormats from 'ajv-formats';
 
 export async function loadContract(specText) {
   const spec = JSON.parse(specText);
-  const result = await validate(structuredClone(spec));
-  assert.ok(result.valid, `openapi.json is not a valid OpenAPI document: ${JSON.stringify(result.errors)}`);
-  const deref = await dereference(structuredClone(spec));
+  // Version 2 of the parser (the last that runs on Debian 12's Node.js 18) throws with every
+  // schema error of the document, each with its line.
+  await OpenAPIParser.validate(structuredClone(spec)).catch((e) => {
+    assert.fail(`openapi.json is not a valid OpenAPI document: ${e.message}`);
+  });
+  const deref = await OpenAPIParser.dereference(structuredClone(spec));
   return new Contract(spec, deref);
 }
 
