@@ -1,9 +1,11 @@
 # subfdc-server in a container: a build stage that compiles and tests on Debian 12 (bookworm), and
 # a slim runtime stage with only the shared libraries the binaries load.
 #   docker build -f docker/Dockerfile -t subfdc .
+#   podman build --format docker -f docker/Dockerfile -t subfdc .   (podman keeps HEALTHCHECK
+#                                                                     only in the docker format)
 #   docker run --rm -p 127.0.0.1:8080:8080 subfdc
 # The build-stage package list is scripts/install-deps.sh's (tests/contract/docker.test.js checks
-# that they stay in step).
+# that they stay in step). tests/container/test-image.sh builds the image and checks it running.
 
 FROM debian:bookworm AS build
 ARG DEBIAN_FRONTEND=noninteractive
@@ -20,13 +22,17 @@ RUN apt-get update \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
-# Build with warnings as errors, run every test (the contract tests start the built server),
-# and install the binaries into a prefix the runtime stage copies.
-RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSUBFDC_WERROR=ON -DSUBFDC_BUILD_BENCHMARKS=OFF \
+# Build as scripts/test.sh (CI) builds, with the same build type and flags, so the image gets
+# no warning CI has not seen; run the tests (the contract tests on Debian's Node.js 18, starting
+# the built server), then install the binaries stripped into a prefix the runtime stage copies.
+# SUBFDC_CTEST_ARGS narrows the tests (e.g. "-R contract_tests" where CI has run the rest).
+ARG SUBFDC_CTEST_ARGS=""
+RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSUBFDC_WERROR=ON -DCMAKE_UNITY_BUILD=ON \
+      -DSUBFDC_BUILD_BENCHMARKS=OFF \
  && cmake --build build -j"$(nproc)" \
  && (cd tests/contract && npm ci --no-audit --no-fund) \
- && ctest --test-dir build --output-on-failure \
- && cmake --install build --prefix /opt/subfdc
+ && ctest --test-dir build --output-on-failure -j"$(nproc)" $SUBFDC_CTEST_ARGS \
+ && cmake --install build --prefix /opt/subfdc --strip
 
 FROM debian:bookworm-slim AS runtime
 ARG DEBIAN_FRONTEND=noninteractive
@@ -34,12 +40,16 @@ ARG DEBIAN_FRONTEND=noninteractive
 RUN apt-get update \
  && apt-get install -y -q --no-install-recommends \
       libcpp-httplib0.11 libprometheus-cpp-core1.0 \
-      libsundials-cvode6 libslicot0 \
+      libsundials-arkode5 libsundials-cvode6 libsundials-nvecserial6 libsundials-sunlinsol3 \
+      libsundials-sunmatrix4 libslicot0 \
       libosmesa6 libfreetype6 libpng16-16 fonts-dejavu-core libsqlite3-0 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --create-home --home-dir /var/lib/subfdc subfdc \
  && install -d -o subfdc -g subfdc -m 0750 /var/lib/subfdc/data
 COPY --from=build /opt/subfdc/bin/subfdc-server /opt/subfdc/bin/subfdc /usr/local/bin/
+# A library missing here would only show when the container starts (exit 127): fail the build.
+RUN ! ldd /usr/local/bin/subfdc-server /usr/local/bin/subfdc | grep 'not found' \
+ && subfdc-server --help >/dev/null
 USER subfdc
 WORKDIR /var/lib/subfdc
 # Inside the container the server listens on every interface; publish the port to loopback

@@ -1,4 +1,5 @@
-# docker compose -f docker/compose.yaml up --build
+# docker compose -f docker/compose.yaml up --build   (or podman-compose; docs/container.md)
+# SUBFDC_PUBLISH_PORT picks the loopback port on the host (8080).
 services:
   subfdc:
     build:
@@ -6,7 +7,7 @@ services:
       dockerfile: docker/Dockerfile
     image: subfdc:latest
     ports:
-      - "127.0.0.1:8080:8080"
+      - "127.0.0.1:${SUBFDC_PUBLISH_PORT:-8080}:8080"
     environment:
       SUBFDC_WORKERS: "2"
       SUBFDC_MAX_QUEUED_JOBS: "16"

@@ -1,5 +1,6 @@
-// docker/Dockerfile: lint (dockerfile-utils; no Docker engine runs here), the shape the issue asks
-// for, and the build stage's packages in step with scripts/install-deps.sh.
+// docker/Dockerfile: lint (dockerfile-utils; no container engine runs in CTest), its shape, the
+// build stage's packages in step with scripts/install-deps.sh and its build flags with
+// scripts/test.sh. tests/container/ builds and runs the image.
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -37,4 +38,15 @@ test('the build stage installs what scripts/install-deps.sh installs', () => {
   const build = dockerfile.slice(0, dockerfile.indexOf('AS runtime'));
   const installed = new Set(build.match(/apt-get install[^&]*/)[0].split(/[\s\\]+/));
   assert.deepEqual(wanted.filter((p) => !installed.has(p)), []);
+});
+
+test('the build stage configures as scripts/test.sh (CI) does and installs stripped', () => {
+  const script = fs.readFileSync(path.join(repoRoot, 'scripts', 'test.sh'), 'utf8');
+  const ci = script.match(/^cmake -S \. -B build (.*)$/m)[1].trim().split(/\s+/);
+  const build = dockerfile.slice(0, dockerfile.indexOf('AS runtime'));
+  const image = build.match(/cmake -S \. -B build ([^&]*)&&/)[1].split(/[\s\\]+/).filter(Boolean);
+  assert.deepEqual(ci.filter((flag) => !image.includes(flag)), [], 'flags CI builds with');
+  // Beyond CI's flags the image may only leave the benchmarks out (it does not ship them).
+  assert.deepEqual(image.filter((flag) => !ci.includes(flag)), ['-DSUBFDC_BUILD_BENCHMARKS=OFF']);
+  assert.match(build, /cmake --install build --prefix \S+ --strip/);
 });

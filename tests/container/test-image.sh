@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# Builds docker/Dockerfile with podman (docker format, so HEALTHCHECK is kept) and checks the
+# image running: /readyz, the paper's scenario run, a plot, the server's user, the healthcheck,
+# SIGTERM while a campaign runs (stopped within the grace time, exit 0), and a new container on
+# the same volume that finds the finished run again, byte for byte. One "ok:" line per check;
+# the first failed check ends the script with status 1. docs/container.md has a measured run.
+# Usage: tests/container/test-image.sh [--no-build]   (root; scripts/install-deps.sh --container)
+#   SUBFDC_CTEST_ARGS   passed to the build stage's ctest (empty: every test)
+#   SUBFDC_TEST_PORT    loopback port the container is published on (18080)
+#   SUBFDC_BUILD_LOG    where the build's output goes (a temporary file, shown on failure)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+source tests/container/lib.sh
+
+image=localhost/subfdc:latest
+port=${SUBFDC_TEST_PORT:-18080}
+base=http://127.0.0.1:$port
+name=subfdc-test-$$
+volume=subfdc-test-data-$$
+grace_s=10  # the server's default --shutdown-grace-s
+tmp=$(mktemp -d)
+log=${SUBFDC_BUILD_LOG:-$tmp/build.log}
+trap 'podman rm -f -t 0 "$name" >/dev/null 2>&1 || true; podman volume rm -f "$volume" >/dev/null 2>&1 || true; rm -rf "$tmp"' EXIT
+
+if [ "${1:-}" != --no-build ]; then
+  bash tests/container/make-base-images.sh
+  start=$(now_us)
+  nice -n 10 podman build --format docker -f docker/Dockerfile -t "$image" \
+    --build-arg SUBFDC_CTEST_ARGS="${SUBFDC_CTEST_ARGS:-}" . >"$log" 2>&1 ||
+    { tail -n 40 "$log"; fail "image build"; }
+  ok "image built in $(seconds_between "$start" "$(now_us)") s"
+fi
+size=$(podman image inspect --format '{{.Size}}' "$image")
+ok "image size $((size / 1000000)) MB"
+podman image inspect --format '{{json .Config.Healthcheck}}' "$image" | grep -q -- --healthcheck ||
+  fail "the image has no HEALTHCHECK (built without --format docker?)"
+
+run_container() {
+  podman run -d --name "$name" -p "127.0.0.1:$port:8080" -v "$volume:/var/lib/subfdc/data" \
+    "$image" >/dev/null
+}
+run_container
+ready=$(wait_ready "$base" 30) || { podman logs "$name" | tail -n 20; fail "/readyz not 200 within 30 s"; }
+ok "/readyz 200 after ${ready} s"
+
+uid=$(podman exec "$name" awk '/^Uid:/ {print $2}' /proc/1/status)
+[ "$uid" != 0 ] || fail "the server runs as root"
+ok "the server runs as uid $uid ($(podman exec "$name" id -un))"
+
+paper=$(curl -s "$base/v1/scenarios/paper")
+run=$(post_job "$base/v1/runs" "$paper") || fail "POST /v1/runs with the paper's scenario"
+status=$(wait_state "$base$run" succeeded 60) || fail "the paper's run did not succeed"
+ok "paper scenario $run: $(json_field '["record"]' <<<"$status")"
+
+answer=$(curl -s -o "$tmp/plot.png" -w '%{http_code} %{content_type}' "$base$run/plots/trajectory.png")
+[ "$answer" = "200 image/png" ] || fail "trajectory.png: $answer"
+[ "$(head -c 8 "$tmp/plot.png" | od -An -tx1 | tr -d ' ')" = 89504e470d0a1a0a ] ||
+  fail "trajectory.png has no PNG signature"
+ok "trajectory.png: 200 image/png, PNG signature, $(stat -c %s "$tmp/plot.png") bytes"
+
+podman healthcheck run "$name" >/dev/null || fail "podman healthcheck run"
+ok "podman healthcheck run: healthy"
+
+# A noise study of 2 x 1000 full runs takes far longer than the grace time on 2 cores.
+campaign=$(post_job "$base/v1/campaigns" '{"base": {"scenario": {"noise": {"seed": 1, "variables":
+  [{"variable": "depth", "amplitude_ft": 0.224}]}}}, "noise_study": {"seeds": 1000,
+  "fault_time_s": 250, "cases": ["stern_plane_jam", "none"]}}') || fail "POST /v1/campaigns"
+wait_state "$base$campaign" running 30 >/dev/null || fail "the campaign did not start"
+sleep 1
+stored=$(curl -s "$base$run")
+start=$(now_us)
+podman stop -t $((grace_s + 20)) "$name" >/dev/null
+stop_s=$(seconds_between "$start" "$(now_us)")
+code=$(podman inspect --format '{{.State.ExitCode}}' "$name")
+[ "$code" = 0 ] || fail "exit code $code after SIGTERM"
+(($(now_us) - start < (grace_s + 5) * 1000000)) || fail "SIGTERM took $stop_s s (grace ${grace_s} s)"
+ok "SIGTERM during the campaign: stopped in $stop_s s, exit code 0"
+
+podman rm "$name" >/dev/null
+run_container
+wait_ready "$base" 30 >/dev/null || fail "the new container on the same volume is not ready"
+[ "$(curl -s "$base$run")" = "$stored" ] || fail "the run differs after the restart"
+state=$(curl -s "$base$campaign" | json_field '["state"]')
+[[ $state =~ ^(succeeded|cancelled)$ ]] || fail "the campaign is $state after the restart"
+ok "new container on the same volume: $run byte for byte, $campaign $state"
