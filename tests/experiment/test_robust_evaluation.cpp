@@ -101,15 +101,20 @@ TEST(RobustEvaluation, ClassifiesEachJamOnFixedSeeds) {
   }
 }
 
-// A faulted evaluation run branches from its no-fault run at the fault; judging the same seed and
-// fault from t = 0 gives the same verdict, bit for bit.
-TEST(RobustEvaluation, BranchedRunsEqualRunsFromTheStart) {
-  const Calibration cal = Calibrate(ShortNoisyScenario(), SmallCalibration());
+EvaluationSettings OneSeedWithJamsAt80To120s() {
   EvaluationSettings e;
   e.first_seed = 30001;
   e.seeds = 1;
   e.first_fault_s = 80.0;
   e.last_fault_s = 120.0;
+  return e;
+}
+
+// A faulted evaluation run branches from its no-fault run at the fault; judging the same seed and
+// fault from t = 0 gives the same verdict, bit for bit.
+TEST(RobustEvaluation, BranchedRunsEqualRunsFromTheStart) {
+  const Calibration cal = Calibrate(ShortNoisyScenario(), SmallCalibration());
+  const EvaluationSettings e = OneSeedWithJamsAt80To120s();
   const Evaluation ev = Evaluate(cal, e);
   for (const auto& run : ev.runs) {
     std::vector<sim::Fault> faults;
@@ -129,11 +134,7 @@ TEST(RobustEvaluation, BranchedRunsEqualRunsFromTheStart) {
 // computed from the whole faulted and no-fault runs simulated apart.
 TEST(RobustEvaluation, SignatureToNoiseRatioIsTheWhitenedDifferenceOfTheTwoRuns) {
   const Calibration cal = Calibrate(ShortNoisyScenario(), SmallCalibration());
-  EvaluationSettings e;
-  e.first_seed = 30001;
-  e.seeds = 1;
-  e.first_fault_s = 80.0;
-  e.last_fault_s = 120.0;
+  const EvaluationSettings e = OneSeedWithJamsAt80To120s();
   const Evaluation ev = Evaluate(cal, e);
   const sim::TwinSimulation twin(cal.scenario);
   const BasisTrajectory basis = SimulateBasis(twin);
