@@ -1,4 +1,4 @@
-// Cost of the paper's experiment piece by piece (issue 6, docs/performance.md): the vehicle's
+// Cost of the paper's experiment piece by piece (docs/performance.md): the vehicle's
 // right-hand side, one 0.125 s sample of the vehicle under each integrator, one full 1000 s run
 // with both vehicles and detection, and fault-time sweeps by the naive and the branching path.
 //   build/bin/campaign_bench --benchmark_filter=. --benchmark_repetitions=5

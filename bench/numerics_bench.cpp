@@ -1,4 +1,4 @@
-// Cost of the numerical building blocks of the sampled autopilot loop (issue 2): one 0.125 s
+// Cost of the numerical building blocks of the sampled autopilot loop: one 0.125 s
 // sample of a 12-state smooth nonlinear system through OdeIntegrator (Restart + AdvanceTo), and one
 // DARE solve / LQR design through SLICOT.
 

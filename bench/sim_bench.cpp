@@ -1,4 +1,4 @@
-// One 1000 s run of the paper's scenario with both vehicles (issue 2's benchmark), with and
+// One 1000 s run of the paper's scenario with both vehicles, with and
 // without the detector. Run: build/bin/sim_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true   (medians are the figures to quote)
 
@@ -20,8 +20,8 @@ void BM_PaperRunBothVehicles(benchmark::State& state) {
     while (!simulation.done()) depth += simulation.Step().real.eta(2);
     benchmark::DoNotOptimize(depth);
   }
-  state.counters["simulated_s_per_s"] =
-      benchmark::Counter(scenario.maneuver.duration_s, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["simulated_s_per_s"] = benchmark::Counter(
+      scenario.maneuver.duration_s, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_PaperRunBothVehicles)->Unit(benchmark::kMillisecond);
 

@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
               (naive / subset_runs) / (wall / runs));
   std::printf("  naive B.1 + B.2 extrapolated: %.1f s\n", naive / subset_runs * runs);
 
-  // The naive path as it was before issue 6: CVODE Adams, first step estimated by CVODE.
+  // The naive path with the former default integrator: CVODE Adams, first step estimated by CVODE.
   auto former = [](std::vector<PlannedRun> plan) {
     for (auto& p : plan) {
       p.request.scenario.integrator.method = subfdc::sim::OdeIntegrator::Method::kAdams;

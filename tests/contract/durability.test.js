@@ -1,4 +1,4 @@
-// Durable jobs (issue 7): a server is killed with SIGKILL while a campaign runs and a run waits,
+// Durable jobs: a server is killed with SIGKILL while a campaign runs and a run waits,
 // and a new server on the same data directory must give back every finished job with the very
 // same bytes (status, block stream, samples, records, summary, plots), the interrupted ones as
 // failed "interrupted by restart", and new ids after the old ones. Also: the data directory is

@@ -1,4 +1,4 @@
-// Slow and vanishing clients (issue 7, "Load and faults"): a client that sends its request one
+// Slow and vanishing clients (docs/reliability.md): a client that sends its request one
 // byte a second is cut off by the read timeout, a stream client that vanishes or never reads
 // gives its stream slot back, and meanwhile /healthz answers within 100 ms and other clients
 // are served. One server with short timeouts.

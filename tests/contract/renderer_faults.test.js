@@ -1,4 +1,4 @@
-// The renderer failing (issue 7, "Load and faults"): servers whose Mesa cannot give the renderer
+// The renderer failing (docs/reliability.md): servers whose Mesa cannot give the renderer
 // a usable GL context. Runs, block streams and campaigns keep working; every plot request gets a
 // 503 problem+json naming the reason, with Retry-After; the failed creation is logged once and
 // retried only after the back-off (5 s, then 10 s, ...). Two real failure modes:

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Bounded load test of subfdc-server on loopback (issue 7, "Load and faults").
+"""Bounded load test of subfdc-server on loopback (docs/reliability.md, "Load and faults").
 
 wrk holds CONNECTIONS connections on the read endpoints for DURATION seconds while a second
 client submits one short run every SUBMIT_INTERVAL seconds; a probe times /healthz every 100 ms

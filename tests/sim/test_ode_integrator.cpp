@@ -44,7 +44,9 @@ std::string MethodName(const ::testing::TestParamInfo<Method>& info) {
 
 class OdeIntegratorTest : public ::testing::TestWithParam<Method> {};
 
-bool IsCvode(Method method) { return method == Method::kAdams || method == Method::kBdf; }
+bool IsCvode(Method method) {
+  return method == Method::kAdams || method == Method::kBdf;
+}
 
 // Integrates from (0, x0) to t_end_s in one AdvanceTo and returns the max-norm error against the
 // exact solution at t_end_s.
@@ -231,7 +233,7 @@ TEST_P(OdeIntegratorTest, NonFiniteDerivativeGivesIntegrationError) {
     ADD_FAILURE() << "no exception";
   } catch (const OdeIntegrationError& e) {
     const std::string message = e.what();
-    // Issue 6: the Runge-Kutta methods report ARKODE's flag (ERKStep does not retry a failed rhs).
+    // The Runge-Kutta methods report ARKODE's flag (ERKStep does not retry a failed rhs).
     EXPECT_NE(message.find(IsCvode(GetParam()) ? "CV_FIRST_RHSFUNC_ERR" : "ARK_RHSFUNC_FAIL"),
               std::string::npos)
         << message;
@@ -295,7 +297,7 @@ TEST_P(OdeIntegratorTest, PerComponentAbsoluteTolerances) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, OdeIntegratorTest,
-                         // RK 3(2) and 5(4) (ARKODE ERKStep) added for issue 6.
+                         // RK 3(2) and 5(4) (ARKODE ERKStep).
                          ::testing::Values(Method::kAdams, Method::kBdf, Method::kRungeKutta23,
                                            Method::kRungeKutta45),
                          MethodName);

@@ -1,4 +1,4 @@
-// Snapshot and restore of a vehicle loop (issue 6): resuming gives the uninterrupted samples.
+// Snapshot and restore of a vehicle loop: resuming gives the uninterrupted samples.
 
 #include <gtest/gtest.h>
 
