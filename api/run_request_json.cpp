@@ -37,7 +37,9 @@ const Bounds kRelativeTolerance{1e-12, 1e-3};
 const Bounds kAlphaBounds{0.0, 1.0, true, true};
 const Bounds kStdFloorBounds{0.0, 1e6};
 const Bounds kInitialStep{0.0, 1.0};
-constexpr const char* kIntegratorMethodNames[] = {"adams", "bdf", "rk23", "rk45"};
+// In the order of sim::OdeIntegrator::Method.
+constexpr const char* kIntegratorMethodNames[] = {"adams", "bdf", "rk23", "rk45", "rk3_fixed"};
+const Bounds kMaxStep{0.0, 1.0};
 
 // The fields of a noise variable, each followed on the wire by the variable's unit suffix.
 constexpr const char* kSensorFields[] = {"amplitude", "quantization", "bias"};
@@ -193,12 +195,13 @@ void ReadModelMismatch(FieldReader r, sim::Scenario* s) {
 }
 
 void ReadIntegrator(FieldReader r, sim::Scenario* s) {
-  // In the order of sim::OdeIntegrator::Method.
-  if (const auto method = r.Enum("method", {"adams", "bdf", "rk23", "rk45"})) {
+  if (const auto method = r.Enum(
+          "method", {std::begin(kIntegratorMethodNames), std::end(kIntegratorMethodNames)})) {
     s->integrator.method = static_cast<sim::OdeIntegrator::Method>(*method);
   }
   r.Number("relative_tolerance", kOne, kRelativeTolerance, &s->integrator.relative_tolerance);
   r.Number("initial_step_s", kOne, kInitialStep, &s->integrator.initial_step_s);
+  r.Number("max_step_s", kOne, kMaxStep, &s->integrator.max_step_s);
 }
 
 void ReadScenario(FieldReader r, sim::Scenario* s) {
@@ -478,7 +481,8 @@ json ScenarioToJson(const sim::Scenario& s) {
       {"integrator",
        {{"method", kIntegratorMethodNames[static_cast<int>(s.integrator.method)]},
         {"relative_tolerance", s.integrator.relative_tolerance},
-        {"initial_step_s", s.integrator.initial_step_s}}},
+        {"initial_step_s", s.integrator.initial_step_s},
+        {"max_step_s", s.integrator.max_step_s}}},
   };
 }
 

@@ -20,8 +20,10 @@ sim::OdeIntegrator::Method MethodArg(std::int64_t i) {
       return sim::OdeIntegrator::Method::kAdams;
     case 1:
       return sim::OdeIntegrator::Method::kRungeKutta23;
-    default:
+    case 2:
       return sim::OdeIntegrator::Method::kRungeKutta45;
+    default:
+      return sim::OdeIntegrator::Method::kFixedStepRk3;
   }
 }
 
@@ -39,7 +41,7 @@ const MidManeuver& Mid() {
   return *mid;
 }
 
-void BM_VehicleRhs(benchmark::State& state) {
+sim::ConstantSpeedState MidManeuverState() {
   const MidManeuver& mid = Mid();
   sim::ConstantSpeedState x = sim::ConstantSpeedVehicle::Level(0.0, 0.0);
   x.segment<5>(sim::kSway) = mid.sample.basis.nu.tail<5>();
@@ -47,6 +49,12 @@ void BM_VehicleRhs(benchmark::State& state) {
   for (int s = 0; s < sim::kSurfaceCount; ++s) {
     x(sim::kRudderState + s) = mid.sample.basis.applied_rad[s];
   }
+  return x;
+}
+
+void BM_VehicleRhs(benchmark::State& state) {
+  const MidManeuver& mid = Mid();
+  sim::ConstantSpeedState x = MidManeuverState();
   const sim::ActuatorInput input{};
   for (auto _ : state) {
     benchmark::DoNotOptimize(x);
@@ -55,9 +63,36 @@ void BM_VehicleRhs(benchmark::State& state) {
 }
 BENCHMARK(BM_VehicleRhs);
 
+// The baseline for BM_VehicleRhs: the accelerations as the rhs computed them before the constant
+// block's inverse and Sherman-Morrison, by a partial-pivoting LU of the 5 x 5 reduced mass matrix
+// at every call; the force terms are the same.
+void BM_VehicleRhsReducedLu(benchmark::State& state) {
+  const MidManeuver& mid = Mid();
+  const sim::ConstantSpeedVehicle& vehicle = mid.twin.vehicle();
+  sim::ConstantSpeedState x = MidManeuverState();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(x);
+    const sim::Vector6 nu = vehicle.BodyVelocity(x);
+    const sim::Vector6 eta = x.segment<6>(sim::kNorth);
+    const double bow = x(sim::kBowPlaneState);
+    const sim::Vector6 tau = vehicle.model().TotalForce(
+        nu, sim::EulerTrigonometry(eta), {x(sim::kRudderState), x(sim::kSternPlaneState), bow, bow},
+        sim::PropellerState{}, 0.0);
+    const sim::Matrix6& m = vehicle.model().MassMatrix();
+    Eigen::Matrix<double, 5, 5> reduced = m.block<5, 5>(1, 1);
+    reduced.col(0) -= m.block<5, 1>(1, 0) * (nu(1) / nu(0));
+    reduced.col(1) -= m.block<5, 1>(1, 0) * (nu(2) / nu(0));
+    sim::ConstantSpeedState x_dot = sim::ConstantSpeedState::Zero();
+    x_dot.segment<5>(sim::kSway) = reduced.partialPivLu().solve(tau.tail<5>());
+    x_dot.segment<6>(sim::kNorth) = sim::NpsAuvModel::Kinematics(sim::EulerTrigonometry(eta), nu);
+    benchmark::DoNotOptimize(x_dot);
+  }
+}
+BENCHMARK(BM_VehicleRhsReducedLu);
+
 // One sample of the vehicle loop (measure, autopilot, restart, integrate 0.125 s), repeatedly from
-// the same mid-maneuver state. Arg: 0 CVODE Adams (the former default), 1 RK 3(2) (the default),
-// 2 RK 5(4). Counters: integrator steps and rhs calls per sample.
+// the same mid-maneuver state. Arg: 0 CVODE Adams, 1 adaptive RK 3(2) (ARKODE), 2 RK 5(4)
+// (ARKODE), 3 fixed-step RK3 (Boost.Odeint). Counters: integrator steps and rhs calls per sample.
 void BM_VehicleLoopSample(benchmark::State& state) {
   const MidManeuver& mid = Mid();
   sim::Scenario scenario = mid.twin.scenario();
@@ -89,7 +124,7 @@ void BM_VehicleLoopSample(benchmark::State& state) {
   state.counters["rhs/sample"] =
       static_cast<double>(after.rhs_evaluations - before.rhs_evaluations) / samples;
 }
-BENCHMARK(BM_VehicleLoopSample)->ArgName("method")->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_VehicleLoopSample)->ArgName("method")->Arg(0)->Arg(1)->Arg(2)->Arg(3);
 
 // One full 1000 s run, both vehicles and detection, no early stop (a single run as the server
 // makes it). Arg: integrator as above.
@@ -104,7 +139,7 @@ void BM_FullRun(benchmark::State& state) {
   state.counters["sim_s/s"] =
       benchmark::Counter(2000.0, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_FullRun)->ArgName("method")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FullRun)->ArgName("method")->Arg(0)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 
 // What a server request costs before its first block and for a small run, HTTP aside: a run of
 // Arg samples of the paper scenario (17 = exactly the first block of n_obsv = 17; 481 = 60 s),

@@ -153,6 +153,7 @@ DetectionProbe Probe(const experiment::RunRequest& request, bool measure_integra
   if (measure_integrator) {
     experiment::RunRequest tight = request;
     auto& integrator = tight.scenario.integrator;
+    integrator.method = sim::OdeIntegrator::Method::kRungeKutta23;  // Error-controlled.
     integrator.relative_tolerance *= 1e-4;
     integrator.absolute_tolerance *= 1e-4;
     integrator.absolute_tolerances *= 1e-4;
@@ -190,16 +191,22 @@ std::vector<std::pair<std::string, std::function<void(sim::Scenario&)>>> Sensiti
          s.buoyancy_k2_per_m2 *= 10.0;
          s.buoyancy_k3_per_m3 *= 10.0;
        }},
-      {"integrator: Dormand-Prince 5(4) (ERKStep)",
+      {"integrator: fixed step halved (0.0625 s, two steps a sample)",
+       [](Scenario& s) { s.integrator.max_step_s /= 2.0; }},
+      {"integrator: adaptive Bogacki-Shampine 3(2) (ERKStep), relative tolerance 1e-7",
+       [](Scenario& s) { s.integrator.method = sim::OdeIntegrator::Method::kRungeKutta23; }},
+      {"integrator: adaptive Dormand-Prince 5(4) (ERKStep), relative tolerance 1e-7",
        [](Scenario& s) { s.integrator.method = sim::OdeIntegrator::Method::kRungeKutta45; }},
-      {"tolerances x 100 (relative 1e-5)",
+      {"integrator: adaptive 3(2), tolerances x 100 (relative 1e-5)",
        [](Scenario& s) {
+         s.integrator.method = sim::OdeIntegrator::Method::kRungeKutta23;
          s.integrator.relative_tolerance *= 100.0;
          s.integrator.absolute_tolerance *= 100.0;
          s.integrator.absolute_tolerances *= 100.0;
        }},
-      {"tolerances x 0.01 (relative 1e-9)",
+      {"integrator: adaptive 3(2), tolerances x 0.01 (relative 1e-9)",
        [](Scenario& s) {
+         s.integrator.method = sim::OdeIntegrator::Method::kRungeKutta23;
          s.integrator.relative_tolerance *= 0.01;
          s.integrator.absolute_tolerance *= 0.01;
          s.integrator.absolute_tolerances *= 0.01;

@@ -314,8 +314,10 @@ void PrecisionSection(std::ostream& md, const ReproductionResults& r) {
      << "vehicle's by " << Sci(Ft(late.depth_difference_m)) << " ft ("
      << Sci(late.depth_difference_m) << " m) and its pitch by "
      << Sci(Deg(late.pitch_difference_rad)) << " deg. That is a response of the vehicle, not "
-     << "round-off: the same run with integrator tolerances 10⁴ times tighter differs in depth by "
-     << "at most " << Sci(late.integrator_depth_error_m) << " m up to the detection, "
+     << "round-off: the same run integrated by an error-controlled method (ARKODE's adaptive "
+        "Bogacki-Shampine 3(2) at tolerances 10⁴ times tighter than its defaults, relative 1e-11) "
+        "differs in depth by at most "
+     << Sci(late.integrator_depth_error_m) << " m up to the detection, "
      << Fixed(depth_diff / std::max(late.integrator_depth_error_m, 1e-300), 0)
      << " times less, and double precision resolves the depth to about "
      << Sci(std::abs(late.run.samples.back().basis.measured(kDepth)) * 2.2204460492503131e-16)

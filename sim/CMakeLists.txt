@@ -12,7 +12,7 @@ add_library(subfdc_sim STATIC ${SIM_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/npsauv2
 target_include_directories(subfdc_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(subfdc_sim
   PUBLIC Eigen3::Eigen subfdc_rng
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
+  PRIVATE Boost::headers SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared ${SLICOT_LIBRARY} subfdc_warnings)
 # Its CVODE handles are members of Impl typed in an anonymous namespace; GCC's -Wsubobject-linkage
 # accepts that only in a main source file, so a unity build (CMAKE_UNITY_BUILD) compiles it alone.

@@ -1,5 +1,6 @@
 #include "sim/constant_speed_vehicle.h"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -15,6 +16,10 @@ ConstantSpeedVehicle::ConstantSpeedVehicle(const NpsAuvModel& model, double spee
     throw std::invalid_argument("speed is " + std::to_string(speed_m_s) +
                                 " m/s: it must be finite and positive");
   }
+  const Matrix6& m = model_.MassMatrix();
+  const Eigen::PartialPivLU<Eigen::Matrix<double, 5, 5>> lu(m.block<5, 5>(1, 1));
+  constant_block_inverse_ = lu.inverse();
+  inverse_times_surge_column_ = constant_block_inverse_ * m.block<5, 1>(1, 0);
 }
 
 double ConstantSpeedVehicle::Surge(const ConstantSpeedState& x) const {
@@ -39,20 +44,22 @@ ConstantSpeedState ConstantSpeedVehicle::Derivative(const ConstantSpeedState& x,
   const Vector6 eta = x.segment<6>(kNorth);
   const double bow = x(kBowPlaneState);
   const SurfaceDeflections delta{x(kRudderState), x(kSternPlaneState), bow, bow};
+  const EulerTrigonometry angles(eta);
   const Vector6 tau =
-      model_.TotalForce(nu, eta(3), eta(4), delta, PropellerState{},
+      model_.TotalForce(nu, angles, delta, PropellerState{},
                         buoyancy_error_.WeightMinusBuoyancy(eta(2), model_.vehicle().weight_n));
 
-  // Rows 1..5 of M nu_dot = tau with u_dot = -(v v_dot + w w_dot) / u substituted.
-  const Matrix6& m = model_.MassMatrix();
-  Eigen::Matrix<double, 5, 5> reduced = m.block<5, 5>(1, 1);
-  reduced.col(0) -= m.block<5, 1>(1, 0) * (nu(1) / nu(0));
-  reduced.col(1) -= m.block<5, 1>(1, 0) * (nu(2) / nu(0));
-  const Eigen::Matrix<double, 5, 1> accel = reduced.partialPivLu().solve(tau.tail<5>());
+  // Rows 1..5 of M nu_dot = tau with u_dot = -(v v_dot + w w_dot) / u substituted, solved by
+  // Sherman-Morrison on the constant block (see the class's members).
+  const Eigen::Matrix<double, 5, 1> z = constant_block_inverse_ * tau.tail<5>();
+  const Eigen::Matrix<double, 5, 1>& y = inverse_times_surge_column_;
+  const double c_z = (nu(1) * z(0) + nu(2) * z(1)) / nu(0);
+  const double c_y = (nu(1) * y(0) + nu(2) * y(1)) / nu(0);
+  const Eigen::Matrix<double, 5, 1> accel = z + y * (c_z / (1.0 - c_y));
 
   ConstantSpeedState x_dot;
   x_dot.segment<5>(kSway) = accel;
-  x_dot.segment<6>(kNorth) = NpsAuvModel::Kinematics(eta, nu);
+  x_dot.segment<6>(kNorth) = NpsAuvModel::Kinematics(angles, nu);
   for (int s = 0; s < kSurfaceCount; ++s) {
     double rate = 0.0;
     if (!input.jammed[s] && dynamics_.time_constant_s > 0.0) {
@@ -68,7 +75,8 @@ ConstantSpeedState ConstantSpeedVehicle::Derivative(const ConstantSpeedState& x,
 
 Measurement ConstantSpeedVehicle::Measure(const ConstantSpeedState& x) const {
   const Vector6 nu = BodyVelocity(x);
-  const Vector6 eta_dot = NpsAuvModel::Kinematics(x.segment<6>(kNorth), nu);
+  const Vector6 eta = x.segment<6>(kNorth);
+  const Vector6 eta_dot = NpsAuvModel::Kinematics(EulerTrigonometry(eta), nu);
   Measurement y;
   y(Index(MeasuredVariable::kDepth)) = x(kDown);
   y(Index(MeasuredVariable::kPitch)) = x(kPitch);

@@ -68,6 +68,13 @@ class ConstantSpeedVehicle {
 
  private:
   const NpsAuvModel& model_;
+  // Rows 1..5 of M nu_dot = tau with u_dot = -(v v_dot + w w_dot) / u substituted give the system
+  // (A - b c^T) a = tau[1..5] for a = [v_dot w_dot p_dot q_dot r_dot]: A = M[1..5, 1..5] and
+  // b = M[1..5, 0] are constant, c = [v/u, w/u, 0, 0, 0] is not. A is inverted once; each
+  // Derivative applies Sherman-Morrison (Golub & Van Loan, Matrix Computations, 4th ed., 2.1.4):
+  //   a = z + y (c^T z) / (1 - c^T y),   z = A^-1 tau[1..5],   y = A^-1 b.
+  Eigen::Matrix<double, 5, 5> constant_block_inverse_;
+  Eigen::Matrix<double, 5, 1> inverse_times_surge_column_;  // y
   double speed_;
   BuoyancyErrorModel buoyancy_error_;
   ActuatorDynamics dynamics_;

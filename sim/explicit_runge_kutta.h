@@ -19,11 +19,11 @@
 
 #include <memory>
 
-#include "sim/ode_integrator.h"
+#include "sim/integrator_backend.h"
 
 namespace subfdc::sim {
 
-class ExplicitRungeKutta {
+class ExplicitRungeKutta final : public IntegratorBackend {
  public:
   /// `options` must already be valid (OdeIntegrator validates them). The embedded pair is
   /// Bogacki-Shampine 3(2) (4 stages) for kRungeKutta23, Dormand-Prince 5(4) (7 stages) for
@@ -31,16 +31,16 @@ class ExplicitRungeKutta {
   /// (a few rhs calls); the vehicle loop passes its sample time instead (sim/scenario.h).
   ExplicitRungeKutta(int state_size, OdeIntegrator::RightHandSide rhs,
                      const OdeIntegrator::Options& options);
-  ~ExplicitRungeKutta();
+  ~ExplicitRungeKutta() override;
   ExplicitRungeKutta(const ExplicitRungeKutta&) = delete;
   ExplicitRungeKutta& operator=(const ExplicitRungeKutta&) = delete;
 
   /// x has state_size finite entries (checked by OdeIntegrator).
-  void Restart(double t_s, const double* x);
+  void Restart(double t_s, const double* x) override;
   /// Integrates to exactly t_end_s (>= the current time). Throws OdeIntegrationError on an ARKODE
   /// failure, or whatever the rhs threw.
-  void AdvanceTo(double t_end_s, double* x);
-  OdeIntegrator::Statistics statistics() const;
+  void AdvanceTo(double t_end_s, double* x) override;
+  OdeIntegrator::Statistics statistics() const override;
 
  private:
   struct Impl;

@@ -12,11 +12,12 @@ FullSurgeState FullSurgeDerivative(const NpsAuvModel& model, const FullSurgeStat
   const Vector6 nu = x.head<6>();
   const Vector6 eta = x.segment<6>(6);
   const PropellerState propeller = model.Propeller(nu(0), n_rad_s);
+  const EulerTrigonometry angles(eta);
   const Vector6 tau =
-      model.TotalForce(nu, eta(3), eta(4), delta, propeller,
+      model.TotalForce(nu, angles, delta, propeller,
                        buoyancy_error.WeightMinusBuoyancy(eta(2), model.vehicle().weight_n));
   FullSurgeState x_dot;
-  x_dot << model.Accelerations(tau), NpsAuvModel::Kinematics(eta, nu),
+  x_dot << model.Accelerations(tau), NpsAuvModel::Kinematics(angles, nu),
       (ui - applied) / actuators.time_constant_s;
   return x_dot;
 }

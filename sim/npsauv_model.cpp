@@ -18,6 +18,14 @@ double Sign(double x) {
 
 }  // namespace
 
+EulerTrigonometry::EulerTrigonometry(double roll_rad, double pitch_rad, double yaw_rad)
+    : cos_roll(std::cos(roll_rad)),
+      sin_roll(std::sin(roll_rad)),
+      cos_pitch(std::cos(pitch_rad)),
+      sin_pitch(std::sin(pitch_rad)),
+      cos_yaw(std::cos(yaw_rad)),
+      sin_yaw(std::sin(yaw_rad)) {}
+
 NpsAuvModel::NpsAuvModel(const VehicleDefinition& vehicle, double water_density_kg_m3,
                          double gravity_m_s2)
     : vehicle_(vehicle), rho_(water_density_kg_m3), gravity_(gravity_m_s2) {
@@ -160,21 +168,28 @@ Vector6 NpsAuvModel::CrossFlowDrag(const Vector6& nu) const {
     const double flow = std::sqrt(v_local * v_local + w_local * w_local) + kFlowOffset;
     const double drag = b.cd_y * b.mean_height_m * v_local * v_local +
                         b.cd_z * b.mean_breadth_m * w_local * w_local;
-    cy += dx * drag * v_local / flow;
-    cz += dx * drag * w_local / flow;
-    cm += dx * drag * (w + x * q) / flow * x;
-    cn += dx * drag * v_local / flow * x;
+    const double drag_per_flow = drag / flow;
+    cy += drag_per_flow * v_local;
+    cz += drag_per_flow * w_local;
+    cm += drag_per_flow * (w + x * q) * x;
+    cn += drag_per_flow * v_local * x;
   }
+  // The strip width dx is common to every station's weight.
+  cy *= dx;
+  cz *= dx;
+  cm *= dx;
+  cn *= dx;
   const double half_rho = rho_ / 2.0;
   Vector6 tau;
   tau << 0.0, -half_rho * cy, -half_rho * cz, 0.0, -half_rho * cm, -half_rho * cn;
   return tau;
 }
 
-Vector6 NpsAuvModel::Restoring(double weight, double buoyancy, double phi, double theta) const {
+Vector6 NpsAuvModel::Restoring(double weight, double buoyancy,
+                               const EulerTrigonometry& angles) const {
   const auto& b = vehicle_;
-  const double sth = std::sin(theta), cth = std::cos(theta);
-  const double sphi = std::sin(phi), cphi = std::cos(phi);
+  const double sth = angles.sin_pitch, cth = angles.cos_pitch;
+  const double sphi = angles.sin_roll, cphi = angles.cos_roll;
   const double xw = b.x_g_m * weight - b.x_b_m * buoyancy;
   const double yw = b.y_g_m * weight - b.y_b_m * buoyancy;
   const double zw = b.z_g_m * weight - b.z_b_m * buoyancy;
@@ -185,21 +200,19 @@ Vector6 NpsAuvModel::Restoring(double weight, double buoyancy, double phi, doubl
   return -g;
 }
 
-Vector6 NpsAuvModel::TotalForce(const Vector6& nu, double roll_rad, double pitch_rad,
+Vector6 NpsAuvModel::TotalForce(const Vector6& nu, const EulerTrigonometry& angles,
                                 const SurfaceDeflections& delta, const PropellerState& propeller,
                                 double weight_minus_buoyancy_n) const {
   const double weight = vehicle_.weight_n;
   const double buoyancy = vehicle_.buoyancy_n - weight_minus_buoyancy_n;
   return SurfaceForces(nu, delta) + PropulsionForces(nu, delta, propeller) + RigidBodyCoriolis(nu) +
-         HydrodynamicForces(nu) + CrossFlowDrag(nu) +
-         Restoring(weight, buoyancy, roll_rad, pitch_rad);
+         HydrodynamicForces(nu) + CrossFlowDrag(nu) + Restoring(weight, buoyancy, angles);
 }
 
-Vector6 NpsAuvModel::Kinematics(const Vector6& eta, const Vector6& nu) {
-  const double phi = eta(3), theta = eta(4), psi = eta(5);
-  const double cphi = std::cos(phi), sphi = std::sin(phi);
-  const double cth = std::cos(theta), sth = std::sin(theta);
-  const double cpsi = std::cos(psi), spsi = std::sin(psi);
+Vector6 NpsAuvModel::Kinematics(const EulerTrigonometry& angles, const Vector6& nu) {
+  const double cphi = angles.cos_roll, sphi = angles.sin_roll;
+  const double cth = angles.cos_pitch, sth = angles.sin_pitch;
+  const double cpsi = angles.cos_yaw, spsi = angles.sin_yaw;
   Eigen::Matrix3d rotation;
   rotation << cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth,
       spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi,  //

@@ -34,6 +34,15 @@ struct SurfaceDeflections {
   double bow_plane_starboard_rad = 0.0;
 };
 
+/// Sines and cosines of the Euler angles [phi theta psi], computed once per right-hand side:
+/// the restoring forces and the kinematics both need them, and they are a quarter of its cost.
+struct EulerTrigonometry {
+  EulerTrigonometry(double roll_rad, double pitch_rad, double yaw_rad);
+  /// From eta = [x y z phi theta psi].
+  explicit EulerTrigonometry(const Vector6& eta) : EulerTrigonometry(eta(3), eta(4), eta(5)) {}
+  double cos_roll, sin_roll, cos_pitch, sin_pitch, cos_yaw, sin_yaw;
+};
+
 /// The propeller's influence on the hull (Healey & Lienard 1993, Eq. (3)): `epsilon` scales the
 /// propeller-induced terms; `surge_coefficient` is X_prop = Cd0 (|eta| eta - 1). Both vanish at
 /// the design advance ratio eta = 1, where thrust balances hull drag.
@@ -68,14 +77,14 @@ class NpsAuvModel {
                            const PropellerState& propeller) const;
   /// Cross-flow drag by strip theory over the hull (stations -L/2 ... L/2, step L / strips).
   Vector6 CrossFlowDrag(const Vector6& nu) const;
-  /// Restoring forces of weight and buoyancy, -g(eta) (Fossen 2021, Eq. 4.6).
-  Vector6 Restoring(double weight_n, double buoyancy_n, double roll_rad, double pitch_rad) const;
+  /// Restoring forces of weight and buoyancy, -g(eta) (Fossen 2021, Eq. 4.6); yaw is not used.
+  Vector6 Restoring(double weight_n, double buoyancy_n, const EulerTrigonometry& angles) const;
 
   /// The propeller state at surge speed u [m/s] and shaft speed n [rad/s].
   PropellerState Propeller(double u_m_s, double n_rad_s) const;
 
   /// Sum of every force term, the right-hand side of M nu_dot = tau.
-  Vector6 TotalForce(const Vector6& nu, double roll_rad, double pitch_rad,
+  Vector6 TotalForce(const Vector6& nu, const EulerTrigonometry& angles,
                      const SurfaceDeflections& delta, const PropellerState& propeller,
                      double weight_minus_buoyancy_n) const;
 
@@ -83,7 +92,7 @@ class NpsAuvModel {
   Vector6 Accelerations(const Vector6& tau) const { return mass_lu_.solve(tau); }
 
   /// eta_dot = J(eta) nu: the zyx Euler-angle kinematics (Fossen 2021, Eq. 2.53).
-  static Vector6 Kinematics(const Vector6& eta, const Vector6& nu);
+  static Vector6 Kinematics(const EulerTrigonometry& angles, const Vector6& nu);
 
  private:
   VehicleDefinition vehicle_;

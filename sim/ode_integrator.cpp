@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "sim/explicit_runge_kutta.h"
+#include "sim/fixed_step_runge_kutta.h"
 #include "sim/sundials_callbacks.h"
 
 namespace subfdc::sim {
@@ -105,8 +106,9 @@ struct OdeIntegrator::Impl : SundialsCallbacks {
   Owned<SUNNonlinearSolver, NonlinearSolverDeleter> nonlinear_solver;
   Owned<void*, CvodeDeleter> cvode;
   Method method = Method::kAdams;
-  // Set for kRungeKutta23/45, which then replaces every CVODE object above.
-  std::unique_ptr<ExplicitRungeKutta> erk;
+  // Set for the one-step methods (kRungeKutta23/45, kFixedStepRk3), which then replace every
+  // CVODE object above.
+  std::unique_ptr<IntegratorBackend> one_step;
 
   double t_s = 0.0;
   bool started = false;
@@ -149,7 +151,11 @@ OdeIntegrator::OdeIntegrator(int state_size, RightHandSide rhs, Options options)
   impl.rhs = std::move(rhs);
   impl.method = options.method;
   if (options.method == Method::kRungeKutta23 || options.method == Method::kRungeKutta45) {
-    impl.erk = std::make_unique<ExplicitRungeKutta>(state_size, impl.rhs, options);
+    impl.one_step = std::make_unique<ExplicitRungeKutta>(state_size, impl.rhs, options);
+    return;
+  }
+  if (options.method == Method::kFixedStepRk3) {
+    impl.one_step = std::make_unique<FixedStepRungeKutta>(state_size, impl.rhs, options);
     return;
   }
 
@@ -224,8 +230,8 @@ void OdeIntegrator::Restart(double t_s, const double* x) {
       throw std::invalid_argument(out.str());
     }
   }
-  if (impl.erk) {  // ARKODE ERKStep.
-    impl.erk->Restart(t_s, x);
+  if (impl.one_step) {
+    impl.one_step->Restart(t_s, x);
     impl.t_s = t_s;
     impl.started = true;
     impl.failed = false;
@@ -267,9 +273,9 @@ void OdeIntegrator::AdvanceTo(double t_end_s, double* x) {
         << ", must be finite and not before the current time " << impl.t_s;
     throw std::invalid_argument(out.str());
   }
-  if (impl.erk) {  // ARKODE ERKStep.
+  if (impl.one_step) {
     try {
-      impl.erk->AdvanceTo(t_end_s, x);
+      impl.one_step->AdvanceTo(t_end_s, x);
     } catch (...) {
       impl.failed = true;
       throw;
@@ -317,7 +323,7 @@ int OdeIntegrator::state_size() const {
 }
 
 OdeIntegrator::Statistics OdeIntegrator::statistics() const {
-  if (impl_->erk) return impl_->erk->statistics();
+  if (impl_->one_step) return impl_->one_step->statistics();
   Statistics s = impl_->totals;
   if (impl_->started) {
     const Statistics current = impl_->SinceLastInit();

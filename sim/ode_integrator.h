@@ -1,9 +1,11 @@
 #pragma once
-// Variable-step, variable-order integration of xdot = f(t, x) by SUNDIALS CVODE (v6): Adams-Moulton
-// for non-stiff problems, BDF for stiff ones. Built for sampled control: the input is
-// constant within each 0.125 s sample, so every sample boundary is a discontinuity at which the
-// caller calls Restart and then AdvanceTo the next boundary. The CVODE objects are created once;
-// a restart is a CVodeReInit.
+// Integration of xdot = f(t, x), one interface over three engines (Method): SUNDIALS CVODE (v6)
+// variable-step, variable-order Adams-Moulton for non-stiff problems and BDF for stiff ones;
+// SUNDIALS ARKODE ERKStep adaptive explicit Runge-Kutta pairs; a fixed-step explicit Runge-Kutta
+// formula by Boost.Odeint. Built for sampled control: the input is constant within each 0.125 s
+// sample, so every sample boundary is a discontinuity at which the caller calls Restart and then
+// AdvanceTo the next boundary. The engine's objects are created once; a restart re-initialises
+// them (CVodeReInit, ERKStepReInit) or, for the fixed-step formula, only sets t and x.
 
 #include <Eigen/Dense>
 #include <functional>
@@ -40,6 +42,11 @@ class OdeIntegrator {
     // Unlike CVODE, ERKStep does not retry a non-finite derivative: AdvanceTo throws at once.
     kRungeKutta23,  ///< Adaptive explicit Bogacki-Shampine 3(2), 4 stages: non-stiff.
     kRungeKutta45,  ///< Adaptive explicit Dormand-Prince 5(4), 7 stages: non-stiff.
+    /// Bogacki-Shampine's third-order formula (the tableau of kRungeKutta23) in equal steps of at
+    /// most max_step_s (one step per AdvanceTo when 0), 3 rhs calls each, no error control, by
+    /// Boost.Odeint (sim/fixed_step_runge_kutta.h): the cheapest path for a sampled loop whose
+    /// sample one step resolves. Tolerances and initial_step_s are ignored.
+    kFixedStepRk3,
   };
 
   struct Options {

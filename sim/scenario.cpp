@@ -77,15 +77,19 @@ void Scenario::Validate() const {
 
 OdeIntegrator::Options DefaultIntegratorOptions() {
   OdeIntegrator::Options options;
-  options.method =
-      OdeIntegrator::Method::kRungeKutta23;  // Cheaper than CVODE Adams here (docs/performance.md).
+  // One Bogacki-Shampine step per sample: what the adaptive 3(2) pair of the same formula took
+  // almost always at relative tolerance 1e-7, for 3 rhs calls instead of 4 and none of ARKODE's
+  // bookkeeping (docs/performance.md compares the two; the tolerances below serve the adaptive
+  // methods when a request picks one).
+  options.method = OdeIntegrator::Method::kFixedStepRk3;
   options.relative_tolerance = 1e-7;
   Eigen::VectorXd atol(kConstantSpeedStateSize);
   // v w p q r | x y z phi theta psi | surfaces
   atol << 1e-8, 1e-8, 1e-10, 1e-10, 1e-10, 1e-6, 1e-6, 1e-6, 1e-9, 1e-9, 1e-9, 1e-9, 1e-9, 1e-9;
   options.absolute_tolerances = atol;
-  // The paper's sample time: one RK step then usually covers a sample (docs/performance.md).
+  // The paper's sample time: the fixed step, and the adaptive methods' first trial step.
   options.initial_step_s = 0.125;
+  options.max_step_s = 0.125;
   return options;
 }
 

@@ -11,6 +11,7 @@ import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 
 import { call, loadContract, readStream } from './lib/contract.js';
+import { slowRun } from './lib/slow_work.js';
 import { repoRoot, startServer } from './lib/server.js';
 
 const specText = fs.readFileSync(path.join(repoRoot, 'api', 'openapi.json'), 'utf8');
@@ -746,7 +747,7 @@ describe('limits, conflicts and the stop sequence (tiny limits)', () => {
     // A calibration to evaluate while the queue is full.
     const c = await call(contract, L.base, 'POST', '/v1/calibrations', { body: calRequest(), expect: 201 });
     assert.equal((await waitJob(L, 'calibrations', c.json.id)).state, 'succeeded');
-    const a = await call(contract, L.base, 'POST', '/v1/runs', { body: sternJamRun(20000, 19000), expect: 201 });
+    const a = await call(contract, L.base, 'POST', '/v1/runs', { body: slowRun(), expect: 201 });
     longRun = a.json.id;
     await waitState(L, 'run', longRun, 'running');
     const k = await call(contract, L.base, 'POST', '/v1/campaigns', { body: { base: { scenario: { maneuver: { duration_s: 300 } } }, sweep: { first_fault_s: 100, last_fault_s: 120, step_s: 10 } }, expect: 201 });
@@ -797,7 +798,7 @@ describe('limits, conflicts and the stop sequence (tiny limits)', () => {
   test('a job over max_job_wall_s fails with that reason', async () => {
     const W = await startServer(['--max-run-duration-s', '20000', '--max-job-wall-s', '0.5']);
     try {
-      const r = await call(contract, W.base, 'POST', '/v1/runs', { body: sternJamRun(20000, 19000), expect: 201 });
+      const r = await call(contract, W.base, 'POST', '/v1/runs', { body: slowRun(), expect: 201 });
       const done = await waitFinal(W, 'run', r.json.id);
       assert.equal(done.state, 'failed');
       assert.match(done.error, /max_job_wall_s/);
@@ -808,7 +809,7 @@ describe('limits, conflicts and the stop sequence (tiny limits)', () => {
   });
 
   test('SIGTERM: not ready, refuses new work (503), cancels the running job, exits 0 in time', async () => {
-    const r = await call(contract, L.base, 'POST', '/v1/runs', { body: sternJamRun(20000, 19000), expect: 201 });
+    const r = await call(contract, L.base, 'POST', '/v1/runs', { body: slowRun(), expect: 201 });
     await waitState(L, 'run', r.json.id, 'running');
     const start = Date.now();
     L.proc.kill('SIGTERM');

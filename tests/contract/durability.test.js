@@ -11,6 +11,7 @@ import { after, describe, test } from 'node:test';
 
 import { call, loadContract, readStream } from './lib/contract.js';
 import { freshDataDir, repoRoot, startServer } from './lib/server.js';
+import { slowIntegrator, slowRun } from './lib/slow_work.js';
 
 const contract = await loadContract(fs.readFileSync(path.join(repoRoot, 'api', 'openapi.json'), 'utf8'));
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
@@ -92,7 +93,7 @@ describe('restart after SIGKILL', () => {
     const plottedSweep = await post(first, 'campaign', sweep('stern_plane_jam', 600));
     await waitState(first, 'run', run, ['succeeded']);
     for (const id of [shortSweep, plottedSweep]) await waitState(first, 'campaign', id, ['succeeded']);
-    const cancelled = await post(first, 'run', { scenario: { maneuver: { duration_s: 2000 } } });
+    const cancelled = await post(first, 'run', slowRun(2000, 1900));
     await call(contract, first.base, 'DELETE', `/v1/runs/${cancelled}`, { template: '/v1/runs/{id}' });
     await waitState(first, 'run', cancelled, ['cancelled']);
 
@@ -106,7 +107,7 @@ describe('restart after SIGKILL', () => {
     // One worker: a long campaign occupies it, a run waits in the queue.
     const longCampaign = await post(first, 'campaign', {
       sweep: { fault_kind: 'rudder_jam', first_fault_s: 100, last_fault_s: 1900, step_s: 1 },
-      base: { scenario: { maneuver: { duration_s: 2000 } } },
+      base: { scenario: { maneuver: { duration_s: 2000 }, integrator: slowIntegrator } },
     });
     await waitState(first, 'campaign', longCampaign, ['running']);
     const waiting = await post(first, 'run', { scenario: { maneuver: { duration_s: 600 } } });

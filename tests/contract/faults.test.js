@@ -7,6 +7,7 @@ import net from 'node:net';
 import { after, before, describe, test } from 'node:test';
 
 import { startServer } from './lib/server.js';
+import { slowRun } from './lib/slow_work.js';
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 const READ_TIMEOUT_S = 0.5;
@@ -100,7 +101,7 @@ function rawStream(id, { read = true } = {}) {
 }
 
 async function startLongRun() {
-  const body = { scenario: { maneuver: { duration_s: 20000 }, faults: [{ kind: 'stern_plane_jam', time_s: 19000 }] } };
+  const body = slowRun();
   const r = await fetch(`${S.base}/v1/runs`, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
   assert.equal(r.status, 201);
   const { id } = await r.json();

@@ -51,7 +51,7 @@ TEST_F(ConstantSpeedVehicleTest, AccelerationsSolveTheConstrainedEquations) {
     const SurfaceDeflections d{x(kRudderState), x(kSternPlaneState), x(kBowPlaneState),
                                x(kBowPlaneState)};
     const Vector6 tau =
-        model_.TotalForce(nu, x(kRoll), x(kPitch), d, PropellerState{},
+        model_.TotalForce(nu, EulerTrigonometry(x.segment<6>(kNorth)), d, PropellerState{},
                           buoyancy_.WeightMinusBuoyancy(x(kDown), model_.vehicle().weight_n));
     const Vector6 residual = model_.MassMatrix() * nu_dot - tau;
     EXPECT_LE(residual.tail<5>().cwiseAbs().maxCoeff(),

@@ -14,6 +14,7 @@
 
 #include "sim/ode_integrator.h"
 #include "sim/zero_order_hold.h"
+#include "tests/sim/ode_test_problems.h"
 
 namespace subfdc::sim {
 namespace {
@@ -38,6 +39,8 @@ std::string MethodName(const ::testing::TestParamInfo<Method>& info) {
       return "RungeKutta23";
     case Method::kRungeKutta45:
       return "RungeKutta45";
+    case Method::kFixedStepRk3:  // Not tolerance-controlled: test_fixed_step_runge_kutta.cpp.
+      return "FixedStepRk3";
   }
   return "Unknown";
 }
@@ -161,35 +164,13 @@ TEST_P(OdeIntegratorTest, RestartPerSampleMatchesZeroOrderHold) {
   EXPECT_DOUBLE_EQ(integrator.time_s(), 160 * dt);
 }
 
-// Smooth, nonlinear, 12 states: six coupled damped pendulums.
-void Pendulums(double t_s, const double* x, double* xdot) {
-  for (int i = 0; i < 6; ++i) {
-    const double left = i > 0 ? x[2 * (i - 1)] : 0.0;
-    const double right = i < 5 ? x[2 * (i + 1)] : 0.0;
-    xdot[2 * i] = x[2 * i + 1];
-    xdot[2 * i + 1] = -(1.0 + 0.2 * i) * std::sin(x[2 * i]) - 0.1 * x[2 * i + 1] +
-                      0.3 * (left + right - 2.0 * x[2 * i]) + 0.05 * std::cos(t_s);
-  }
-}
-
-std::vector<double> SampledRun(OdeIntegrator& integrator, int samples) {
-  std::vector<double> trajectory;
-  std::vector<double> x(12);
-  for (int i = 0; i < 12; ++i) x[i] = 0.1 * (i + 1);
-  for (int k = 0; k < samples; ++k) {
-    integrator.Restart(k * 0.125, x.data());
-    integrator.AdvanceTo((k + 1) * 0.125, x.data());
-    trajectory.insert(trajectory.end(), x.begin(), x.end());
-  }
-  return trajectory;
-}
-
 TEST_P(OdeIntegratorTest, SameCallsGiveBitIdenticalResults) {
-  OdeIntegrator first(12, Pendulums, Tolerances(GetParam(), 1e-8));
-  OdeIntegrator second(12, Pendulums, Tolerances(GetParam(), 1e-8));
-  const std::vector<double> a = SampledRun(first, 80);
-  const std::vector<double> b = SampledRun(second, 80);
-  const std::vector<double> again = SampledRun(first, 80);  // Same object, rerun from the start.
+  OdeIntegrator first(12, ode_problems::Pendulums, Tolerances(GetParam(), 1e-8));
+  OdeIntegrator second(12, ode_problems::Pendulums, Tolerances(GetParam(), 1e-8));
+  const std::vector<double> a = ode_problems::SampledPendulums(first, 80);
+  const std::vector<double> b = ode_problems::SampledPendulums(second, 80);
+  const std::vector<double> again =
+      ode_problems::SampledPendulums(first, 80);  // Same object, rerun from the start.
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
   EXPECT_EQ(std::memcmp(a.data(), again.data(), a.size() * sizeof(double)), 0);
@@ -247,7 +228,7 @@ TEST_P(OdeIntegratorTest, NonFiniteDerivativeGivesIntegrationError) {
 TEST_P(OdeIntegratorTest, StepLimitGivesTooMuchWorkWithCvodeMessage) {
   OdeIntegrator::Options options = Tolerances(GetParam(), 1e-10);
   options.max_steps_per_call = 5;
-  OdeIntegrator integrator(12, Pendulums, options);
+  OdeIntegrator integrator(12, ode_problems::Pendulums, options);
   std::vector<double> x(12, 0.5);
   integrator.Restart(0.0, x.data());
   ::testing::internal::CaptureStderr();

@@ -57,15 +57,17 @@ TEST(VehicleLoop, ResumedLoopWithBiasAndQuantizationEqualsTheWholeRun) {
 }
 
 TEST(VehicleLoop, EveryIntegratorMatchesATightCvodeReference) {
-  // The default RK 3(2) and the alternatives against CVODE BDF at 1e-11: an independent method.
+  // The default fixed-step RK3 and the alternatives against CVODE BDF at 1e-11: an independent
+  // method.
   Scenario reference = PaperScenario();
   reference.maneuver.duration_s = 200.0;
   reference.integrator.method = OdeIntegrator::Method::kBdf;
   reference.integrator.relative_tolerance = 1e-11;
   reference.integrator.absolute_tolerances *= 1e-4;
   const auto exact = SimulateScenario(reference);
-  for (const auto method : {OdeIntegrator::Method::kRungeKutta23,
-                            OdeIntegrator::Method::kRungeKutta45, OdeIntegrator::Method::kAdams}) {
+  for (const auto method :
+       {OdeIntegrator::Method::kFixedStepRk3, OdeIntegrator::Method::kRungeKutta23,
+        OdeIntegrator::Method::kRungeKutta45, OdeIntegrator::Method::kAdams}) {
     Scenario s = reference;
     s.integrator = DefaultIntegratorOptions();
     s.integrator.method = method;
@@ -90,6 +92,26 @@ TEST(VehicleLoop, EveryIntegratorMatchesATightCvodeReference) {
                   angle_error);
     RecordProperty("errors_method_" + std::to_string(static_cast<int>(method)), figures);
   }
+}
+
+// Why the default takes one fixed step a sample: over the paper's 1000 s maneuver the adaptive
+// pair of the same formula, given the sample as its first trial step, accepts that step in
+// practically every sample at its default tolerances.
+TEST(VehicleLoop, TheAdaptivePairTakesOneStepInPracticallyEverySample) {
+  Scenario s = PaperScenario();
+  s.integrator.method = OdeIntegrator::Method::kRungeKutta23;
+  const TwinSimulation twin(s);
+  VehicleLoop loop(twin.vehicle(), twin.autopilot(), s, {}, {});
+  for (std::size_t k = 0; k < s.SampleCount(); ++k) {
+    const double t = static_cast<double>(k) * s.sample_time_s;
+    loop.Step(t, s.maneuver.At(t));
+  }
+  const auto stats = loop.integrator().statistics();
+  EXPECT_EQ(stats.restarts, static_cast<long>(s.SampleCount()));
+  EXPECT_LE(stats.steps, stats.restarts + stats.restarts / 100);
+  RecordProperty("steps_per_sample", std::to_string(static_cast<double>(stats.steps) /
+                                                    static_cast<double>(stats.restarts)));
+  RecordProperty("error_test_failures", std::to_string(stats.error_test_failures));
 }
 
 }  // namespace

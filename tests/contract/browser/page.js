@@ -174,6 +174,10 @@ async function walk(t, browser, S) {
   await page.select('[data-pointer="/scenario/noise/variables/0/variable"]', 'pitch');
   await page.waitForSelector('[data-pointer="/scenario/noise/variables/0/amplitude_deg"]');
   assert.equal(await page.$eval('[data-pointer="/scenario/noise/variables/0/amplitude_deg"]', (el) => el.value), '0.224');
+  // The default integrator finishes such a study in about a second: a slow one (CVODE BDF at
+  // 1e-12) keeps it running until the page cancels it.
+  await setField(page, '/scenario/integrator/method', 'bdf');
+  await setField(page, '/scenario/integrator/relative_tolerance', 1e-12);
   await page.select('#campaign-kind', 'noise_study');
   await setField(page, '/noise_study/seeds', 500);
   await page.click('#campaign-submit');
@@ -188,6 +192,7 @@ async function walk(t, browser, S) {
   const campaign = await json(S.base, `/v1/campaigns/${campaignId}`);
   assert.equal(campaign.state, 'cancelled');
   assert.ok(campaign.progress.runs_done < campaign.progress.runs_total);
+  await setField(page, '/scenario/integrator/method', 'rk3_fixed');
 
   // A second run (a rudder jam), then the two side by side.
   watch.step = 'compare';
