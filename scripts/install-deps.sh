@@ -3,13 +3,16 @@
 # Idempotent: packages already present are left as they are. Needs root (or sudo).
 # Usage: scripts/install-deps.sh               what scripts/test.sh and scripts/serve.sh need
 #        scripts/install-deps.sh --container   also the container tools tests/container/ uses
+#        scripts/install-deps.sh --bench       also the HTTP load tools bench/http_throughput.py uses
 set -euo pipefail
 
 container=0
+bench=0
 for arg in "$@"; do
   case "$arg" in
     --container) container=1 ;;
-    *) echo "install-deps: unknown option $arg (only --container)" >&2; exit 2 ;;
+    --bench) bench=1 ;;
+    *) echo "install-deps: unknown option $arg (only --container, --bench)" >&2; exit 2 ;;
   esac
 done
 
@@ -40,6 +43,12 @@ if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi
 # base image when no registry is reachable, podman-compose for docker/compose.yaml.
 if ((container)); then
   packages+=(podman runc netavark iptables debootstrap podman-compose)
+fi
+# The server throughput bench (bench/http_throughput.py) and the load test (tests/load/): wrk
+# drives the load, nginx (its light build; the bench runs it on its own config, no service) is
+# the static-file rate the server is compared with. No CTest test needs them.
+if ((bench)); then
+  packages+=(wrk nginx-light)
 fi
 
 missing=()
