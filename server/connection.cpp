@@ -2,6 +2,7 @@
 
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -98,15 +99,44 @@ ssize_t ConnectionStream::read(char* ptr, size_t size) {
 }
 
 ssize_t ConnectionStream::write(const char* ptr, size_t size) {
+  if (hold_head_) {
+    hold_head_ = false;
+    held_.assign(ptr, size);
+    held_offset_ = 0;
+    return static_cast<ssize_t>(size);
+  }
   for (;;) {
-    const ssize_t n = ::send(c_.fd, ptr, size, MSG_NOSIGNAL | MSG_DONTWAIT);
-    if (n >= 0) return n;
+    ssize_t n = 0;
+    const std::size_t held = held_.size() - held_offset_;
+    if (held > 0) {
+      iovec parts[2] = {{held_.data() + held_offset_, held}, {const_cast<char*>(ptr), size}};
+      msghdr message{};
+      message.msg_iov = parts;
+      message.msg_iovlen = 2;
+      n = ::sendmsg(c_.fd, &message, MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (n >= 0) {
+        const std::size_t of_head = std::min(held, static_cast<std::size_t>(n));
+        held_offset_ += of_head;
+        if (held_offset_ < held_.size()) continue;  // part of the head went: send the rest
+        held_.clear();
+        held_offset_ = 0;
+        return n - static_cast<ssize_t>(of_head);  // bytes of `ptr` sent (0 is fine: called again)
+      }
+    } else {
+      n = ::send(c_.fd, ptr, size, MSG_NOSIGNAL | MSG_DONTWAIT);
+      if (n >= 0) return n;
+    }
     if (errno == EINTR) continue;
     if (errno != EAGAIN && errno != EWOULDBLOCK) return -1;
     if (!WaitFor(c_.fd, POLLOUT, SteadyClock::now() + SecondsToDuration(limits_.write_timeout_s))) {
       return -1;
     }
   }
+}
+
+bool ConnectionStream::Flush() {
+  // With nothing after it, write sends what is left of the head.
+  return held_.empty() || write(nullptr, 0) >= 0;
 }
 
 void ConnectionStream::get_remote_ip_and_port(std::string& ip, int& port) const {

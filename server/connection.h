@@ -76,7 +76,8 @@ class ConnectionStream final : public httplib::Stream {
   /// From the buffer, else from the socket within the read and body-rate deadlines; -1 when a
   /// deadline passes (BodyTooSlow tells which) or the socket fails, 0 at end of stream.
   ssize_t read(char* ptr, size_t size) override;
-  /// Waits up to write_timeout_s each time the socket's send buffer is full.
+  /// Waits up to write_timeout_s each time the socket's send buffer is full. After CoalesceHead,
+  /// the next write (the response head) is held and goes out with the one after it (the body).
   ssize_t write(const char* ptr, size_t size) override;
   void get_remote_ip_and_port(std::string& ip, int& port) const override;
   void get_local_ip_and_port(std::string& ip, int& port) const override;
@@ -91,6 +92,14 @@ class ConnectionStream final : public httplib::Stream {
   bool BodyComplete() const;
   /// Whether a read failed because the body came slower than min_body_rate_bytes_s.
   bool BodyTooSlow() const { return body_too_slow_; }
+  /// For an answer whose body is in memory (called once its headers are final): httplib writes
+  /// the head and the body in two writes, which with TCP_NODELAY are two segments and two
+  /// wake-ups of the client; the head is held and sent with the body in one sendmsg instead.
+  /// Streamed answers are not held, so their head leaves before the first chunk is ready.
+  void CoalesceHead() { hold_head_ = true; }
+  /// Sends a held head that no body followed (a HEAD request, an empty body); false when the
+  /// socket fails or write_timeout_s passes.
+  bool Flush();
 
  private:
   Connection& c_;
@@ -102,6 +111,9 @@ class ConnectionStream final : public httplib::Stream {
   std::uint64_t body_read_ = 0;
   SteadyClock::time_point body_start_;
   bool body_too_slow_ = false;
+  bool hold_head_ = false;
+  std::string held_;  ///< The held head, from held_offset_ on not yet sent.
+  std::size_t held_offset_ = 0;
 };
 
 /// The stream the calling worker thread is serving, or null (the routes' post-routing and error

@@ -410,11 +410,12 @@ ConnectionFront::Outcome ConnectionFront::Serve(Connection& c) {
   }
   const bool last = stopping || ++c.served >= limits_.max_requests_per_connection;
   bool client_closes = false;
-  const bool ok =
-      server_.process_request(stream, last, client_closes, [&stream](httplib::Request& request) {
-        OfferNoBrotli(request);
-        stream.BeginBody(request);
-      });
+  const bool ok = server_.process_request(stream, last, client_closes,
+                                          [&stream](httplib::Request& request) {
+                                            OfferNoBrotli(request);
+                                            stream.BeginBody(request);
+                                          }) &&
+                  stream.Flush();
   const char* reason = stream.BodyTooSlow()     ? "body_too_slow"
                        : !stream.BodyComplete() ? "early_answer"
                                                 : nullptr;

@@ -23,10 +23,12 @@ std::string FormatTime(std::chrono::system_clock::time_point t) {
 void LogEvent(const std::string& event, nlohmann::json fields) {
   nlohmann::json line = {{"ts", FormatTime(std::chrono::system_clock::now())}, {"event", event}};
   line.update(fields);
-  const std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  text += '\n';
   static std::mutex mutex;
   std::lock_guard<std::mutex> lock(mutex);
-  std::cerr << text << '\n' << std::flush;
+  // One write per line: std::cerr is unit-buffered, so `<< text << '\n'` would be two.
+  std::cerr.write(text.data(), static_cast<std::streamsize>(text.size()));
 }
 
 }  // namespace subfdc::server

@@ -1,7 +1,7 @@
 // The handlers every request passes: CORS preflight, problem+json for errors that have no body
 // yet (404, 405 with Allow, 413 from the body limit, 408 for a body slower than its minimum
 // rate), exceptions -> 500, Connection: close on every answer given before its body was read,
-// and one log line plus metrics per request.
+// an answer in memory sent in one piece, and one log line plus metrics per request.
 
 #include <chrono>
 #include <regex>
@@ -142,12 +142,15 @@ void RegisterRoutes(httplib::Server& server, App& app) {
   // that body to be parsed as the next request: the connection front closes the connection after
   // it, and the answer says so.
   server.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
-    const ConnectionStream* stream = ActiveStream();
-    if (stream && !stream->BodyComplete()) {
+    ConnectionStream* stream = ActiveStream();
+    if (!stream) return;
+    if (!stream->BodyComplete()) {
       res.headers.erase("Keep-Alive");
       res.headers.erase("Connection");
       res.set_header("Connection", "close");
     }
+    // An answer in memory leaves in one send, head and body together.
+    if (!res.body.empty()) stream->CoalesceHead();
   });
   server.set_exception_handler(
       [](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
