@@ -117,6 +117,45 @@ TEST_F(StreamTest, ABodyOverTheLimitIsNotRead) {
   EXPECT_FALSE(s.BodyComplete());
 }
 
+// Bytes waiting on the peer's end of the socket pair, without blocking.
+std::string Pending(int fd) {
+  char chunk[256];
+  const ssize_t n = recv(fd, chunk, sizeof chunk, MSG_DONTWAIT);
+  return n > 0 ? std::string(chunk, static_cast<std::size_t>(n)) : std::string();
+}
+
+TEST_F(StreamTest, AHeldHeadLeavesWithItsBodyOrAtFlush) {
+  ConnectionStream s(c_, limits_, SteadyClock::now());
+  s.CoalesceHead();
+  EXPECT_EQ(s.write("HEAD\r\n", 6), 6);
+  EXPECT_EQ(Pending(fds_[1]), "");  // held
+  EXPECT_EQ(s.write("body", 4), 4);
+  EXPECT_EQ(Pending(fds_[1]), "HEAD\r\nbody");  // one send: both in one read
+  EXPECT_EQ(s.write("more", 4), 4);             // later writes go out as they come
+  EXPECT_EQ(Pending(fds_[1]), "more");
+  EXPECT_TRUE(s.Flush());
+
+  ConnectionStream head_only(c_, limits_, SteadyClock::now());
+  head_only.CoalesceHead();
+  EXPECT_EQ(head_only.write("204\r\n", 5), 5);
+  EXPECT_EQ(Pending(fds_[1]), "");
+  EXPECT_TRUE(head_only.Flush());
+  EXPECT_EQ(Pending(fds_[1]), "204\r\n");
+
+  ConnectionStream streamed(c_, limits_, SteadyClock::now());  // never held
+  EXPECT_EQ(streamed.write("HTTP", 4), 4);
+  EXPECT_EQ(Pending(fds_[1]), "HTTP");
+}
+
+TEST_F(StreamTest, AHeldHeadToAClosedPeerFailsAtFlush) {
+  ConnectionStream s(c_, limits_, SteadyClock::now());
+  s.CoalesceHead();
+  EXPECT_EQ(s.write("HEAD", 4), 4);
+  close(fds_[1]);
+  fds_[1] = -1;
+  EXPECT_FALSE(s.Flush());
+}
+
 TEST_F(StreamTest, ABodySlowerThanTheMinimumRateFailsAtItsDeadline) {
   // 10 bytes at once, then nothing: the next byte is due 0.05 s + 10 B / 1000 B/s after the
   // headers.
