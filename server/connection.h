@@ -12,6 +12,7 @@
 #include <httplib.h>
 // clang-format on
 
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -39,7 +40,8 @@ struct ConnectionLimits {
 };
 
 /// A client connection. The front owns it; while a worker serves a request (kBusy) only that
-/// worker touches it.
+/// worker touches it. A worker that keeps the connection alive hands it back by storing kWaiting
+/// (after every other field it wrote), so `state` is atomic: the front reads it while sweeping.
 struct Connection {
   enum class State { kWaiting, kBusy, kLingering };
 
@@ -49,12 +51,12 @@ struct Connection {
   /// Bytes read from the socket and not yet consumed by httplib, from `offset` on.
   std::string buffer;
   std::size_t offset = 0;
-  State state = State::kWaiting;
+  std::atomic<State> state{State::kWaiting};
   SteadyClock::time_point opened;    ///< Accepted (eviction prefers the oldest).
   SteadyClock::time_point deadline;  ///< Of the current state (headers, idle, lingering).
   bool kept_alive = false;           ///< Served a request before: idle until the first byte.
   bool request_started = false;      ///< A byte of the current request arrived.
-  bool watched = false;              ///< In the front's epoll set.
+  bool watched = false;              ///< In the front's epoll set (armed or not).
   std::size_t served = 0;            ///< Requests answered on it.
 
   /// Length of the unconsumed request head (request line, headers, blank line), or nullopt

@@ -249,9 +249,14 @@ void ConnectionFront::OnReadable(Connection& c) {
     for (int i = 0; i < 4; ++i) {
       const ssize_t n = ::recv(c.fd, chunk, sizeof chunk, MSG_DONTWAIT);
       if (n > 0 || (n < 0 && errno == EINTR)) continue;
-      if (n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK)) Close(c, nullptr);
+      if (n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK)) {
+        Close(c, nullptr);
+      } else {
+        Watch(c);
+      }
       return;
     }
+    Watch(c);
     return;
   }
   while (c.buffer.size() - c.offset <= kMaxHeadBytes) {
@@ -275,17 +280,23 @@ void ConnectionFront::OnReadable(Connection& c) {
                                  0));
     metrics_.CountConnectionClosed("header_too_large");
     StartLinger(c);
-  } else if (c.buffer.size() > c.offset && !c.request_started) {
-    c.request_started = true;
-    // A kept-alive connection was idle until now; its request head has the whole deadline.
-    if (c.kept_alive)
-      c.deadline = SteadyClock::now() + SecondsToDuration(limits_.connection.header_timeout_s);
+  } else {
+    if (c.buffer.size() > c.offset && !c.request_started) {
+      c.request_started = true;
+      // A kept-alive connection was idle until now; its request head has the whole deadline.
+      if (c.kept_alive)
+        c.deadline = SteadyClock::now() + SecondsToDuration(limits_.connection.header_timeout_s);
+    }
+    Watch(c);  // the rest of the head
   }
 }
 
 void ConnectionFront::Dispatch(Connection& c) {
-  Unwatch(c);
-  c.state = Connection::State::kBusy;
+  c.state = Connection::State::kBusy;  // its readiness event disarmed it
+  Queue(c);
+}
+
+void ConnectionFront::Queue(Connection& c) {
   const bool probe = IsProbe(c);
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -304,25 +315,12 @@ void ConnectionFront::TakeBack() {
     std::lock_guard<std::mutex> lock(mutex_);
     finished.swap(finished_);
   }
-  const auto now = SteadyClock::now();
   for (auto [c, outcome] : finished) {
-    c->Compact();
     c->state = Connection::State::kWaiting;
     if (outcome == Outcome::kClose) {
       Close(*c, nullptr);
-    } else if (outcome == Outcome::kLinger) {
-      StartLinger(*c);
     } else {
-      c->kept_alive = true;
-      c->request_started = !c->buffer.empty();  // the next request arrived with this one
-      c->deadline =
-          now + SecondsToDuration(c->request_started ? limits_.connection.header_timeout_s
-                                                     : limits_.connection.keep_alive_timeout_s);
-      if (c->HeadLength()) {
-        Dispatch(*c);
-      } else {
-        Watch(*c);
-      }
+      StartLinger(*c);
     }
   }
 }
@@ -370,17 +368,23 @@ void ConnectionFront::Close(Connection& c, const char* reason) {
 }
 
 void ConnectionFront::Watch(Connection& c) {
-  if (c.watched) return;
+  if (c.watched) {
+    Rearm(c.fd);
+    return;
+  }
   epoll_event ev{};
-  ev.events = EPOLLIN | EPOLLRDHUP;
+  ev.events = EPOLLIN | EPOLLRDHUP | EPOLLONESHOT;
   ev.data.fd = c.fd;
   c.watched = ::epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, c.fd, &ev) == 0;
 }
 
-void ConnectionFront::Unwatch(Connection& c) {
-  if (!c.watched) return;
-  ::epoll_ctl(epoll_fd_, EPOLL_CTL_DEL, c.fd, nullptr);
-  c.watched = false;
+void ConnectionFront::Rearm(int fd) {
+  epoll_event ev{};
+  ev.events = EPOLLIN | EPOLLRDHUP | EPOLLONESHOT;
+  ev.data.fd = fd;
+  // Fails harmlessly when the front closed the descriptor meanwhile; when the number was reused,
+  // it arms a connection that is armed already, or a busy one, whose event the front ignores.
+  ::epoll_ctl(epoll_fd_, EPOLL_CTL_MOD, fd, &ev);
 }
 
 void ConnectionFront::Work(bool probes_only) {
@@ -426,6 +430,23 @@ ConnectionFront::Outcome ConnectionFront::Serve(Connection& c) {
 }
 
 void ConnectionFront::Finish(Connection* c, Outcome outcome) {
+  c->Compact();
+  if (outcome == Outcome::kKeepAlive) {
+    c->kept_alive = true;
+    c->request_started = !c->buffer.empty();  // the next request arrived with this one
+    c->deadline = SteadyClock::now() +
+                  SecondsToDuration(c->request_started ? limits_.connection.header_timeout_s
+                                                       : limits_.connection.keep_alive_timeout_s);
+    if (c->HeadLength()) {
+      Queue(*c);  // still busy
+      return;
+    }
+    const int fd = c->fd;
+    c->state = Connection::State::kWaiting;
+    // From here the front may close (evict) the connection: only its descriptor number is used.
+    Rearm(fd);
+    return;
+  }
   {
     std::lock_guard<std::mutex> lock(mutex_);
     finished_.emplace_back(c, outcome);

@@ -6,6 +6,12 @@
 // connection then comes back to the front to wait for its next request. GET /healthz, /readyz and
 // /metrics have a thread of their own, so the probes answer while every worker is busy.
 //
+// Every connection is in the epoll set with EPOLLONESHOT: one readiness event disarms it, so a
+// connection being served raises none, and a worker that keeps a connection alive re-arms it
+// itself (one epoll_ctl) instead of handing it back through the front's queue, which cost a
+// wake-up of the front and two epoll_ctl calls per request. Closing and lingering stay with the
+// front, which owns the connection table.
+//
 // Limits (docs/api.md, "Connections"): max_connections in all and max_connections_per_client per
 // remote address. A connection beyond either takes the place of the oldest one of the same
 // address (or, for the total, of the address holding the most) that is waiting for a request; only
@@ -87,7 +93,8 @@ class ConnectionFront {
   void StartLinger(Connection& c);
   void Close(Connection& c, const char* reason);
   void Watch(Connection& c);
-  void Unwatch(Connection& c);
+  void Rearm(int fd);
+  void Queue(Connection& c);
   void Wake();
   void Work(bool probes_only);
   Outcome Serve(Connection& c);
