@@ -1,8 +1,10 @@
 #include "server/log.h"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <ctime>
-#include <iostream>
 #include <mutex>
 
 namespace subfdc::server {
@@ -20,15 +22,46 @@ std::string FormatTime(std::chrono::system_clock::time_point t) {
   return text;
 }
 
+namespace {
+
+// Writes all of `text` to stderr (a failed write drops the rest, as std::cerr would).
+void WriteAll(const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(STDERR_FILENO, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+}  // namespace
+
 void LogEvent(const std::string& event, nlohmann::json fields) {
   nlohmann::json line = {{"ts", FormatTime(std::chrono::system_clock::now())}, {"event", event}};
   line.update(fields);
   std::string text = line.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   text += '\n';
+  // Group commit: a line is appended whole under the lock, and the one thread writing takes
+  // every line appended meanwhile with its next write, outside the lock. Under load one write
+  // carries many lines and no thread waits for another's write to take its turn; alone, a line
+  // is written before LogEvent returns, as before.
   static std::mutex mutex;
-  std::lock_guard<std::mutex> lock(mutex);
-  // One write per line: std::cerr is unit-buffered, so `<< text << '\n'` would be two.
-  std::cerr.write(text.data(), static_cast<std::streamsize>(text.size()));
+  static std::string pending;
+  static bool writing = false;
+  std::unique_lock<std::mutex> lock(mutex);
+  pending += text;
+  if (writing) return;
+  writing = true;
+  std::string batch;
+  while (!pending.empty()) {
+    batch.swap(pending);
+    lock.unlock();
+    WriteAll(batch);
+    batch.clear();
+    lock.lock();
+  }
+  writing = false;
 }
 
 }  // namespace subfdc::server

@@ -1,6 +1,6 @@
 #pragma once
 // Structured logs: one JSON object per line on stderr, for every request and every job state
-// change. Lines from different threads never interleave.
+// change. Lines from different threads never interleave, and keep the order they were logged in.
 
 #include <chrono>
 #include <nlohmann/json.hpp>

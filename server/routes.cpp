@@ -18,7 +18,8 @@ namespace {
 
 struct Route {
   std::regex pattern;
-  std::string name;  ///< The OpenAPI path.
+  std::string prefix;  ///< The pattern's literal start: a path without it cannot match.
+  std::string name;    ///< The OpenAPI path.
   std::string allow;
 };
 
@@ -53,16 +54,21 @@ const std::vector<Route>& Routes() {
         {"/v1/monitor", "/v1/monitor", "POST"},
     };
     std::vector<Route> out;
-    for (const auto& [pattern, name, allow] : table)
-      out.push_back({std::regex(pattern), name, allow});
+    for (const auto& [pattern, name, allow] : table) {
+      const std::string text = pattern;
+      out.push_back({std::regex(text), text.substr(0, text.find_first_of("[\\")), name, allow});
+    }
     return out;
   }();
   return routes;
 }
 
+// Every request's log line and metrics name its route: the prefix test leaves the regex to the
+// two or three routes that can match.
 const Route* FindRoute(const std::string& path) {
   for (const auto& r : Routes()) {
-    if (std::regex_match(path, r.pattern)) return &r;
+    if (path.compare(0, r.prefix.size(), r.prefix) == 0 && std::regex_match(path, r.pattern))
+      return &r;
   }
   return nullptr;
 }
