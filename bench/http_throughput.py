@@ -3,7 +3,8 @@
 
 Starts nginx on its own configuration (a temporary prefix, a free loopback port, no root needed)
 serving one small static file, and subfdc-server on a free loopback port with a data directory of
-its own; posts one run to the server and waits for it to succeed, so /v1/runs/{id} exists. Then,
+its own; posts one run to the server (--runs: more) and waits for each to succeed, so
+/v1/runs/{id} exists (the first) and GET /v1/runs lists them. Then,
 per repetition, wrk holds CONNECTIONS keep-alive connections with THREADS threads for DURATION
 seconds on each target in turn: nginx's file, GET /healthz, GET /v1/runs/{id}, GET /v1/runs.
 Prints each repetition, then the medians over the repetitions: requests/s, wrk's p50/p99/max
@@ -18,7 +19,7 @@ Debian's default configuration has them; the file is the body /healthz answers
 Needs wrk and nginx (scripts/install-deps.sh --bench).
 usage: bench/http_throughput.py [--server build/bin/subfdc-server] [--repetitions 5]
        [--duration 10] [--connections 256] [--threads 2] [--targets nginx,healthz,run,runs]
-       [-- extra server options]
+       [--runs 1] [-- extra server options]
 """
 import argparse
 import json
@@ -157,6 +158,7 @@ def main():
     ap.add_argument("--connections", type=int, default=256)
     ap.add_argument("--threads", type=int, default=2, help="wrk threads")
     ap.add_argument("--targets", default="nginx,healthz,run,runs")
+    ap.add_argument("--runs", type=int, default=1, help="runs posted before the load")
     ap.add_argument("server_args", nargs="*", help="extra subfdc-server options (after --)")
     a = ap.parse_args()
     for tool in (a.nginx, a.wrk, a.server):
@@ -173,6 +175,8 @@ def main():
         server, port = start_server(a.server, data_dir, a.server_args)
         procs.append(server)
         run = submit_run(port)
+        for _ in range(a.runs - 1):  # more entries for GET /v1/runs to list
+            submit_run(port)
         base = f"http://127.0.0.1:{port}"
         urls = {"nginx": f"http://127.0.0.1:{nginx_port}/status.json",
                 "healthz": base + "/healthz", "run": base + run, "runs": base + "/v1/runs"}
@@ -183,7 +187,8 @@ def main():
             if t not in urls:
                 sys.exit(f"http_throughput: unknown target {t} (nginx, healthz, run, runs)")
         print(f"wrk -t{a.threads} -c{a.connections} -d{a.duration}s, {a.repetitions} "
-              f"repetitions; server options: {' '.join(a.server_args) or '(defaults)'}")
+              f"repetitions, {a.runs} run(s) posted; server options: "
+              f"{' '.join(a.server_args) or '(defaults)'}")
         print("body bytes: " + ", ".join(f"{names[t]} {body_bytes(urls[t])}" for t in targets))
         results = {t: [] for t in targets}
         ratios = {t: [] for t in targets}
