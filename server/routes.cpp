@@ -1,7 +1,7 @@
 // The handlers every request passes: CORS preflight, problem+json for errors that have no body
 // yet (404, 405 with Allow, 413 from the body limit, 408 for a body slower than its minimum
 // rate), exceptions -> 500, Connection: close on every answer given before its body was read,
-// and one log line plus metrics per request.
+// an answer in memory sent in one piece, and one log line plus metrics per request.
 
 #include <chrono>
 #include <regex>
@@ -18,7 +18,8 @@ namespace {
 
 struct Route {
   std::regex pattern;
-  std::string name;  ///< The OpenAPI path.
+  std::string prefix;  ///< The pattern's literal start: a path without it cannot match.
+  std::string name;    ///< The OpenAPI path.
   std::string allow;
 };
 
@@ -53,16 +54,21 @@ const std::vector<Route>& Routes() {
         {"/v1/monitor", "/v1/monitor", "POST"},
     };
     std::vector<Route> out;
-    for (const auto& [pattern, name, allow] : table)
-      out.push_back({std::regex(pattern), name, allow});
+    for (const auto& [pattern, name, allow] : table) {
+      const std::string text = pattern;
+      out.push_back({std::regex(text), text.substr(0, text.find_first_of("[\\")), name, allow});
+    }
     return out;
   }();
   return routes;
 }
 
+// Every request's log line and metrics name its route: the prefix test leaves the regex to the
+// two or three routes that can match.
 const Route* FindRoute(const std::string& path) {
   for (const auto& r : Routes()) {
-    if (std::regex_match(path, r.pattern)) return &r;
+    if (path.compare(0, r.prefix.size(), r.prefix) == 0 && std::regex_match(path, r.pattern))
+      return &r;
   }
   return nullptr;
 }
@@ -142,12 +148,15 @@ void RegisterRoutes(httplib::Server& server, App& app) {
   // that body to be parsed as the next request: the connection front closes the connection after
   // it, and the answer says so.
   server.set_post_routing_handler([](const httplib::Request&, httplib::Response& res) {
-    const ConnectionStream* stream = ActiveStream();
-    if (stream && !stream->BodyComplete()) {
+    ConnectionStream* stream = ActiveStream();
+    if (!stream) return;
+    if (!stream->BodyComplete()) {
       res.headers.erase("Keep-Alive");
       res.headers.erase("Connection");
       res.set_header("Connection", "close");
     }
+    // An answer in memory leaves in one send, head and body together.
+    if (!res.body.empty()) stream->CoalesceHead();
   });
   server.set_exception_handler(
       [](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
