@@ -1,5 +1,6 @@
-# render: offscreen figures (OSMesa + FreeType) written as PNG (libpng). Depends on neither sim/
-# nor detect/: it draws plain figure-input structs. Sources are every .cpp in this folder.
+# render: offscreen figures (OSMesa + FreeType) written as PNG (libpng); Boost.Geometry simplifies
+# dense polylines. Depends on neither sim/ nor detect/: it draws plain figure-input structs.
+# Sources are every .cpp in this folder.
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(Freetype REQUIRED)
 find_package(PNG REQUIRED)
@@ -12,4 +13,4 @@ add_library(subfdc_render STATIC ${RENDER_SOURCES})
 target_compile_definitions(subfdc_render PRIVATE GL_GLEXT_PROTOTYPES=1)
 target_include_directories(subfdc_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(subfdc_render
-  PRIVATE PkgConfig::OSMESA Freetype::Freetype PNG::PNG subfdc_warnings)
+  PRIVATE PkgConfig::OSMESA Freetype::Freetype PNG::PNG Boost::headers subfdc_warnings)

@@ -1,6 +1,8 @@
 #include "render/canvas.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 namespace subfdc::render {
@@ -183,8 +185,118 @@ void Canvas::Line(Vec2 a, Vec2 b, double width_px, Color c, Dash dash) {
   Polyline({a, b}, width_px, c, dash);
 }
 
+namespace {
+
+// Twice the signed area: positive for one orientation, negative for the other.
+double SignedArea2(const std::vector<Vec2>& polygon) {
+  double a = 0.0;
+  for (std::size_t i = 0; i < polygon.size(); ++i) {
+    const Vec2& p = polygon[i];
+    const Vec2& q = polygon[(i + 1) % polygon.size()];
+    a += p.x * q.y - q.x * p.y;
+  }
+  return a;
+}
+
+// `polygon` in the orientation of positive area (`positive`) or the other.
+std::vector<Vec2> Oriented(std::vector<Vec2> polygon, bool positive) {
+  if ((SignedArea2(polygon) > 0) != positive) std::reverse(polygon.begin(), polygon.end());
+  return polygon;
+}
+
+std::vector<Vec2> RegularPolygon(double radius, int n) {
+  std::vector<Vec2> p;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * std::numbers::pi * i / n;
+    p.push_back({radius * std::cos(a), radius * std::sin(a)});
+  }
+  return p;
+}
+
+// The rectangle of a segment from a to b, `width` wide.
+std::vector<Vec2> SegmentOutline(Vec2 a, Vec2 b, double width) {
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  const double nx = -(b.y - a.y) / len * width / 2, ny = (b.x - a.x) / len * width / 2;
+  return Oriented(
+      {{a.x + nx, a.y + ny}, {b.x + nx, b.y + ny}, {b.x - nx, b.y - ny}, {a.x - nx, a.y - ny}},
+      true);
+}
+
+// The outline of a marker around (0, 0) for Font::Shape, with the triangle drawing's geometry:
+// the same corners, line widths and round corners of open shapes, circles as 48-gons (their
+// coverage is exact, so more sides cost nothing per figure).
+std::vector<std::vector<Vec2>> MarkerContours(MarkerShape shape, double size_px, bool filled,
+                                              double line_px) {
+  const double r = size_px / 2;
+  std::vector<Vec2> outline;
+  switch (shape) {
+    case MarkerShape::kCircle:
+      if (filled) return {RegularPolygon(r, 48)};
+      return {Oriented(RegularPolygon(r, 48), true),
+              Oriented(RegularPolygon(std::max(0.0, r - line_px), 48), false)};
+    case MarkerShape::kSquare: {
+      const double h = r * 0.85;
+      outline = {{-h, -h}, {h, -h}, {h, h}, {-h, h}};
+      break;
+    }
+    case MarkerShape::kTriangle:
+      outline = {{0, -r}, {r * 0.866, r * 0.5}, {-r * 0.866, r * 0.5}};
+      break;
+    case MarkerShape::kDiamond:
+      outline = {{0, -r}, {r * 0.8, 0}, {0, r}, {-r * 0.8, 0}};
+      break;
+    case MarkerShape::kCross: {
+      const double h = r * 0.75;
+      return {SegmentOutline({-h, -h}, {h, h}, line_px), SegmentOutline({-h, h}, {h, -h}, line_px)};
+    }
+    case MarkerShape::kPlus:
+      return {SegmentOutline({-r, 0}, {r, 0}, line_px), SegmentOutline({0, -r}, {0, r}, line_px)};
+  }
+  if (filled) return {outline};
+  std::vector<std::vector<Vec2>> contours;
+  for (std::size_t i = 0; i < outline.size(); ++i) {
+    const Vec2 a = outline[i], b = outline[(i + 1) % outline.size()];
+    contours.push_back(SegmentOutline(a, b, line_px));
+    std::vector<Vec2> corner = RegularPolygon(line_px / 2, 16);
+    for (Vec2& v : corner) v = {v.x + b.x, v.y + b.y};
+    contours.push_back(Oriented(corner, true));
+  }
+  return contours;
+}
+
+}  // namespace
+
+void Canvas::TexturedQuad(Vec2 top_left, const AtlasGlyph& g, Color k) {
+  if (g.width <= 0 || g.height <= 0) return;
+  BeginBatch(true);
+  const float x0 = static_cast<float>(top_left.x), y0 = static_cast<float>(top_left.y);
+  const float x1 = x0 + static_cast<float>(g.width), y1 = y0 + static_cast<float>(g.height);
+  const float u0 = static_cast<float>(g.atlas_x), v0 = static_cast<float>(g.atlas_y);
+  const float u1 = u0 + static_cast<float>(g.width), v1 = v0 + static_cast<float>(g.height);
+  const float corners[4][4] = {
+      {x0, y0, u0, v0}, {x1, y0, u1, v0}, {x1, y1, u1, v1}, {x0, y1, u0, v1}};
+  for (int idx : {0, 1, 2, 0, 2, 3}) {
+    const float* c = corners[idx];
+    vertices_.push_back({c[0], c[1], c[2], c[3], k.r, k.g, k.b, k.a});
+  }
+  batches_.back().count += 6;
+}
+
+void Canvas::MarkerSprite(Vec2 p, MarkerShape shape, double size_px, Color c, bool filled,
+                          double line_px) {
+  char key[96];
+  std::snprintf(key, sizeof key, "marker %d %d %.4f %.4f", static_cast<int>(shape), filled ? 1 : 0,
+                size_px, filled ? 0.0 : line_px);
+  const AtlasGlyph& g = font_.Shape(key, MarkerContours(shape, size_px, filled, line_px));
+  TexturedQuad({std::floor(p.x) + g.bearing_x, std::floor(p.y) + g.bearing_y}, g, c);
+}
+
 void Canvas::Marker(Vec2 p, MarkerShape shape, double size_px, Color c, bool filled,
                     double line_px) {
+  if (marker_sprites_) {
+    MarkerSprite(p, shape, size_px, c, filled, line_px);
+    return;
+  }
   const double r = size_px / 2;
   std::vector<Vec2> outline;
   switch (shape) {

@@ -56,7 +56,13 @@ struct Batch {
 /// testable without GL. Coordinates are image pixels, y down.
 class Canvas {
  public:
-  explicit Canvas(Font& font) : font_(font) {}
+  /// `marker_sprites`: markers become one textured quad each, their shape rasterized once per
+  /// figure into the font's atlas (Font::Shape) and placed with its centre at the centre of the
+  /// pixel that holds the requested centre; otherwise each marker is triangles where it falls.
+  /// A sprite costs two triangles where a circle costs 14 to 28, which is what llvmpipe's time
+  /// follows in a figure of thousands of markers.
+  explicit Canvas(Font& font, bool marker_sprites = false)
+      : font_(font), marker_sprites_(marker_sprites) {}
 
   /// Clips everything drawn afterwards to `clip` (whole pixels), or nothing with std::nullopt.
   void SetClip(std::optional<Rect> clip) { clip_ = clip; }
@@ -83,8 +89,12 @@ class Canvas {
   void Segment(Vec2 a, Vec2 b, double width, Color color);
   void SolidPolyline(const std::vector<Vec2>& points, double width, Color c);
   void BeginBatch(bool textured);
+  void MarkerSprite(Vec2 p, MarkerShape shape, double size_px, Color c, bool filled,
+                    double line_px);
+  void TexturedQuad(Vec2 top_left, const AtlasGlyph& g, Color k);
 
   Font& font_;
+  bool marker_sprites_ = false;
   std::optional<Rect> clip_;
   std::vector<Vertex> vertices_;
   std::vector<Batch> batches_;

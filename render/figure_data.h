@@ -23,6 +23,11 @@ struct RenderOptions {
   int width_px = 1200;
   int height_px = 800;
   double pixel_density = 1.0;
+  /// Thin dense data to the pixel grid before drawing (render/thinning.h): polylines to the
+  /// extremes of each pixel column within a quarter pixel, markers to one per occupied pixel,
+  /// each drawn as a sprite of the glyph atlas (Canvas). false draws every sample where it falls
+  /// and markers as triangles, as the figures did before; benchmarks compare both.
+  bool thin_to_pixels = true;
 };
 
 /// A position in the vehicle's local frame: x north, y east, depth down (a right-handed NED frame).

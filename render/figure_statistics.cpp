@@ -4,6 +4,7 @@
 
 #include "render/figures.h"
 #include "render/render_error.h"
+#include "render/thinning.h"
 
 namespace subfdc::render {
 namespace {
@@ -129,14 +130,15 @@ void DrawStatistics(Canvas& canvas, const FigureLayout& layout, const Statistics
     if (threshold.size() == 1)
       threshold = {{p.plot.x, threshold[0].y}, {p.plot.right(), threshold[0].y}};
     if (!shared || i == 0) {
-      canvas.Polyline(threshold, 1.5 * s, shared ? palette::kFrame : palette::Series(i),
+      canvas.Polyline(layout.thin ? ThinForDrawing(threshold) : threshold, 1.5 * s,
+                      shared ? palette::kFrame : palette::Series(i),
                       {kThresholdDash.on_px * s, kThresholdDash.off_px * s});
     }
-    canvas.Polyline(stat, 2.0 * s, palette::Series(i));
+    canvas.Polyline(layout.thin ? ThinForDrawing(stat) : stat, 2.0 * s, palette::Series(i));
     // Block markers only while they stay apart.
     if (g.block_end_t_s.size() == 1 ||
         p.plot.w / static_cast<double>(g.block_end_t_s.size()) > 7 * s) {
-      for (const Vec2& v : stat)
+      for (const Vec2& v : layout.thin ? OnePerPixel(stat) : stat)
         canvas.Marker(v, MarkerShape::kCircle, 5 * s, palette::Series(i), true, 0);
     }
   }

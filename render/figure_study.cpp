@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "render/figures.h"
+#include "render/thinning.h"
 
 namespace subfdc::render {
 
@@ -38,10 +39,10 @@ void DrawStudy(Canvas& canvas, const FigureLayout& layout, const StudyFigureData
     for (std::size_t k = 0; k < series.n_obsv_minus_n_var.size(); ++k) {
       points.push_back(p.ToPixel(series.n_obsv_minus_n_var[k], series.detection_delay_s[k]));
     }
-    canvas.Polyline(points, 2.0 * s, palette::Series(i));
+    canvas.Polyline(layout.thin ? ThinForDrawing(points) : points, 2.0 * s, palette::Series(i));
     // Filled and open markers alternate so that coinciding series (equal delays at both alpha)
     // remain distinguishable.
-    for (const Vec2& v : points) {
+    for (const Vec2& v : layout.thin ? OnePerPixel(points) : points) {
       canvas.Marker(v, palette::SeriesMarker(i), 10 * s, palette::Series(i), i % 2 == 0, 1.5 * s);
     }
   }

@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "render/figures.h"
+#include "render/thinning.h"
 
 namespace subfdc::render {
 namespace {
@@ -82,12 +83,16 @@ void DrawSweep(Canvas& canvas, const FigureLayout& layout, const SweepFigureData
                          SweepOutcome::kMisclassified, SweepOutcome::kMissed}) {
     const OutcomeStyle& style = StyleOf(o);
     canvas.SetClip(o == SweepOutcome::kMissed ? p.band : std::optional<Rect>(p.plot));
+    std::vector<Vec2> centres;
     for (const SweepRun& r : d.runs) {
       if (r.outcome != o) continue;
       const double x = p.XToPixel(r.fault_time_s);
       const double y =
           r.detection_delay_s ? p.YToPixel(*r.detection_delay_s) : p.band->y + p.band->h / 2;
-      canvas.Marker({x, y}, style.marker, 8 * s, style.color, style.filled, 1.2 * s);
+      centres.push_back({x, y});
+    }
+    for (const Vec2& c : layout.thin ? OnePerPixel(centres) : centres) {
+      canvas.Marker(c, style.marker, 8 * s, style.color, style.filled, 1.2 * s);
     }
   }
   canvas.SetClip(std::nullopt);

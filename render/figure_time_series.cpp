@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "render/figures.h"
+#include "render/thinning.h"
 
 namespace subfdc::render {
 namespace {
@@ -92,7 +93,7 @@ void DrawTimeSeries(Canvas& canvas, const FigureLayout& layout, const TimeSeries
       std::vector<Vec2> points(values.size());
       for (std::size_t k = 0; k < values.size(); ++k)
         points[k] = p.ToPixel(d.t_s[k], values[k] * c.scale);
-      canvas.Polyline(points, width * s, color);
+      canvas.Polyline(layout.thin ? ThinForDrawing(points) : points, width * s, color);
     }
   }
   canvas.SetClip(std::nullopt);

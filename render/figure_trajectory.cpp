@@ -4,6 +4,7 @@
 
 #include "render/figures.h"
 #include "render/render_error.h"
+#include "render/thinning.h"
 
 namespace subfdc::render {
 namespace {
@@ -68,6 +69,7 @@ TrajectoryLayout LayoutTrajectory(const Font& font, const TrajectoryFigureData& 
   l.frame.width_px = options.width_px;
   l.frame.height_px = options.height_px;
   l.frame.density = s;
+  l.frame.thin = options.thin_to_pixels;
   l.azimuth_deg = d.azimuth_deg;
   l.elevation_deg = d.elevation_deg;
 
@@ -246,7 +248,7 @@ void DrawTrajectory(Canvas& canvas, const TrajectoryLayout& l, const TrajectoryF
     std::vector<Vec2> points;
     points.reserve(path->size());
     for (const Point3& p : *path) points.push_back(l.ToPixel(p));
-    canvas.Polyline(points, width * s, color);
+    canvas.Polyline(l.frame.thin ? ThinForDrawing(points) : points, width * s, color);
   }
   if (d.fault_point) {
     canvas.Marker(l.ToPixel(*d.fault_point), MarkerShape::kCross, 14 * s, palette::kFault, false,

@@ -165,6 +165,7 @@ FigureLayout LayoutFigure2D(const Font& font, const RenderOptions& options,
   layout.width_px = options.width_px;
   layout.height_px = options.height_px;
   layout.density = s;
+  layout.thin = options.thin_to_pixels;
 
   double top = PlaceFigureTitle(font, type, spec.title, W, pad * 1.5, layout);
   const double legend_h =

@@ -60,6 +60,7 @@ struct FigureLayout {
   int width_px = 0;
   int height_px = 0;
   double density = 1.0;
+  bool thin = true;  // RenderOptions::thin_to_pixels
   std::vector<Panel> panels;
   std::vector<PlacedText> texts;
   std::vector<PlacedLegendEntry> legend;

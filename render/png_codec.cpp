@@ -44,7 +44,11 @@ void ReadBytes(png_structp png, png_bytep data, png_size_t length) {
 
 }  // namespace
 
-std::vector<std::uint8_t> EncodePng(const Image& image) {
+std::vector<std::uint8_t> EncodePng(const Image& image, const PngCompression& compression) {
+  if (compression.zlib_level < 0 || compression.zlib_level > 9) {
+    throw RenderError("PngCompression.zlib_level = " + std::to_string(compression.zlib_level) +
+                      ": must be 0 to 9");
+  }
   if (image.width <= 0 || image.height <= 0 ||
       image.rgba.size() != static_cast<std::size_t>(image.width) * image.height * 4) {
     throw RenderError("EncodePng: image of " + std::to_string(image.width) + "x" +
@@ -60,9 +64,9 @@ std::vector<std::uint8_t> EncodePng(const Image& image) {
     png_set_write_fn(png, &out, AppendBytes, NoFlush);
     png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    // Level 6 with adaptive filtering: figures are mostly flat colour and compress well; level 9
-    // costs about twice the time for a few per cent.
-    png_set_compression_level(png, 6);
+    png_set_compression_level(png, compression.zlib_level);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE,
+                   compression.adaptive_filter ? PNG_ALL_FILTERS : PNG_FILTER_NONE);
     png_write_info(png, info);
     png_set_filler(png, 0, PNG_FILLER_AFTER);  // the input rows carry alpha: strip it
     std::vector<png_bytep> rows(image.height);

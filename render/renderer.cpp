@@ -51,7 +51,7 @@ Image Renderer::Paint(const RenderOptions& options, Draw&& draw) {
                       std::to_string(painter_->max_renderbuffer_size()) + " px per side");
   }
   font_->ResetAtlas(kAtlasSizePx);
-  Canvas canvas(*font_);
+  Canvas canvas(*font_, options.thin_to_pixels);
   draw(canvas);
   CurrentContext current(*context_);
   return painter_->Paint(canvas, font_->atlas(), options.width_px, options.height_px,
@@ -106,6 +106,44 @@ Image Renderer::RenderTimeSeries(const TimeSeriesFigureData& data, const RenderO
     DrawFigureFrame(c, layout);
     DrawTimeSeries(c, layout, data);
   });
+}
+
+void Renderer::WarmUp(const RenderOptions& options) {
+  // A few points per figure reach every state the painter uses: flat and textured batches,
+  // clipped and unclipped, lines, joins, dashes, markers and text.
+  TrajectoryFigureData trajectory;
+  trajectory.basis = {{0, 0, 60}, {100, 20, 80}, {200, 80, 120}};
+  trajectory.real = {{0, 0, 60}, {100, 25, 85}, {190, 90, 130}};
+  trajectory.fault_point = trajectory.real[1];
+  trajectory.detection_point = trajectory.real[2];
+  RenderTrajectoryPng(trajectory, options);
+  StatisticsFigureData statistics;
+  statistics.groups = {{"a", "stern plane jam", {2, 4, 6}, {10, 12, 60}, {30, 30, 30}},
+                       {"b", "rudder jam", {2, 4, 6}, {11, 9, 14}, {30, 30, 30}}};
+  statistics.fault_time_s = 3;
+  statistics.detection_time_s = 6;
+  statistics.detected_class = "stern plane jam";
+  RenderStatisticsPng(statistics, options);
+  SweepFigureData sweep;
+  sweep.runs = {{1, 3.0, SweepOutcome::kCorrect},
+                {2, 4.0, SweepOutcome::kMisclassified},
+                {3, -1.0, SweepOutcome::kPremature},
+                {4, std::nullopt, SweepOutcome::kMissed}};
+  RenderSweepPng(sweep, options);
+  StudyFigureData study;
+  study.series = {{"s", {10, 20, 30}, {2, 3, 5}}, {"t", {10, 20, 30}, {3, 4, 6}}};
+  RenderStudyPng(study, options);
+  TimeSeriesFigureData series;
+  series.t_s = {0, 1, 2, 3};
+  for (VehicleTimeSeries* v : {&series.basis, &series.real}) {
+    for (std::vector<double>* channel : {&v->depth_m, &v->pitch_rad, &v->roll_rad, &v->yaw_rad,
+                                         &v->rudder_rad, &v->stern_plane_rad, &v->bow_plane_rad}) {
+      *channel = {0.0, 0.01, 0.03, 0.02};
+    }
+  }
+  series.fault_time_s = 1;
+  series.detection_time_s = 2;
+  RenderTimeSeriesPng(series, options);
 }
 
 std::vector<std::uint8_t> Renderer::RenderTrajectoryPng(const TrajectoryFigureData& data,

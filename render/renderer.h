@@ -55,6 +55,13 @@ class Renderer {
   std::vector<std::uint8_t> RenderTimeSeriesPng(const TimeSeriesFigureData& data,
                                                 const RenderOptions& options);
 
+  /// Draws one small figure of each kind at `options` and discards them, so that llvmpipe has
+  /// compiled the shader variants the figures use (~250-370 ms the first time in a context), the
+  /// framebuffers have that size and the driver's code is paged in: the next figure costs what a
+  /// figure costs. For a server to call at start-up, before the first request. Throws like the
+  /// Render calls.
+  void WarmUp(const RenderOptions& options = {});
+
   /// The font the layouts measure with (for LayoutStatistics etc. in tests and callers that
   /// want to know where things land).
   const Font& font() const { return *font_; }

@@ -4,7 +4,10 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
+
+#include "render/geometry.h"
 
 namespace subfdc::render {
 
@@ -67,13 +70,39 @@ class Font {
   /// The glyph for `codepoint` at `size_px` whole pixels, rasterized into the atlas on first use.
   /// Throws RenderError if the atlas is full.
   const AtlasGlyph& Glyph(char32_t codepoint, int size_px);
+  /// A filled shape rasterized with FreeType's anti-aliased outline renderer (exact area
+  /// coverage) into the atlas on first use under `key`. `contours` are closed polygons in pixels
+  /// around the shape's centre, y down; they are filled with the non-zero winding rule, so
+  /// contours of one orientation unite and one of the opposite orientation inside them cuts a
+  /// hole. The centre sits at the centre of a pixel: the bitmap's top-left corner is bearing_x
+  /// pixels right of and bearing_y pixels below that pixel's top-left corner (advance 0). The
+  /// key must name the contours: equal keys are assumed to be equal shapes within one atlas.
+  /// Throws RenderError if the atlas is full or FreeType fails.
+  const AtlasGlyph& Shape(const std::string& key, const std::vector<std::vector<Vec2>>& contours);
   const GlyphAtlas& atlas() const { return atlas_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   GlyphAtlas atlas_;
-  std::unordered_map<std::uint64_t, AtlasGlyph> glyphs_;
+  /// Copies a `width` x `height` coverage bitmap (rows `pitch` bytes apart) into the next free
+  /// place of the atlas; returns its top-left texel. Throws RenderError if the atlas is full.
+  std::pair<int, int> Place(const unsigned char* rows, int pitch, int width, int height);
+
+  // What FreeType computed for a glyph, kept for the Font's life: the same (codepoint, size)
+  // always gives the same metrics and bitmap, so keeping them changes no byte of a figure, and
+  // hinting and rasterizing (most of the CPU time of a figure's text) happen once per Font.
+  struct RasterizedGlyph {
+    AtlasGlyph metrics;                // atlas_x, atlas_y unused
+    std::vector<std::uint8_t> bitmap;  // width * height
+  };
+  const RasterizedGlyph& Rasterized(char32_t codepoint, int size_px);
+  int Advance(char32_t codepoint, int size_px) const;
+
+  std::unordered_map<std::uint64_t, AtlasGlyph> glyphs_;  // in the current atlas
+  std::unordered_map<std::string, AtlasGlyph> shapes_;    // in the current atlas
+  std::unordered_map<std::uint64_t, RasterizedGlyph> rasterized_;
+  mutable std::unordered_map<std::uint64_t, int> advances_;
   int shelf_x_ = 0, shelf_y_ = 0, shelf_height_ = 0;
 };
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -34,6 +36,24 @@ TEST(PngCodec, RoundTripsPixelsExactly) {
   EXPECT_EQ(back.height, 23);
   EXPECT_EQ(back.rgba, img.rgba);
   EXPECT_EQ(EncodePng(img), png);  // no time stamp: same pixels, same bytes
+}
+
+TEST(PngCodec, EveryCompressionSettingDecodesToTheSamePixels) {
+  const Image img = Gradient(64, 48);
+  std::size_t stored = 0, smallest = SIZE_MAX;
+  for (int level : {0, 1, 3, 6, 9}) {
+    for (bool adaptive : {false, true}) {
+      const std::vector<std::uint8_t> png = EncodePng(img, {level, adaptive});
+      EXPECT_EQ(DecodePng(png).rgba, img.rgba) << "level " << level << " adaptive " << adaptive;
+      if (level == 0 && !adaptive) stored = png.size();
+      smallest = std::min(smallest, png.size());
+    }
+  }
+  // Level 0 stores the 64 x 48 x 3 bytes plus one filter byte per row: the settings take effect.
+  EXPECT_GT(stored, 64u * 48u * 3u + 48u);
+  EXPECT_LT(smallest, stored / 2);
+  EXPECT_THROW(EncodePng(img, {10, false}), RenderError);
+  EXPECT_THROW(EncodePng(img, {-1, false}), RenderError);
 }
 
 TEST(PngCodec, RejectsWhatIsNotAPng) {
