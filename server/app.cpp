@@ -42,6 +42,7 @@ App::App(ServerOptions o)
       pool(options.workers, options.max_queued_jobs, options.worker_nice),
       // One renderer per HTTP thread could be 16 GL contexts; two are plenty on two cores.
       renderers(2, options.render) {
+  if (options.warm_renderers) renderers.StartWarmUp();
   interrupted_jobs = store.Restore();
   metrics.CountInterrupted(interrupted_jobs);
   // Jobs age without anything happening to them: look a tenth of the age limit apart (at most a

@@ -122,6 +122,8 @@ const std::vector<Option>& Options() {
        SUBFDC_NUM("monitor-timeout-s", monitor_timeout_s, 0.1, 3600.0)},
       {"render", "on or off; off answers plot requests with 503 (on)",
        SUBFDC_ON_OFF("render", render)},
+      {"warm-renderers", "on or off; on draws every figure once per renderer at start-up (on)",
+       SUBFDC_ON_OFF("warm-renderers", warm_renderers)},
       {"token-file", "file holding the bearer token POST/DELETE need (none; or SUBFDC_TOKEN)",
        [](ServerOptions& o, const std::string& v) { o.access.token = ReadTokenFile(v); }},
       {"cors-origin", "allowed CORS origin, repeatable; * = any (* without a token, none with)",

@@ -33,6 +33,9 @@ struct ServerOptions {
   double shutdown_grace_s = 10.0;   ///< After SIGTERM, running jobs may finish this long.
   double monitor_timeout_s = 60.0;  ///< Longest wait for a /v1/monitor computation.
   bool render = true;  ///< --render off: plots answer 503 (e.g. a host without OSMesa).
+  /// --warm-renderers off: no warm-up at start-up; the first plot pays for the renderer's
+  /// context and shader compilation (RendererPool::StartWarmUp).
+  bool warm_renderers = true;
   /// Where jobs are kept (jobs.sqlite3, artifacts/) and the Mesa shader cache; default
   /// $TMPDIR/subfdc-server (give a lasting folder: /tmp may be emptied at boot).
   std::string data_dir;

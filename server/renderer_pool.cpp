@@ -27,7 +27,56 @@ int SecondsUntil(RendererPool::Clock::time_point t) {
 RendererPool::RendererPool(std::size_t max_renderers, bool enabled)
     : max_renderers_(max_renderers), enabled_(enabled) {}
 
-RendererPool::~RendererPool() = default;
+RendererPool::~RendererPool() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  if (warm_up_.joinable()) warm_up_.join();
+}
+
+void RendererPool::StartWarmUp() {
+  if (!enabled_ || warm_up_.joinable()) return;
+  std::size_t reserved = 0;
+  {
+    // Every slot is taken at once, so requests during the warm-up wait for a warm renderer
+    // instead of each making a cold one.
+    std::lock_guard<std::mutex> lock(mutex_);
+    reserved = max_renderers_ - created_;
+    created_ += reserved;
+    warming_ = true;
+  }
+  warm_up_ = std::thread([this, reserved] {
+    const auto start = Clock::now();
+    std::size_t left = reserved;
+    while (left > 0) {
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (stopping_) break;
+      }
+      try {
+        auto renderer = std::make_unique<render::Renderer>();
+        renderer->WarmUp();
+        --left;
+        Return(std::move(renderer));
+      } catch (const std::exception& e) {
+        LogEvent("renderer_warm_up_failed", {{"error", WithoutPrefix(e.what())}});
+        break;
+      }
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      created_ -= left;
+      warming_ = false;
+      returned_.notify_all();
+    }
+    if (left == 0) {
+      LogEvent("renderers_warm",
+               {{"renderers", reserved},
+                {"wall_s", std::chrono::duration<double>(Clock::now() - start).count()}});
+    }
+  });
+}
 
 std::unique_ptr<render::Renderer> RendererPool::Acquire() {
   std::unique_lock<std::mutex> lock(mutex_);
@@ -120,7 +169,8 @@ void RendererPool::With(const std::function<void(render::Renderer&)>& draw) {
 const char* RendererPool::State() {
   if (!enabled_) return "off";
   std::lock_guard<std::mutex> lock(mutex_);
-  return consecutive_failures_ > 0 ? "unavailable" : "ready";
+  if (consecutive_failures_ > 0) return "unavailable";
+  return warming_ ? "warming" : "ready";
 }
 
 }  // namespace subfdc::server

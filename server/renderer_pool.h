@@ -8,6 +8,13 @@
 // failure, doubling with each further one up to 5 min, back to 5 s after a success. Meanwhile
 // plot requests fail at once with RenderingUnavailable (the reason and the seconds until the next
 // attempt), so a client polling a plot neither spams the log nor pays for a context each time.
+//
+// StartWarmUp creates every renderer in a thread of its own at start-up and draws each figure
+// once with it (render::Renderer::WarmUp), off the request path: a renderer's first figure costs
+// ~250-370 ms (driver load, llvmpipe compiling its shaders), later ones tens of ms. A plot
+// request that comes meanwhile waits for the first warm renderer. A failed warm-up is logged as
+// renderer_warm_up_failed and leaves the pool as if nothing had been tried: the first plot
+// request makes its own attempt, with the back-off above.
 
 #include <chrono>
 #include <condition_variable>
@@ -15,6 +22,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "render/render_error.h"
@@ -48,8 +56,13 @@ class RendererPool {
   /// (ContextError) is discarded; after any other error it goes back to the pool.
   void With(const std::function<void(render::Renderer&)>& draw);
 
-  /// "off" (rendering switched off), "unavailable" (the last creation failed), or "ready".
+  /// "off" (rendering switched off), "unavailable" (the last creation failed), "warming" (the
+  /// start-up warm-up has not finished: a plot request now waits for it), or "ready".
   const char* State();
+
+  /// Starts the warm-up thread (nothing when rendering is off or it has started already). The
+  /// destructor waits for it after the renderer being warmed (at most one figure set).
+  void StartWarmUp();
 
  private:
   std::unique_ptr<render::Renderer> Acquire();
@@ -67,6 +80,9 @@ class RendererPool {
   int consecutive_failures_ = 0;
   Clock::time_point next_attempt_{};
   std::string last_failure_;
+  std::thread warm_up_;
+  bool stopping_ = false;  // the destructor asks the warm-up to stop
+  bool warming_ = false;   // the warm-up thread runs
 };
 
 }  // namespace subfdc::server

@@ -96,7 +96,7 @@ describe('service', () => {
     const ready = await call(contract, S.base, 'GET', '/readyz', { expect: 200 });
     assert.equal(ready.json.status, 'ready');
     assert.equal(ready.json.jobs_durable, true);
-    assert.ok(['ready', 'unavailable'].includes(ready.json.rendering));
+    assert.ok(['ready', 'warming', 'unavailable'].includes(ready.json.rendering));
     const m = await call(contract, S.base, 'GET', '/metrics', { expect: 200 });
     assert.match(m.contentType, /^text\/plain/);
     for (const name of ['subfdc_http_requests_total', 'subfdc_queue_length', 'subfdc_run_duration_seconds', 'subfdc_open_streams']) {
