@@ -103,6 +103,12 @@ GlPainter::GlPainter() {
   GLint max_size = 0;
   glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
   max_renderbuffer_size_ = max_size;
+  GLint extensions = 0;
+  glGetIntegerv(GL_NUM_EXTENSIONS, &extensions);
+  for (GLint i = 0; i < extensions; ++i) {
+    const auto* name = reinterpret_cast<const char*>(glGetStringi(GL_EXTENSIONS, i));
+    if (name != nullptr && std::strcmp(name, "GL_MESA_pack_invert") == 0) pack_invert_ = true;
+  }
   CheckGl("GlPainter setup");
 }
 
@@ -202,8 +208,11 @@ Image GlPainter::Paint(const Canvas& canvas, const GlyphAtlas& atlas, int width,
   image.height = height;
   image.rgba.resize(static_cast<std::size_t>(width) * height * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  if (pack_invert_) glPixelStorei(GL_PACK_INVERT_MESA, GL_TRUE);
   glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+  if (pack_invert_) glPixelStorei(GL_PACK_INVERT_MESA, GL_FALSE);
   CheckGl("Paint");
+  if (pack_invert_) return image;
   // GL rows run bottom to top; images run top to bottom.
   const std::size_t row = static_cast<std::size_t>(width) * 4;
   std::vector<std::uint8_t> swap(row);

@@ -34,6 +34,8 @@ class GlPainter {
   int location_viewport_ = -1, location_textured_ = -1, location_atlas_ = -1;
   int width_ = 0, height_ = 0;
   int max_renderbuffer_size_ = 0;
+  // GL_MESA_pack_invert: glReadPixels returns rows top to bottom, which saves flipping the image.
+  bool pack_invert_ = false;
 };
 
 }  // namespace subfdc::render
