@@ -3,9 +3,11 @@
 add_executable(detect_bench detect_bench.cpp)
 target_link_libraries(detect_bench PRIVATE subfdc_detect benchmark::benchmark subfdc_warnings)
 
-# render: each figure at 1200x800 and renderer creation (uses the tests' synthetic demo data).
+# render: each figure at 1200x800 with PNG, new and former path, and renderer creation (the tests'
+# synthetic demo data); PNG settings on the committed docs/figures.
 add_executable(render_bench render_bench.cpp ${PROJECT_SOURCE_DIR}/tests/render/demo_data.cpp)
 target_include_directories(render_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(render_bench PRIVATE SUBFDC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(render_bench PRIVATE subfdc_render benchmark::benchmark subfdc_warnings)
 
 # Numerical building blocks of sim/: one CVODE sample (Restart + AdvanceTo 0.125 s), DARE / LQR.
