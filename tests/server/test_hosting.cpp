@@ -33,6 +33,8 @@ TEST(Options, DefaultsAreTheDocumentedOnes) {
   EXPECT_EQ(o.max_queued_jobs, 16u);
   EXPECT_EQ(o.max_campaign_runs, 2500u);
   EXPECT_TRUE(o.render);
+  EXPECT_TRUE(o.warm_renderers);
+  EXPECT_FALSE(ParseOptions({"--warm-renderers", "off"}).warm_renderers);
 }
 
 TEST(Options, OptionBeatsEnvironmentAndBadValuesAreNamed) {
