@@ -142,7 +142,7 @@ void RegisterServiceRoutes(httplib::Server& server, App& app) {
     app.metrics.SetQueueLength(static_cast<double>(app.pool.queued()));
     res.set_content(app.metrics.Serialize(), "text/plain; version=0.0.4; charset=utf-8");
   });
-  server.Get("/openapi.json", [](const httplib::Request&, httplib::Response& res) {
+  server.Get(R"(/openapi\.json)", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(std::string(api::OpenApiText()), "application/json");
   });
   server.Get(R"(/|/docs|/ui/[^/]+)", [](const httplib::Request& req, httplib::Response& res) {

@@ -90,6 +90,9 @@ describe('service', () => {
     const r = await call(contract, S.base, 'GET', '/openapi.json', { expect: 200 });
     assert.deepEqual(r.json, JSON.parse(specText));
     assert.equal(r.json.openapi, '3.1.0');
+    // The route is a literal path: its '.' matches no other character.
+    const near = await fetch(`${S.base}/openapixjson`);
+    assert.equal(near.status, 404);
   });
 
   test('healthz, readyz and metrics', async () => {
