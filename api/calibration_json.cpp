@@ -15,7 +15,7 @@ namespace {
 using nlohmann::json;
 
 constexpr const char* kModelFormat = "subfdc-calibration";
-constexpr int kModelVersion = 1;
+constexpr int kModelVersion = 2;
 const Bounds kAnyNumber{-DBL_MAX, DBL_MAX};
 const Bounds kProbability{0.0, 1.0, true, true};
 const Bounds kLambda{0.0, 1.0, true};
@@ -90,6 +90,7 @@ json MethodToJson(const experiment::ResidualMethod& m) {
   return {{"name", m.name},
           {"residual", experiment::ResidualSourceName(m.source)},
           {"whitening", WhiteningName(m.whitening)},
+          {"remove_run_effects", m.remove_run_effects},
           {"chart", ChartToJson(m.chart)}};
 }
 
@@ -137,6 +138,7 @@ void ReadMethods(FieldReader& r, std::vector<experiment::ResidualMethod>* method
       method.whitening =
           *w == 0 ? detect::WhiteningForm::kStatic : detect::WhiteningForm::kInnovation;
     }
+    m.Boolean("remove_run_effects", &method.remove_run_effects);
     ReadChart(m.Object("chart"), &method.chart);
     methods->push_back(std::move(method));
   }
@@ -152,6 +154,7 @@ void ReadSettings(FieldReader r, experiment::CalibrationSettings* s) {
     }
   }
   r.Integer("segment_samples", 1, 10000, &s->segment_samples);
+  r.Integer("run_effect_modes", 1, 64, &s->run_effect_modes);
   r.Unsigned("first_seed", kMaxSeed, &s->first_seed);
   r.Integer("model_runs", 10, experiment::kMaxCalibrationRuns, &s->model_runs);
   r.Integer("threshold_runs", 10, experiment::kMaxCalibrationRuns, &s->threshold_runs);
@@ -207,25 +210,134 @@ Eigen::VectorXd ReadVector(const json* node, const std::string& pointer, int n,
   return out;
 }
 
-Eigen::MatrixXd ReadMatrix(const json* node, const std::string& pointer, int n,
+// Reads `rows` arrays of `cols` finite numbers each at `pointer`.
+Eigen::MatrixXd ReadMatrix(const json* node, const std::string& pointer, int rows, int cols,
                            std::vector<FieldProblem>* problems) {
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(n, n);
-  if (!node || !node->is_array() || node->size() != static_cast<std::size_t>(n)) {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(rows, cols);
+  if (!node || !node->is_array() || node->size() != static_cast<std::size_t>(rows)) {
     problems->push_back({pointer, node ? ProblemValue(*node) : json(nullptr),
-                         "must be an array of " + std::to_string(n) + " rows"});
+                         "must be an array of " + std::to_string(rows) + " rows"});
     return out;
   }
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < rows; ++i) {
     const std::size_t row = static_cast<std::size_t>(i);
-    out.row(i) = ReadVector(&(*node)[row], AppendPointer(pointer, row), n, problems).transpose();
+    out.row(i) = ReadVector(&(*node)[row], AppendPointer(pointer, row), cols, problems).transpose();
+    if (problems->size() > 20) break;  // one bad model, not thousands of lines about it
   }
   return out;
+}
+
+Eigen::MatrixXd ReadMatrix(const json* node, const std::string& pointer, int n,
+                           std::vector<FieldProblem>* problems) {
+  return ReadMatrix(node, pointer, n, n, problems);
 }
 
 const json* Field(const json& node, const char* key) {
   if (!node.is_object()) return nullptr;
   const auto it = node.find(key);
   return it == node.end() ? nullptr : &*it;
+}
+
+json WhiteningToJson(const detect::ResidualWhitening& w, experiment::ResidualSource source) {
+  json segments = json::array();
+  for (const auto& s : w.segments()) {
+    segments.push_back({{"mean", Vector(s.mean)},
+                        {"static_whitener", Matrix(s.static_whitener)},
+                        {"intercept", Vector(s.intercept)},
+                        {"transition", Matrix(s.transition)},
+                        {"innovation_whitener", Matrix(s.innovation_whitener)}});
+  }
+  return {{"residual", experiment::ResidualSourceName(source)},
+          {"segment_samples", w.segment_samples()},
+          {"segments", segments}};
+}
+
+// A whitening model (as WhiteningToJson writes it) at `at`; nullopt after a problem.
+std::optional<detect::ResidualWhitening> ReadWhitening(const json& w, const std::string& at, int m,
+                                                       int segment_samples,
+                                                       std::vector<FieldProblem>* problems) {
+  const std::size_t before = problems->size();
+  const json* segments = Field(w, "segments");
+  if (!segments || !segments->is_array() || segments->empty()) {
+    problems->push_back({at + "/segments", nullptr, "must be a non-empty array"});
+    return std::nullopt;
+  }
+  std::vector<detect::ResidualWhitening::Segment> out;
+  for (std::size_t j = 0; j < segments->size(); ++j) {
+    const json& s = (*segments)[j];
+    const std::string sp = AppendPointer(at + "/segments", j);
+    detect::ResidualWhitening::Segment seg;
+    seg.mean = ReadVector(Field(s, "mean"), sp + "/mean", m, problems);
+    seg.static_whitener =
+        ReadMatrix(Field(s, "static_whitener"), sp + "/static_whitener", m, problems);
+    seg.intercept = ReadVector(Field(s, "intercept"), sp + "/intercept", m, problems);
+    seg.transition = ReadMatrix(Field(s, "transition"), sp + "/transition", m, problems);
+    seg.innovation_whitener =
+        ReadMatrix(Field(s, "innovation_whitener"), sp + "/innovation_whitener", m, problems);
+    out.push_back(std::move(seg));
+    if (problems->size() > 20) break;  // one bad model, not thousands of lines about it
+  }
+  const json* samples = Field(w, "segment_samples");
+  if (!samples || !samples->is_number_integer() || samples->get<long long>() != segment_samples) {
+    problems->push_back(
+        {at + "/segment_samples", samples ? ProblemValue(*samples) : json(nullptr),
+         "must equal settings.segment_samples = " + std::to_string(segment_samples)});
+  }
+  if (problems->size() != before) return std::nullopt;
+  return detect::ResidualWhitening(segment_samples, std::move(out));
+}
+
+json RunEffectsToJson(const detect::RunEffectModel& model,
+                      const detect::ResidualWhitening& corrected,
+                      experiment::ResidualSource source) {
+  return {{"residual", experiment::ResidualSourceName(source)},
+          {"segment_samples", model.segment_samples},
+          {"mean", Matrix(model.mean)},
+          {"scale", Matrix(model.scale)},
+          {"directions", Matrix(model.directions)},
+          {"variances", Vector(model.variances)},
+          {"leftover", Vector(model.leftover)},
+          {"corrected_whitening", WhiteningToJson(corrected, source)}};
+}
+
+// The run-effect model and corrected whitening of one residual at `at` (RunEffectsToJson).
+void ReadRunEffects(const json& node, const std::string& at, int m, int segment_samples,
+                    std::optional<detect::RunEffectModel>* model,
+                    detect::ResidualWhitening* corrected, std::vector<FieldProblem>* problems) {
+  const std::size_t before = problems->size();
+  const json* variances = Field(node, "variances");
+  const json* scale = Field(node, "scale");
+  if (!variances || !variances->is_array() || variances->empty() || !scale || !scale->is_array() ||
+      scale->empty()) {
+    problems->push_back({at, nullptr, "must hold non-empty variances and scale arrays"});
+    return;
+  }
+  const int r = static_cast<int>(variances->size());
+  const int segments = static_cast<int>(scale->size());
+  detect::RunEffectModel out;
+  out.segment_samples = segment_samples;
+  out.channels = m;
+  out.mean = ReadMatrix(Field(node, "mean"), at + "/mean", segments, m, problems);
+  out.scale = ReadMatrix(scale, at + "/scale", segments, m, problems);
+  out.directions =
+      ReadMatrix(Field(node, "directions"), at + "/directions", segments * m, r, problems);
+  out.variances = ReadVector(variances, at + "/variances", r, problems);
+  out.leftover = ReadVector(Field(node, "leftover"), at + "/leftover", segments * m, problems);
+  const json* w = Field(node, "corrected_whitening");
+  if (!w) {
+    problems->push_back({at + "/corrected_whitening", nullptr, "is required"});
+    return;
+  }
+  auto whitening = ReadWhitening(*w, at + "/corrected_whitening", m, segment_samples, problems);
+  if (problems->size() != before || !whitening) return;
+  try {
+    out.Validate();
+  } catch (const std::invalid_argument& e) {
+    problems->push_back({at, nullptr, e.what()});
+    return;
+  }
+  *model = std::move(out);
+  *corrected = std::move(*whitening);
 }
 
 json DelayToJson(const experiment::DelaySummary& d) {
@@ -245,6 +357,7 @@ json CalibrationSettingsToJson(const experiment::CalibrationSettings& s) {
   for (const auto& m : s.methods) methods.push_back(MethodToJson(m));
   return {{"channels", channels},
           {"segment_samples", s.segment_samples},
+          {"run_effect_modes", s.run_effect_modes},
           {"first_seed", s.first_seed},
           {"model_runs", s.model_runs},
           {"threshold_runs", s.threshold_runs},
@@ -325,20 +438,14 @@ json CalibrationSummaryToJson(const experiment::Calibration& c) {
 
 json CalibrationToModel(const experiment::Calibration& c) {
   json whitening = json::array();
+  json run_effects = json::array();
   for (int r = 0; r < experiment::kResidualSourceCount; ++r) {
-    const auto& w = c.whitening[static_cast<std::size_t>(r)];
-    json segments = json::array();
-    for (const auto& s : w.segments()) {
-      segments.push_back({{"mean", Vector(s.mean)},
-                          {"static_whitener", Matrix(s.static_whitener)},
-                          {"intercept", Vector(s.intercept)},
-                          {"transition", Matrix(s.transition)},
-                          {"innovation_whitener", Matrix(s.innovation_whitener)}});
-    }
-    whitening.push_back(
-        {{"residual", experiment::ResidualSourceName(static_cast<experiment::ResidualSource>(r))},
-         {"segment_samples", w.segment_samples()},
-         {"segments", segments}});
+    const auto ri = static_cast<std::size_t>(r);
+    const auto source = static_cast<experiment::ResidualSource>(r);
+    whitening.push_back(WhiteningToJson(c.whitening[ri], source));
+    run_effects.push_back(
+        c.run_effects[ri] ? RunEffectsToJson(*c.run_effects[ri], c.corrected_whitening[ri], source)
+                          : json(nullptr));
   }
   json methods = json::array();
   for (const auto& m : c.methods) {
@@ -360,6 +467,7 @@ json CalibrationToModel(const experiment::Calibration& c) {
           {"settings", CalibrationSettingsToJson(c.settings)},
           {"whitening_units", "SI: m, rad, m/s, rad/s by channel"},
           {"whitening", whitening},
+          {"run_effects", run_effects},
           {"methods", methods},
           {"noise_equivalent_angle_rad", angles}};
 }
@@ -386,6 +494,7 @@ experiment::Calibration ModelToCalibration(const json& model) {
     root.Get("whitening_units");
     ReadSettings(root.Object("settings"), &c.settings);
     root.Get("whitening");
+    root.Get("run_effects");
     root.Get("methods");
     FieldReader angles = root.Object("noise_equivalent_angle_rad");
     for (int s = 0; s < sim::kSurfaceCount; ++s) {
@@ -417,37 +526,31 @@ experiment::Calibration ModelToCalibration(const json& model) {
   }
   for (int r = 0; r < experiment::kResidualSourceCount; ++r) {
     const std::size_t ri = static_cast<std::size_t>(r);
-    const std::string at = AppendPointer("/whitening", ri);
-    const json& w = (*whitening)[ri];
-    const json* segments = Field(w, "segments");
-    if (!segments || !segments->is_array() || segments->empty()) {
-      problems.push_back({at + "/segments", nullptr, "must be a non-empty array"});
-      continue;
+    auto w = ReadWhitening((*whitening)[ri], AppendPointer("/whitening", ri), m,
+                           c.settings.segment_samples, &problems);
+    if (w) c.whitening[ri] = std::move(*w);
+  }
+  const json* run_effects = Field(model, "run_effects");
+  if (!run_effects || !run_effects->is_array() ||
+      run_effects->size() != static_cast<std::size_t>(experiment::kResidualSourceCount)) {
+    problems.push_back({"/run_effects", nullptr,
+                        "must be an array of " + std::to_string(experiment::kResidualSourceCount) +
+                            " run-effect models or nulls, one per residual"});
+  } else {
+    for (std::size_t ri = 0; ri < run_effects->size(); ++ri) {
+      const json& node = (*run_effects)[ri];
+      if (node.is_null()) continue;
+      ReadRunEffects(node, AppendPointer("/run_effects", ri), m, c.settings.segment_samples,
+                     &c.run_effects[ri], &c.corrected_whitening[ri], &problems);
     }
-    std::vector<detect::ResidualWhitening::Segment> out;
-    for (std::size_t j = 0; j < segments->size(); ++j) {
-      const json& s = (*segments)[j];
-      const std::string sp = AppendPointer(at + "/segments", j);
-      detect::ResidualWhitening::Segment seg;
-      seg.mean = ReadVector(Field(s, "mean"), sp + "/mean", m, &problems);
-      seg.static_whitener =
-          ReadMatrix(Field(s, "static_whitener"), sp + "/static_whitener", m, &problems);
-      seg.intercept = ReadVector(Field(s, "intercept"), sp + "/intercept", m, &problems);
-      seg.transition = ReadMatrix(Field(s, "transition"), sp + "/transition", m, &problems);
-      seg.innovation_whitener =
-          ReadMatrix(Field(s, "innovation_whitener"), sp + "/innovation_whitener", m, &problems);
-      out.push_back(std::move(seg));
-      if (problems.size() > 20) break;  // one bad model, not thousands of lines about it
-    }
-    const json* samples = Field(w, "segment_samples");
-    if (!samples || !samples->is_number_integer() ||
-        samples->get<long long>() != c.settings.segment_samples) {
-      problems.push_back(
-          {at + "/segment_samples", samples ? ProblemValue(*samples) : json(nullptr),
-           "must equal settings.segment_samples = " + std::to_string(c.settings.segment_samples)});
-    }
-    if (problems.empty()) {
-      c.whitening[ri] = detect::ResidualWhitening(c.settings.segment_samples, std::move(out));
+  }
+  for (const auto& method : c.settings.methods) {
+    if (method.remove_run_effects && !c.run_effects[static_cast<std::size_t>(method.source)] &&
+        problems.empty()) {
+      problems.push_back({"/run_effects", nullptr,
+                          "must hold the run-effect model of every residual whose method removes "
+                          "run effects (" +
+                              method.name + ")"});
     }
   }
 

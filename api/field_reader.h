@@ -56,6 +56,7 @@ class FieldReader {
   bool Number(std::string_view key, double factor, const Bounds& bounds, double* si);
   bool Integer(std::string_view key, long long lo, long long hi, int* out);
   bool Unsigned(std::string_view key, std::uint64_t hi, std::uint64_t* out);
+  bool Boolean(std::string_view key, bool* out);
   bool String(std::string_view key, std::size_t min_length, std::size_t max_length,
               std::string* out);
   /// A string among `names`: its index.

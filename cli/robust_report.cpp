@@ -22,6 +22,11 @@ std::string Delays(const experiment::DelaySummary& d) {
   return Fixed(d.median_s, 2) + " | " + Fixed(d.p95_s, 2) + " | " + Fixed(d.max_s, 2);
 }
 
+const char* WhiteningLabel(const experiment::ResidualMethod& m) {
+  if (m.remove_run_effects) return "run effects removed, innovation";
+  return m.whitening == detect::WhiteningForm::kInnovation ? "innovation" : "static";
+}
+
 }  // namespace
 
 std::string MethodOutcomeTable(const std::vector<experiment::MethodSummary>& summaries) {
@@ -69,11 +74,10 @@ std::string RobustTables(const RobustReportInput& input) {
   for (const auto& m : cal.methods) {
     double largest = 0.0;
     for (double x : m.maxima) largest = std::max(largest, x);
-    out << "| " << m.method.name << " | "
-        << (m.method.whitening == detect::WhiteningForm::kInnovation ? "innovation" : "static")
-        << " | " << detect::ChartKindName(m.method.chart.kind) << " | " << General(m.threshold)
-        << " | " << General(m.fit.location) << " | " << General(m.fit.scale) << " | "
-        << General(largest) << " |\n";
+    out << "| " << m.method.name << " | " << WhiteningLabel(m.method) << " | "
+        << detect::ChartKindName(m.method.chart.kind) << " | " << General(m.threshold) << " | "
+        << General(m.fit.location) << " | " << General(m.fit.scale) << " | " << General(largest)
+        << " |\n";
   }
   const auto& es = ev.settings;
   out << "\nEvaluation: " << es.seeds << " fresh seeds (" << es.first_seed << " to "
@@ -117,8 +121,7 @@ namespace {
 std::string MethodDescription(const experiment::ResidualMethod& m) {
   std::ostringstream out;
   out << "`" << m.name << "`: the " << experiment::ResidualSourceName(m.source) << " residual, "
-      << (m.whitening == detect::WhiteningForm::kInnovation ? "innovation" : "static")
-      << " whitening, ";
+      << WhiteningLabel(m) << " whitening, ";
   switch (m.chart.kind) {
     case detect::ChartKind::kMewma:
       out << "MEWMA with lambda = " << General(m.chart.lambda);
@@ -299,6 +302,25 @@ std::string RobustReport(const std::vector<RobustCaseResult>& cases) {
          "time-varying no-fault residual distribution, so a calibration belongs to one scenario: "
          "another maneuver, noise level or vehicle needs its own. The static form leaves the "
          "slow closed-loop wander in z_k; the innovation form removes most of it.\n\n"
+         "**Run effects.** A model mismatch or a sensor bias drawn once per run makes the "
+         "no-fault residual of that run follow one shape for its whole length, different from "
+         "run to run. Pooled over runs, the whitening can only widen its covariance by that "
+         "spread, and a chart with a long memory reads the persistent shape as a shift, so its "
+         "threshold grows with its memory. The methods marked \"run effects removed\" first "
+         "subtract the run's own estimate of that shape: the "
+      << first.calibration.settings.run_effect_modes
+      << " leading principal directions of the model runs' segment means (a PCA across runs), "
+         "with coefficients estimated causally from the segments the run has completed (a "
+         "Gaussian posterior with the directions' variances as prior), then whiten the "
+         "corrected residual with an innovation model estimated from corrected model runs. It "
+         "assumes the per-run effects lie near a low-dimensional span that the calibration's "
+         "runs have explored; a jam whose signature lies along that span is partly absorbed "
+         "into the estimate as the run goes on (the prior keeps that slow). The charts of these "
+         "methods were picked on a tuning evaluation of the realistic preset with seeds "
+         "2000001 to 2000300 (disjoint from the calibration and evaluation seeds here), among "
+         "MEWMA lambda 0.1, 0.03, 0.01, 0.003, MCUSUM with k = 0.5 and windows of 16 and 80 "
+         "samples: the slow closed-loop chart found the most jams, the fast command-following one "
+         "the stern plane and rudder jams soonest.\n\n"
          "**Charts and thresholds.** Decisions at every sample, no blocks:\n\n";
   for (const auto& m : first.calibration.methods)
     out << "- " << MethodDescription(m.method) << "\n";

@@ -25,6 +25,8 @@ std::vector<ResidualMethod> DefaultResidualMethods() {
   mcusum.kind = ChartKind::kMcusum;
   detect::ChartSettings window;
   window.kind = ChartKind::kWindowT2;
+  detect::ChartSettings slow_mewma = mewma;
+  slow_mewma.lambda = 0.01;
   constexpr auto kClosed = ResidualSource::kClosedLoopTwin;
   constexpr auto kFollowing = ResidualSource::kCommandFollowingTwin;
   constexpr auto kInnovation = WhiteningForm::kInnovation;
@@ -34,7 +36,9 @@ std::vector<ResidualMethod> DefaultResidualMethods() {
           {"closed_loop_static_mewma", kClosed, WhiteningForm::kStatic, mewma},
           {"command_following_mewma", kFollowing, kInnovation, mewma},
           {"command_following_mcusum", kFollowing, kInnovation, mcusum},
-          {"command_following_window_t2", kFollowing, kInnovation, window}};
+          {"command_following_window_t2", kFollowing, kInnovation, window},
+          {"closed_loop_run_effects_mewma", kClosed, kInnovation, slow_mewma, true},
+          {"command_following_run_effects_mewma", kFollowing, kInnovation, mewma, true}};
 }
 
 void SignatureSettings::Validate() const {
@@ -110,8 +114,31 @@ void CalibrationSettings::Validate() const {
       }
     }
     methods[i].chart.Validate();
+    if (methods[i].remove_run_effects &&
+        methods[i].whitening != detect::WhiteningForm::kInnovation) {
+      throw std::invalid_argument("CalibrationSettings.methods[" + std::to_string(i) +
+                                  "].remove_run_effects = true: needs the innovation whitening");
+    }
+  }
+  if (run_effect_modes < 1 || run_effect_modes > 64) {
+    throw std::invalid_argument("CalibrationSettings.run_effect_modes = " +
+                                std::to_string(run_effect_modes) + ": must lie in [1, 64]");
   }
   signature.Validate();
+}
+
+bool CalibrationSettings::RemovesRunEffects(ResidualSource source) const {
+  for (const auto& method : methods) {
+    if (method.remove_run_effects && method.source == source) return true;
+  }
+  return false;
+}
+
+std::size_t CalibrationSettings::SimulatedRuns() const {
+  const bool corrects = RemovesRunEffects(ResidualSource::kClosedLoopTwin) ||
+                        RemovesRunEffects(ResidualSource::kCommandFollowingTwin);
+  return static_cast<std::size_t>(model_runs) * (corrects ? 2 : 1) +
+         static_cast<std::size_t>(threshold_runs);
 }
 
 BasisTrajectory SimulateBasis(const sim::TwinSimulation& twin) {
@@ -163,6 +190,19 @@ sim::Scenario WithoutFaults(sim::Scenario scenario) {
   return scenario;
 }
 
+/// The residual of one run, samples x m, corrected sample by sample as a monitor corrects it.
+Eigen::MatrixXd CorrectRunEffects(const detect::RunEffectModel& model, const Eigen::MatrixXd& e) {
+  detect::RunEffectCorrection correction(model);
+  Eigen::MatrixXd out(e.rows(), e.cols());
+  Eigen::VectorXd row, corrected;
+  for (Eigen::Index k = 0; k < e.rows(); ++k) {
+    row = e.row(k).transpose();
+    correction.Correct(row, corrected);
+    out.row(k) = corrected.transpose();
+  }
+  return out;
+}
+
 }  // namespace
 
 Calibration Calibrate(const sim::Scenario& scenario, const CalibrationSettings& settings,
@@ -176,7 +216,18 @@ Calibration Calibrate(const sim::Scenario& scenario, const CalibrationSettings& 
   const auto n_samples = static_cast<int>(basis.t_s.size());
   const auto m = static_cast<int>(settings.channels.size());
   const auto model_runs = static_cast<std::size_t>(settings.model_runs);
-  const auto total = model_runs + static_cast<std::size_t>(settings.threshold_runs);
+
+  std::array<bool, kResidualSourceCount> corrects{};
+  for (int r = 0; r < kResidualSourceCount; ++r) {
+    corrects[r] = settings.RemovesRunEffects(static_cast<ResidualSource>(r));
+  }
+  const bool any_correction = corrects[0] || corrects[1];
+  const std::size_t correction_runs = any_correction ? model_runs : 0;
+  const std::size_t total = settings.SimulatedRuns();
+  std::array<std::vector<Eigen::MatrixXd>, kResidualSourceCount> segment_means;
+  for (int r = 0; r < kResidualSourceCount; ++r) {
+    if (corrects[r]) segment_means[r].resize(model_runs);
+  }
 
   // Pass 1, the model seeds: moments of the residual and of the surface jitter.
   std::vector<detect::ResidualMomentAccumulator> moments(
@@ -202,6 +253,11 @@ Calibration Calibrate(const sim::Scenario& scenario, const CalibrationSettings& 
     const RealTrajectory real = SimulateReal(twin, out.scenario, seed, basis, 0, {}, {});
     Finished f;
     f.residuals = ComputeResiduals(twin.vehicle(), out.scenario, basis, real, settings.channels);
+    for (int r = 0; r < kResidualSourceCount; ++r) {
+      if (corrects[r]) {
+        segment_means[r][i] = detect::SegmentMeans(f.residuals.rows[r], settings.segment_samples);
+      }
+    }
     for (std::size_t k = 0; k < real.commanded_rad.size(); ++k) {
       for (int s = 0; s < sim::kSurfaceCount; ++s) {
         const double d = real.commanded_rad[k][s] - basis.commanded_rad[k][s];
@@ -226,13 +282,52 @@ Calibration Calibrate(const sim::Scenario& scenario, const CalibrationSettings& 
     out.noise_equivalent_angle_rad[s] = 2.0 * std::sqrt(jitter_sum_sq[s] / jitter_count);
   }
 
+  // Pass 1b, the model seeds again (runs are deterministic from their seed): the run effects are
+  // fitted on pass 1's segment means, then the whitening of the corrected residuals.
+  if (any_correction) {
+    for (int r = 0; r < kResidualSourceCount; ++r) {
+      if (!corrects[r]) continue;
+      out.run_effects[r] = detect::FitRunEffects(segment_means[r], settings.segment_samples,
+                                                 settings.run_effect_modes);
+      segment_means[r].clear();
+    }
+    std::vector<detect::ResidualMomentAccumulator> corrected(
+        kResidualSourceCount,
+        detect::ResidualMomentAccumulator(m, n_samples, settings.segment_samples));
+    std::vector<std::optional<RunResiduals>> ready(model_runs);
+    next_to_add = 0;
+    ParallelFor(
+        model_runs, options.threads, options.cancel,
+        [&](std::size_t done) { progress(model_runs + done); },
+        [&](std::size_t i) {
+          const std::uint64_t seed = settings.first_seed + i;
+          const RealTrajectory real = SimulateReal(twin, out.scenario, seed, basis, 0, {}, {});
+          RunResiduals e =
+              ComputeResiduals(twin.vehicle(), out.scenario, basis, real, settings.channels);
+          for (int r = 0; r < kResidualSourceCount; ++r) {
+            if (corrects[r]) e.rows[r] = CorrectRunEffects(*out.run_effects[r], e.rows[r]);
+          }
+          const std::lock_guard lock(merge);
+          ready[i] = std::move(e);
+          for (; next_to_add < model_runs && ready[next_to_add]; ++next_to_add) {
+            for (int r = 0; r < kResidualSourceCount; ++r) {
+              if (corrects[r]) corrected[r].AddRun(ready[next_to_add]->rows[r]);
+            }
+            ready[next_to_add].reset();
+          }
+        });
+    for (int r = 0; r < kResidualSourceCount; ++r) {
+      if (corrects[r]) out.corrected_whitening[r] = detect::ResidualWhitening(corrected[r]);
+    }
+  }
+
   // Pass 2, the threshold seeds: the largest statistic of each run, per method.
   for (const auto& method : settings.methods) out.methods.push_back({method, {}, {}, 0.0});
   std::vector<std::vector<double>> maxima(settings.methods.size(),
                                           std::vector<double>(settings.threshold_runs, 0.0));
   ParallelFor(
       static_cast<std::size_t>(settings.threshold_runs), options.threads, options.cancel,
-      [&](std::size_t done) { progress(model_runs + done); },
+      [&](std::size_t done) { progress(model_runs + correction_runs + done); },
       [&](std::size_t i) {
         const std::uint64_t seed = settings.first_seed + model_runs + i;
         const RealTrajectory real = SimulateReal(twin, out.scenario, seed, basis, 0, {}, {});
@@ -265,11 +360,16 @@ ResidualMonitor::ResidualMonitor(const Calibration& calibration) : calibration_(
   for (const auto& method : calibration.methods) charts_.emplace_back(method.method.chart, m);
   for (int r = 0; r < kResidualSourceCount; ++r) {
     previous_[r] = z_static_[r] = z_innovation_[r] = Eigen::VectorXd::Zero(m);
+    corrected_[r] = previous_corrected_[r] = z_corrected_[r] = Eigen::VectorXd::Zero(m);
+    if (calibration.run_effects[r]) correction_[r].emplace(*calibration.run_effects[r]);
   }
 }
 
 void ResidualMonitor::Reset() {
   for (auto& chart : charts_) chart.Reset();
+  for (auto& correction : correction_) {
+    if (correction) correction->Reset();
+  }
   samples_ = 0;
 }
 
@@ -280,15 +380,26 @@ void ResidualMonitor::Push(const std::array<Eigen::VectorXd, kResidualSourceCoun
     const Eigen::VectorXd* previous = samples_ > 0 ? &previous_[r] : nullptr;
     w.Whiten(detect::WhiteningForm::kStatic, samples_, e[r], previous, z_static_[r]);
     w.Whiten(detect::WhiteningForm::kInnovation, samples_, e[r], previous, z_innovation_[r]);
+    if (correction_[r]) {
+      correction_[r]->Correct(e[r], corrected_[r]);
+      calibration_.corrected_whitening[r].Whiten(
+          detect::WhiteningForm::kInnovation, samples_, corrected_[r],
+          samples_ > 0 ? &previous_corrected_[r] : nullptr, z_corrected_[r]);
+    }
   }
   statistics.resize(charts_.size());
   for (std::size_t j = 0; j < charts_.size(); ++j) {
     const auto& method = calibration_.methods[j].method;
     const auto r = static_cast<std::size_t>(method.source);
     const bool innovation = method.whitening == detect::WhiteningForm::kInnovation;
-    statistics[j] = charts_[j].Update(innovation ? z_innovation_[r] : z_static_[r]);
+    statistics[j] = charts_[j].Update(method.remove_run_effects ? z_corrected_[r]
+                                      : innovation              ? z_innovation_[r]
+                                                                : z_static_[r]);
   }
-  for (int r = 0; r < kResidualSourceCount; ++r) previous_[r] = e[r];
+  for (int r = 0; r < kResidualSourceCount; ++r) {
+    previous_[r] = e[r];
+    previous_corrected_[r] = corrected_[r];
+  }
   ++samples_;
 }
 

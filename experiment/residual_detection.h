@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "detect/residual_whitening.h"
+#include "detect/run_effects.h"
 #include "detect/sequential_statistics.h"
 #include "detect/tail_threshold.h"
 #include "sim/twin_simulation.h"
@@ -32,7 +33,7 @@ namespace subfdc::experiment {
 
 /// Limits on one calibration or evaluation, so a request cannot ask for unbounded work.
 inline constexpr std::size_t kMaxCalibrationRuns = 100000;
-inline constexpr std::size_t kMaxMethods = 8;
+inline constexpr std::size_t kMaxMethods = 12;
 
 /// Where a residual comes from.
 enum class ResidualSource {
@@ -53,6 +54,10 @@ struct ResidualMethod {
   ResidualSource source = ResidualSource::kClosedLoopTwin;
   detect::WhiteningForm whitening = detect::WhiteningForm::kInnovation;
   detect::ChartSettings chart;
+  /// Subtract the run's own estimate of its run effects (detect/run_effects.h) before the
+  /// whitening, which is then estimated from corrected calibration residuals. Innovation form
+  /// only.
+  bool remove_run_effects = false;
 };
 
 /// The methods compared by default, with the literature's usual settings (chosen before any
@@ -60,7 +65,12 @@ struct ResidualMethod {
 /// row), MCUSUM k = 0.5 (Crosier 1988: half of a one-standard-deviation shift), and a 16-sample
 /// (2 s) window T² (about the length of the paper's blocks), each on the innovation form of both
 /// residuals; and the MEWMA on the static form of the closed-loop residual, to show what temporal
-/// whitening buys.
+/// whitening buys. Then two that remove the run effects first (detect/run_effects.h): a MEWMA
+/// with lambda = 0.01 on the closed-loop residual and one with lambda = 0.1 on the
+/// command-following residual. Their charts were picked on a tuning evaluation of the realistic
+/// preset (seeds 2000001-2000300, disjoint from the default calibration and evaluation seeds)
+/// among MEWMA lambda 0.1, 0.03, 0.01, 0.003, MCUSUM k = 0.5 and windows of 16 and 80 samples:
+/// the slow chart found the most jams, the fast one the stern plane and rudder jams soonest.
 std::vector<ResidualMethod> DefaultResidualMethods();
 
 /// How the jam is classified after an alarm (experiment/signature_classifier.h). The class is
@@ -84,6 +94,9 @@ struct CalibrationSettings {
       sim::MeasuredVariable::kRoll,      sim::MeasuredVariable::kYaw,
       sim::MeasuredVariable::kRollRate,  sim::MeasuredVariable::kYawRate};
   int segment_samples = 8;  ///< Samples pooled per whitening segment (1 s at 0.125 s).
+  /// Principal directions of the run effects (detect/run_effects.h), for methods that remove
+  /// them: at most this many, and at most model_runs - 2.
+  int run_effect_modes = 16;
   std::uint64_t first_seed = 1;
   int model_runs = 500;      ///< Seeds first_seed ... : the whitening model.
   int threshold_runs = 500;  ///< The next seeds: the thresholds.
@@ -93,6 +106,11 @@ struct CalibrationSettings {
 
   /// Throws std::invalid_argument naming the field, its value and the rule.
   void Validate() const;
+  /// Whether a method removes the run effects of `source`.
+  bool RemovesRunEffects(ResidualSource source) const;
+  /// Runs Calibrate simulates: model runs (twice when a method removes run effects: once for
+  /// the run-effect model, once for the whitening of the corrected residual) and threshold runs.
+  std::size_t SimulatedRuns() const;
 };
 
 struct MethodCalibration {
@@ -108,6 +126,10 @@ struct Calibration {
   CalibrationSettings settings;
   /// One whitening model per ResidualSource.
   std::array<detect::ResidualWhitening, kResidualSourceCount> whitening;
+  /// Per ResidualSource that a method removing run effects uses: the run-effect model, fitted on
+  /// the model runs, and the whitening of the corrected residual, estimated on the same runs.
+  std::array<std::optional<detect::RunEffectModel>, kResidualSourceCount> run_effects;
+  std::array<detect::ResidualWhitening, kResidualSourceCount> corrected_whitening;
   std::vector<MethodCalibration> methods;
   /// Per surface (sim::Surface order), twice the standard deviation over the model runs of the
   /// real vehicle's commanded angle about the basis vehicle's: the jitter that the noise gives a
@@ -182,6 +204,8 @@ class ResidualMonitor {
   std::vector<detect::SequentialChart> charts_;
   std::array<Eigen::VectorXd, kResidualSourceCount> previous_;
   std::array<Eigen::VectorXd, kResidualSourceCount> z_static_, z_innovation_;
+  std::array<std::optional<detect::RunEffectCorrection>, kResidualSourceCount> correction_;
+  std::array<Eigen::VectorXd, kResidualSourceCount> corrected_, previous_corrected_, z_corrected_;
   long samples_ = 0;
 };
 

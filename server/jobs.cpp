@@ -268,8 +268,7 @@ CalibrationJob::CalibrationJob(std::string id, api::CalibrationRequest r, std::s
       request(std::move(r)),
       request_json(api::CalibrationRequestToJson(request.scenario, request.settings)),
       scenario_hash(api::ScenarioHash(request.scenario)),
-      runs_total(static_cast<std::size_t>(request.settings.model_runs) +
-                 static_cast<std::size_t>(request.settings.threshold_runs)) {}
+      runs_total(request.settings.SimulatedRuns()) {}
 
 std::size_t CalibrationJob::MemoryBytes() const {
   // The in-memory calibration holds about as many doubles as its model has numbers (~20 bytes

@@ -111,6 +111,16 @@ TEST(CalibrationJson, MalformedModelsNameTheField) {
   EXPECT_EQ(PointersOf([&] { ModelToCalibration(m); }),
             std::vector<std::string>{"/methods/0/threshold"});
   m = good;
+  m["run_effects"][0]["variances"][0] = -1.0;
+  EXPECT_EQ(PointersOf([&] { ModelToCalibration(m); }), std::vector<std::string>{"/run_effects/0"});
+  m = good;
+  m["run_effects"][0]["directions"].erase(3);
+  EXPECT_EQ(PointersOf([&] { ModelToCalibration(m); }),
+            std::vector<std::string>{"/run_effects/0/directions"});
+  m = good;
+  m["run_effects"] = json::array({nullptr, nullptr});
+  EXPECT_EQ(PointersOf([&] { ModelToCalibration(m); }), std::vector<std::string>{"/run_effects"});
+  m = good;
   m.erase("format");
   EXPECT_EQ(PointersOf([&] { ModelToCalibration(m); }), std::vector<std::string>{"/format"});
   EXPECT_FALSE(PointersOf([&] { ModelToCalibration(json::array()); }).empty());
@@ -138,6 +148,21 @@ TEST(CalibrationJson, RequestProblemsCarryPointers) {
   twice["calibration"]["methods"][1]["name"] = twice["calibration"]["methods"][0]["name"];
   EXPECT_EQ(PointersOf([&] { ParseCalibrationRequest(twice, kNoLimit); }),
             std::vector<std::string>{"/calibration/methods/1/name"});
+}
+
+TEST(CalibrationJson, RunEffectFieldsAreCheckedWithPointers) {
+  json doc = CalibrationRequestToJson(SmallRequest().scenario, SmallRequest().settings);
+  doc["calibration"]["methods"][1]["remove_run_effects"] = "yes";
+  doc["calibration"]["run_effect_modes"] = 0;
+  std::vector<std::string> pointers = PointersOf([&] { ParseCalibrationRequest(doc, kNoLimit); });
+  std::sort(pointers.begin(), pointers.end());
+  EXPECT_EQ(pointers, (std::vector<std::string>{"/calibration/methods/1/remove_run_effects",
+                                                "/calibration/run_effect_modes"}));
+  doc = CalibrationRequestToJson(SmallRequest().scenario, SmallRequest().settings);
+  doc["calibration"]["methods"][0]["whitening"] = "static";
+  doc["calibration"]["methods"][0]["remove_run_effects"] = true;
+  EXPECT_EQ(PointersOf([&] { ParseCalibrationRequest(doc, kNoLimit); }),
+            std::vector<std::string>{"/calibration/methods/0/remove_run_effects"});
 }
 
 TEST(CalibrationJson, ScenarioHashIgnoresFaultsAndSeedOnly) {

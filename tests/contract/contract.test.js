@@ -541,10 +541,14 @@ describe('calibrations and evaluations', () => {
     const r = await call(contract, S.base, 'POST', '/v1/calibrations', { body: calRequest(), expect: 201 });
     cal = r.json.id;
     assert.equal(r.headers.get('location'), `/v1/calibrations/${cal}`);
-    assert.equal(r.json.progress.runs_total, 30);
+    // The default methods include some that remove run effects: the 20 model runs are simulated
+    // twice (the run-effect model, then the whitening of the corrected residual).
+    assert.equal(r.json.progress.runs_total, 2 * 20 + 10);
     const done = await waitJob(S, 'calibrations', cal);
     assert.equal(done.state, 'succeeded', done.error);
-    assert.equal(done.progress.runs_done, 30);
+    assert.equal(done.progress.runs_done, 2 * 20 + 10);
+    assert.equal(done.summary.runs, 30);
+    assert.ok(done.summary.methods.some((m) => m.remove_run_effects));
     assert.equal(done.summary.scenario_hash, done.scenario_hash);
     assert.ok(done.summary.methods.length >= 1);
     for (const m of done.summary.methods) {
@@ -555,6 +559,10 @@ describe('calibrations and evaluations', () => {
     assert.equal(model.json.scenario_hash, done.scenario_hash);
     assert.deepEqual(model.json.methods.map((m) => m.threshold), done.summary.methods.map((m) => m.threshold));
     assert.equal(model.json.whitening[0].segments.length, 201);  // 1601 samples of 0.125 s, 8 a segment
+    assert.equal(model.json.run_effects.length, 2);
+    assert.equal(model.json.run_effects[0].scale.length, 201);
+    assert.equal(model.json.run_effects[0].variances.length, 16);  // min(run_effect_modes, 20 - 2)
+    assert.equal(model.json.run_effects[0].corrected_whitening.segments.length, 201);
     const list = await call(contract, S.base, 'GET', '/v1/calibrations', { expect: 200 });
     assert.ok(list.json.calibrations.some((c) => c.id === cal));
     const metrics = await call(contract, S.base, 'GET', '/metrics', { expect: 200 });

@@ -4,7 +4,8 @@
 Makes fixed data with numpy's seeded generator, then computes with numpy/scipy what the C++ code
 must reproduce: the MEWMA (Lowry et al. 1992), MCUSUM (Crosier 1988) and sliding-window T²
 recursions written directly from their papers' equations, the static and innovation whitening of
-a residual from its pooled moments, the Gumbel maximum-likelihood fit (scipy.stats.gumbel_r.fit)
+a residual from its pooled moments, the run-effect model (numpy's SVD of the standardized segment
+means across runs) and its causal correction of a new run in batch form, the Gumbel maximum-likelihood fit (scipy.stats.gumbel_r.fit)
 and quantile (gumbel_r.isf), the Clopper-Pearson bound (scipy.stats.beta.ppf) and numpy's
 percentile. Output, one item a line, matrices row-major:
   matrix <name> <rows> <cols> <values...>
@@ -79,6 +80,37 @@ def whitening(runs, segment):
     return z_static, z_innov
 
 
+def run_effects(runs, new_run, segment, modes):
+    """The run-effect model of runs (n_runs x n x m) and the causal correction of new_run."""
+    n_runs, n, m = runs.shape
+    segments = -(-n // segment)
+    means = np.stack([np.stack([r[j * segment:(j + 1) * segment].mean(axis=0)
+                                for j in range(segments)]) for r in runs])
+    x = means.reshape(n_runs, segments * m)
+    mu = x.mean(axis=0)
+    scale = np.maximum(x.std(axis=0, ddof=1), 1e-8)
+    y = (x - mu) / scale
+    _, sv, vt = np.linalg.svd(y, full_matrices=False)
+    v = vt[:modes].T
+    lam = sv[:modes] ** 2 / (n_runs - 1)
+    leftover = np.maximum(1.0 - (v ** 2) @ lam, 1e-6)
+    corrected = np.zeros((n, m))
+    for k in range(n):
+        j = k // segment
+        h = np.diag(1.0 / lam)
+        b = np.zeros(modes)
+        for i in range(j):  # segments complete before sample k
+            phi = v[i * m:(i + 1) * m]
+            yi = (new_run[i * segment:(i + 1) * segment].mean(axis=0) - mu[i * m:(i + 1) * m]) \
+                / scale[i * m:(i + 1) * m]
+            d = leftover[i * m:(i + 1) * m]
+            h += phi.T @ np.diag(1.0 / d) @ phi
+            b += phi.T @ (yi / d)
+        c = np.linalg.solve(h, b)
+        corrected[k] = new_run[k] - scale[j * m:(j + 1) * m] * (v[j * m:(j + 1) * m] @ c)
+    return lam, leftover, v @ v.T, corrected
+
+
 def main():
     rng = np.random.default_rng(20261215)
     z = rng.standard_normal((60, 3)) + np.linspace(0, 1.5, 60)[:, None] * np.array([1.0, 0.0, -0.5])
@@ -103,6 +135,25 @@ def main():
     zs, zi = whitening(runs, segment)
     emit_matrix("z_static", zs)
     emit_matrix("z_innovation", zi)
+
+    # Runs with two run effects (a random multiple of a ramp and of a sine, drawn per run) under
+    # white noise; the last run is the one corrected, the others the model's.
+    n_runs, n, m, segment = 31, 40, 2, 4
+    t = np.arange(n) / n
+    shapes = np.stack([np.stack([t, -0.5 * t], axis=1), np.stack([np.sin(6 * t), np.cos(3 * t)], axis=1)])
+    effect_runs = np.zeros((n_runs, n, m))
+    for r in range(n_runs):
+        c = rng.standard_normal(2) * np.array([2.0, 1.0])
+        effect_runs[r] = np.tensordot(c, shapes, axes=1) + 0.3 * rng.standard_normal((n, m))
+    emit_matrix("effect_runs", effect_runs.reshape(n_runs * n, m))
+    emit_scalar("effect_segment", segment)
+    for modes in (2, 3):
+        lam, leftover, projection, corrected = run_effects(effect_runs[:-1], effect_runs[-1],
+                                                           segment, modes)
+        emit_matrix("effect_variances_%d" % modes, lam)
+        emit_matrix("effect_leftover_%d" % modes, leftover)
+        emit_matrix("effect_projection_%d" % modes, projection)
+        emit_matrix("effect_corrected_%d" % modes, corrected)
 
     maxima = stats.gumbel_r.rvs(loc=30.0, scale=4.0, size=500, random_state=7)
     emit_matrix("maxima", maxima)

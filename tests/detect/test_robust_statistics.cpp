@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "detect/residual_whitening.h"
+#include "detect/run_effects.h"
 #include "detect/sequential_statistics.h"
 #include "detect/tail_threshold.h"
 #include "robust_reference.h"
@@ -128,6 +129,91 @@ TEST(ResidualWhitening, TooFewRunsForASegmentIsAnError) {
   moments.AddRun(Eigen::MatrixXd::Random(8, 3));
   EXPECT_NO_THROW(ResidualWhitening{moments});
   EXPECT_THROW(moments.AddRun(Eigen::MatrixXd::Zero(7, 3)), std::invalid_argument);
+}
+
+// The reference's runs with run effects: every run but the last (the model's), its sizes.
+struct EffectRuns {
+  Eigen::MatrixXd stacked;
+  int segment = 1;
+  Eigen::Index n = 0, runs = 0;
+  std::vector<Eigen::MatrixXd> model_means;
+};
+
+EffectRuns LoadEffectRuns() {
+  const auto& ref = Reference();
+  EffectRuns out;
+  out.stacked = ref.matrix("effect_runs");
+  out.segment = static_cast<int>(ref.scalar("effect_segment"));
+  out.n = ref.matrix("effect_corrected_2").rows();
+  out.runs = out.stacked.rows() / out.n;
+  for (Eigen::Index r = 0; r + 1 < out.runs; ++r) {
+    out.model_means.push_back(SegmentMeans(out.stacked.middleRows(r * out.n, out.n), out.segment));
+  }
+  return out;
+}
+
+TEST(RunEffects, ModelAndCausalCorrectionMatchNumpy) {
+  const auto& ref = Reference();
+  const EffectRuns data = LoadEffectRuns();
+  const std::vector<Eigen::MatrixXd>& means = data.model_means;
+  const int segment = data.segment;
+  const Eigen::Index n = data.n;
+  const Eigen::MatrixXd new_run = data.stacked.bottomRows(n);
+  for (int modes : {2, 3}) {
+    const std::string tag = "_" + std::to_string(modes);
+    const RunEffectModel model = FitRunEffects(means, segment, modes);
+    ASSERT_EQ(model.modes(), modes);
+    ExpectClose(model.variances, ref.matrix("effect_variances" + tag).transpose(), 1e-10);
+    ExpectClose(model.leftover, ref.matrix("effect_leftover" + tag).transpose(), 1e-10);
+    // Directions are defined up to sign: compare the projection they span.
+    const Eigen::MatrixXd projection = model.directions * model.directions.transpose();
+    const Eigen::MatrixXd& expected = ref.matrix("effect_projection" + tag);
+    EXPECT_LT((projection - expected).cwiseAbs().maxCoeff(), 1e-10);
+    RunEffectCorrection correction(model);
+    const Eigen::MatrixXd& corrected = ref.matrix("effect_corrected" + tag);
+    Eigen::VectorXd out;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      correction.Correct(new_run.row(k).transpose(), out);
+      for (Eigen::Index c = 0; c < out.size(); ++c) {
+        EXPECT_NEAR(out(c), corrected(k, c), 1e-10) << "sample " << k << " channel " << c;
+      }
+    }
+  }
+}
+
+TEST(RunEffects, TheCorrectionRemovesMostOfAPersistentEffect) {
+  // Two shapes with a random multiple each per run, under noise; the correction of a new run
+  // must leave less than its raw spread once a few segments have been seen.
+  const EffectRuns data = LoadEffectRuns();
+  const Eigen::MatrixXd& stacked = data.stacked;
+  const int segment = data.segment;
+  const Eigen::Index n = data.n, runs = data.runs;
+  const RunEffectModel model = FitRunEffects(data.model_means, segment, 2);
+  double raw = 0.0, left = 0.0;
+  for (Eigen::Index r = 0; r + 1 < runs; ++r) {
+    RunEffectCorrection correction(model);
+    Eigen::VectorXd out;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Eigen::VectorXd e = stacked.row(r * n + k).transpose();
+      correction.Correct(e, out);
+      if (k < n / 2) continue;
+      const Eigen::VectorXd mean = model.mean.row(k / segment).transpose();
+      raw += (e - mean).squaredNorm();
+      left += (out - mean).squaredNorm();
+    }
+  }
+  EXPECT_LT(left, 0.25 * raw);
+}
+
+TEST(RunEffects, BadInputIsAnError) {
+  EXPECT_THROW(SegmentMeans(Eigen::MatrixXd::Zero(4, 2), 0), std::invalid_argument);
+  std::vector<Eigen::MatrixXd> two(2, Eigen::MatrixXd::Ones(3, 2));
+  EXPECT_THROW(FitRunEffects(two, 1, 1), std::invalid_argument);
+  std::vector<Eigen::MatrixXd> same(5, Eigen::MatrixXd::Ones(3, 2));
+  EXPECT_THROW(FitRunEffects(same, 1, 1), std::invalid_argument);
+  std::vector<Eigen::MatrixXd> ragged(5, Eigen::MatrixXd::Ones(3, 2));
+  ragged[2] = Eigen::MatrixXd::Ones(4, 2);
+  EXPECT_THROW(FitRunEffects(ragged, 1, 1), std::invalid_argument);
 }
 
 TEST(TailThreshold, GumbelFitMatchesScipy) {

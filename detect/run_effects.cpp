@@ -1,0 +1,155 @@
+#include "detect/run_effects.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace subfdc::detect {
+
+namespace {
+
+constexpr double kScaleFloor = 1e-8;
+
+}  // namespace
+
+void RunEffectModel::Validate() const {
+  const auto j = mean.rows();
+  const auto m = static_cast<Eigen::Index>(channels);
+  const auto r = variances.size();
+  if (segment_samples < 1 || channels < 1 || j < 1 || mean.cols() != m || scale.rows() != j ||
+      scale.cols() != m || directions.rows() != j * m || directions.cols() != r || r < 1 ||
+      leftover.size() != j * m) {
+    throw std::invalid_argument("RunEffectModel: sizes disagree (segments " + std::to_string(j) +
+                                ", channels " + std::to_string(channels) + ", modes " +
+                                std::to_string(r) + ")");
+  }
+  if (!(variances.array() > 0.0).all() || !(leftover.array() > 0.0).all() ||
+      !(scale.array() > 0.0).all() || !directions.allFinite() || !mean.allFinite()) {
+    throw std::invalid_argument(
+        "RunEffectModel: every variance and scale must be > 0 and every value finite");
+  }
+}
+
+Eigen::MatrixXd SegmentMeans(const Eigen::MatrixXd& residual, int segment_samples) {
+  if (segment_samples < 1) {
+    throw std::invalid_argument(
+        "SegmentMeans: segment_samples = " + std::to_string(segment_samples) + ": must be >= 1");
+  }
+  const auto n = residual.rows();
+  const Eigen::Index s = segment_samples;
+  const Eigen::Index segments = (n + s - 1) / s;
+  Eigen::MatrixXd out(segments, residual.cols());
+  for (Eigen::Index j = 0; j < segments; ++j) {
+    const Eigen::Index first = j * s;
+    const Eigen::Index count = std::min(s, n - first);
+    out.row(j) = residual.middleRows(first, count).colwise().mean();
+  }
+  return out;
+}
+
+RunEffectModel FitRunEffects(const std::vector<Eigen::MatrixXd>& segment_means, int segment_samples,
+                             int modes) {
+  const auto runs = static_cast<Eigen::Index>(segment_means.size());
+  if (runs < 3 || modes < 1) {
+    throw std::invalid_argument("FitRunEffects: " + std::to_string(runs) + " runs and " +
+                                std::to_string(modes) + " modes: needs >= 3 runs, >= 1 mode");
+  }
+  const Eigen::Index j = segment_means[0].rows();
+  const Eigen::Index m = segment_means[0].cols();
+  for (const auto& run : segment_means) {
+    if (run.rows() != j || run.cols() != m) {
+      throw std::invalid_argument("FitRunEffects: runs of different sizes");
+    }
+  }
+  const Eigen::Index dims = j * m;
+  // Data matrix, one run per row, row-major flattening of each run's J x m means.
+  Eigen::MatrixXd x(runs, dims);
+  for (Eigen::Index n = 0; n < runs; ++n) {
+    const auto& run = segment_means[static_cast<std::size_t>(n)];
+    for (Eigen::Index seg = 0; seg < j; ++seg) x.row(n).segment(seg * m, m) = run.row(seg);
+  }
+  RunEffectModel out;
+  out.segment_samples = segment_samples;
+  out.channels = static_cast<int>(m);
+  const Eigen::RowVectorXd mean = x.colwise().mean();
+  x.rowwise() -= mean;
+  Eigen::RowVectorXd scale =
+      (x.colwise().squaredNorm() / static_cast<double>(runs - 1)).cwiseSqrt();
+  scale = scale.cwiseMax(kScaleFloor);
+  x.array().rowwise() /= scale.array();
+  out.mean = Eigen::Map<const Eigen::MatrixXd>(mean.data(), m, j).transpose();
+  out.scale = Eigen::Map<const Eigen::MatrixXd>(scale.data(), m, j).transpose();
+
+  const Eigen::MatrixXd gram = x * x.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
+  if (eigen.info() != Eigen::Success) {
+    throw std::invalid_argument("FitRunEffects: the eigen decomposition failed");
+  }
+  const Eigen::VectorXd& values = eigen.eigenvalues();  // Ascending.
+  const double largest = values(runs - 1);
+  int keep = 0;
+  while (keep < std::min<Eigen::Index>(modes, runs - 2) &&
+         values(runs - 1 - keep) > 1e-12 * largest) {
+    ++keep;
+  }
+  if (keep == 0) throw std::invalid_argument("FitRunEffects: the runs do not vary");
+  out.directions.resize(dims, keep);
+  out.variances.resize(keep);
+  for (int i = 0; i < keep; ++i) {
+    const double value = values(runs - 1 - i);
+    out.directions.col(i) =
+        x.transpose() * eigen.eigenvectors().col(runs - 1 - i) / std::sqrt(value);
+    out.variances(i) = value / static_cast<double>(runs - 1);
+  }
+  // Standardized, every component has variance 1; the kept directions explain sum_i lambda_i
+  // v_i(d)^2 of it.
+  const Eigen::VectorXd explained = out.directions.array().square().matrix() * out.variances;
+  out.leftover = (Eigen::VectorXd::Ones(dims) - explained).cwiseMax(1e-6);
+  out.Validate();
+  return out;
+}
+
+RunEffectCorrection::RunEffectCorrection(const RunEffectModel& model) : model_(model) {
+  model_.Validate();
+  Reset();
+}
+
+void RunEffectCorrection::Reset() {
+  const int r = model_.modes();
+  information_ = model_.variances.cwiseInverse().asDiagonal();
+  weighted_ = Eigen::VectorXd::Zero(r);
+  estimate_ = Eigen::VectorXd::Zero(r);
+  segment_sum_ = Eigen::VectorXd::Zero(model_.channels);
+  segment_count_ = 0;
+  samples_ = 0;
+}
+
+void RunEffectCorrection::CloseSegment() {
+  const long j = (samples_ - 1) / model_.segment_samples;
+  if (j >= model_.segments()) return;
+  const Eigen::Index m = model_.channels;
+  const auto phi = model_.directions.middleRows(j * m, m);
+  const Eigen::VectorXd inverse_d = model_.leftover.segment(j * m, m).cwiseInverse();
+  const Eigen::VectorXd y = ((segment_sum_ / segment_count_).transpose() - model_.mean.row(j))
+                                .cwiseQuotient(model_.scale.row(j))
+                                .transpose();
+  information_.noalias() += phi.transpose() * inverse_d.asDiagonal() * phi;
+  weighted_.noalias() += phi.transpose() * inverse_d.cwiseProduct(y);
+  estimate_ = information_.llt().solve(weighted_);
+  segment_sum_.setZero();
+  segment_count_ = 0;
+}
+
+void RunEffectCorrection::Correct(const Eigen::VectorXd& e, Eigen::VectorXd& corrected) {
+  const Eigen::Index m = model_.channels;
+  const long j = std::min<long>(samples_ / model_.segment_samples, model_.segments() - 1);
+  corrected = e - model_.scale.row(j).transpose().cwiseProduct(
+                      model_.directions.middleRows(j * m, m) * estimate_);
+  segment_sum_ += e;
+  ++segment_count_;
+  ++samples_;
+  if (samples_ % model_.segment_samples == 0) CloseSegment();
+}
+
+}  // namespace subfdc::detect
