@@ -228,9 +228,16 @@ TEST(CalibrationJson, EvaluationRunsAsJsonAndCsvAgree) {
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), rows.size() + 1);
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "seed,fault_kind,fault_time_s,undetectable,jam_angle_deg,healthy_departure_deg,"
+            "signature_to_noise_closed_loop_twin,signature_to_noise_command_following_twin,"
             "method,alarm_time_s,detection_time_s,detected_class,outcome,delay_s,"
             "decided_by_margin,jam_time_estimate_s,jam_angle_estimate_deg");
   EXPECT_EQ(rows[methods]["fault_kind"], "stern_plane_jam");
+  // The jam's signature-to-noise ratio is the evaluation's, on the jam's rows only.
+  EXPECT_TRUE(rows[0]["signature_to_noise_closed_loop_twin"].is_null());
+  EXPECT_EQ(rows[methods]["signature_to_noise_closed_loop_twin"], ev.runs[1].signature_snr[0]);
+  EXPECT_EQ(rows[methods]["signature_to_noise_command_following_twin"],
+            ev.runs[1].signature_snr[1]);
+  EXPECT_GT(ev.runs[1].signature_snr[0], 0.0);
   const json summaries = MethodSummariesToJson(ev.summaries);
   ASSERT_EQ(summaries.size(), methods);
   EXPECT_EQ(summaries[0]["no_fault_runs"], 1);
