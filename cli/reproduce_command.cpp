@@ -191,6 +191,13 @@ std::vector<std::pair<std::string, std::function<void(sim::Scenario&)>>> Sensiti
          s.buoyancy_k2_per_m2 *= 10.0;
          s.buoyancy_k3_per_m3 *= 10.0;
        }},
+      {"references: trapezoidal rates (constant-rate plateaus, ramps of a quarter window)",
+       [](Scenario& s) {
+         for (auto* t : {&s.maneuver.depth_m, &s.maneuver.heading_rad}) {
+           t->shape = sim::RateShape::kTrapezoid;
+           t->ramp_fraction = 0.25;
+         }
+       }},
       {"integrator: fixed step halved (0.0625 s, two steps a sample)",
        [](Scenario& s) { s.integrator.max_step_s /= 2.0; }},
       {"integrator: adaptive Bogacki-Shampine 3(2) (ERKStep), relative tolerance 1e-7",

@@ -873,9 +873,7 @@ void SensitivitySection(std::ostream& md, const ReproductionResults& r) {
       md << "), at fault times " << Ranges(times, r.sweep_step_s) << " s.";
     }
   }
-  md << "\n";
-  md << "\nThe reference shape (raised-cosine rates against trapezoids with constant-rate "
-        "plateaus) is not in the table: sim/ offers only the raised-cosine shape.\n\n";
+  md << "\n\n";
 }
 
 }  // namespace

@@ -4,9 +4,9 @@ namespace subfdc::experiment {
 
 namespace {
 
-bool Same(const sim::BellTransition& a, const sim::BellTransition& b) {
+bool Same(const sim::RateTransition& a, const sim::RateTransition& b) {
   return a.initial == b.initial && a.change == b.change && a.start_s == b.start_s &&
-         a.end_s == b.end_s;
+         a.end_s == b.end_s && a.shape == b.shape && a.ramp_fraction == b.ramp_fraction;
 }
 
 bool Same(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {

@@ -10,7 +10,7 @@ namespace subfdc::sim {
 
 namespace {
 
-void RequireWindow(const BellTransition& b, const char* name) {
+void RequireWindow(const RateTransition& b, const char* name) {
   if (!std::isfinite(b.initial) || !std::isfinite(b.change) || !std::isfinite(b.start_s) ||
       !std::isfinite(b.end_s)) {
     throw std::invalid_argument(std::string(name) + ": every value must be finite");
@@ -20,30 +20,67 @@ void RequireWindow(const BellTransition& b, const char* name) {
                                 ", " + std::to_string(b.end_s) +
                                 "] s must have 0 <= start_s < end_s");
   }
+  if (b.shape == RateShape::kTrapezoid && !(b.ramp_fraction > 0.0 && b.ramp_fraction <= 0.5)) {
+    throw std::invalid_argument(std::string(name) + ": ramp_fraction " +
+                                std::to_string(b.ramp_fraction) + " must lie in (0, 0.5]");
+  }
 }
 
 }  // namespace
 
-double BellTransition::Value(double t) const {
+double RateTransition::Value(double t) const {
   if (t <= start_s) return initial;
   if (t >= end_s) return initial + change;
   const double T = end_s - start_s;
   const double tau = (t - start_s) / T;
-  return initial + change * (tau - std::sin(2.0 * kPi * tau) / (2.0 * kPi));
+  if (shape == RateShape::kRaisedCosine) {
+    return initial + change * (tau - std::sin(2.0 * kPi * tau) / (2.0 * kPi));
+  }
+  // Trapezoid, in units of the window: rate h' = 1 / (1 - r), ramps of length r.
+  const double r = ramp_fraction;
+  const double h = 1.0 / (1.0 - r);
+  double fraction;
+  if (tau < r) {
+    fraction = 0.5 * h * tau * tau / r;
+  } else if (tau <= 1.0 - r) {
+    fraction = 0.5 * h * r + h * (tau - r);
+  } else {
+    const double left = 1.0 - tau;
+    fraction = 1.0 - 0.5 * h * left * left / r;
+  }
+  return initial + change * fraction;
 }
 
-double BellTransition::Rate(double t) const {
+double RateTransition::Rate(double t) const {
   if (t <= start_s || t >= end_s) return 0.0;
   const double T = end_s - start_s;
   const double tau = (t - start_s) / T;
-  return change / T * (1.0 - std::cos(2.0 * kPi * tau));
+  if (shape == RateShape::kRaisedCosine) return change / T * (1.0 - std::cos(2.0 * kPi * tau));
+  const double r = ramp_fraction;
+  const double h = change / (T * (1.0 - r));
+  if (tau < r) return h * tau / r;
+  if (tau <= 1.0 - r) return h;
+  return h * (1.0 - tau) / r;
 }
 
-double BellTransition::Acceleration(double t) const {
+double RateTransition::Acceleration(double t) const {
   if (t <= start_s || t >= end_s) return 0.0;
   const double T = end_s - start_s;
   const double tau = (t - start_s) / T;
-  return change / (T * T) * 2.0 * kPi * std::sin(2.0 * kPi * tau);
+  if (shape == RateShape::kRaisedCosine) {
+    return change / (T * T) * 2.0 * kPi * std::sin(2.0 * kPi * tau);
+  }
+  const double r = ramp_fraction;
+  const double slope = change / (T * T * (1.0 - r) * r);
+  if (tau < r) return slope;
+  if (tau <= 1.0 - r) return 0.0;
+  return -slope;
+}
+
+double RateTransition::PeakRate() const {
+  const double T = end_s - start_s;
+  if (shape == RateShape::kRaisedCosine) return 2.0 * std::abs(change) / T;
+  return std::abs(change) / (T * (1.0 - ramp_fraction));
 }
 
 void ReferenceManeuver::Validate() const {
@@ -57,7 +94,7 @@ void ReferenceManeuver::Validate() const {
   }
   RequireWindow(depth_m, "depth reference");
   RequireWindow(heading_rad, "heading reference");
-  const double peak_dive_rate = 2.0 * std::abs(depth_m.change) / (depth_m.end_s - depth_m.start_s);
+  const double peak_dive_rate = depth_m.PeakRate();
   if (!(peak_dive_rate < 0.5 * speed_m_s)) {
     throw std::invalid_argument("depth reference: peak dive rate " +
                                 std::to_string(peak_dive_rate) +
