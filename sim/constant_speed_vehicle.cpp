@@ -11,15 +11,20 @@ namespace subfdc::sim {
 ConstantSpeedVehicle::ConstantSpeedVehicle(const NpsAuvModel& model, double speed_m_s,
                                            BuoyancyErrorModel buoyancy_error,
                                            ActuatorDynamics dynamics)
-    : model_(model), speed_(speed_m_s), buoyancy_error_(buoyancy_error), dynamics_(dynamics) {
-  if (!(speed_m_s > 0.0) || !std::isfinite(speed_m_s)) {
-    throw std::invalid_argument("speed is " + std::to_string(speed_m_s) +
-                                " m/s: it must be finite and positive");
-  }
+    : model_(model), buoyancy_error_(buoyancy_error), dynamics_(dynamics) {
+  set_speed_m_s(speed_m_s);
   const Matrix6& m = model_.MassMatrix();
   const Eigen::PartialPivLU<Eigen::Matrix<double, 5, 5>> lu(m.block<5, 5>(1, 1));
   constant_block_inverse_ = lu.inverse();
   inverse_times_surge_column_ = constant_block_inverse_ * m.block<5, 1>(1, 0);
+}
+
+void ConstantSpeedVehicle::set_speed_m_s(double speed_m_s) {
+  if (!(speed_m_s > 0.0) || !std::isfinite(speed_m_s)) {
+    throw std::invalid_argument("speed is " + std::to_string(speed_m_s) +
+                                " m/s: it must be finite and positive");
+  }
+  speed_ = speed_m_s;
 }
 
 double ConstantSpeedVehicle::Surge(const ConstantSpeedState& x) const {

@@ -52,6 +52,9 @@ class ConstantSpeedVehicle {
                        BuoyancyErrorModel buoyancy_error, ActuatorDynamics dynamics);
 
   double speed_m_s() const { return speed_; }
+  /// Changes U from the next evaluation on (u follows from the constraint; v, w and the rates are
+  /// states and do not jump). Throws std::invalid_argument unless finite and positive.
+  void set_speed_m_s(double speed_m_s);
   const NpsAuvModel& model() const { return model_; }
   const ActuatorDynamics& actuator_dynamics() const { return dynamics_; }
 

@@ -23,6 +23,15 @@ inline constexpr std::string_view FaultKindName(FaultKind kind) {
   return "unknown";
 }
 
+/// The kind whose FaultKindName is `name`, if any.
+inline constexpr std::optional<FaultKind> FaultKindFromName(std::string_view name) {
+  for (FaultKind kind :
+       {FaultKind::kSternPlaneJam, FaultKind::kRudderJam, FaultKind::kBowPlaneJam}) {
+    if (FaultKindName(kind) == name) return kind;
+  }
+  return std::nullopt;
+}
+
 inline constexpr Surface JammedSurface(FaultKind kind) {
   switch (kind) {
     case FaultKind::kSternPlaneJam:

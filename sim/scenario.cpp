@@ -73,6 +73,16 @@ void Scenario::Validate() const {
   // MeasurementNoise checks amplitudes and repeats; construct one to apply those rules here.
   MeasurementNoise(noise, noise_seed);
   model_mismatch.Validate();
+  RequireRange("recovery.delay_s", recovery.delay_s, 0.0, kMaxDurationS);
+  if (recovery.speed_after_m_s) {
+    RequireRange("recovery.speed_after_m_s", *recovery.speed_after_m_s, kMinRecoverySpeedMS,
+                 kMaxRecoverySpeedMS);
+  }
+  RequireFinite("recovery.ramp_m_s2", recovery.ramp_m_s2);
+  if (!(recovery.ramp_m_s2 > 0.0) || recovery.ramp_m_s2 > kMaxRecoveryRampMS2) {
+    Reject("recovery.ramp_m_s2", recovery.ramp_m_s2,
+           "must lie in (0, " + std::to_string(kMaxRecoveryRampMS2) + "]");
+  }
 }
 
 OdeIntegrator::Options DefaultIntegratorOptions() {

@@ -4,6 +4,7 @@
 // JSON form with units in every name is api/'s business.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,23 @@ inline constexpr double kMinLengthM = 1.0;
 inline constexpr double kMaxLengthM = 200.0;
 inline constexpr std::size_t kMaxFaults = 16;
 
+/// Limits of the recovery settings (2 to 24 kn, at most 2 kn/s) [m/s, m/s^2].
+inline constexpr double kMinRecoverySpeedMS = 2.0 * kKnotsToMetersPerSecond;
+inline constexpr double kMaxRecoverySpeedMS = 24.0 * kKnotsToMetersPerSecond;
+inline constexpr double kMaxRecoveryRampMS2 = 2.0 * kKnotsToMetersPerSecond;
+
+/// Reconfiguration of the real vehicle's autopilot once the detector has classified a jam
+/// (sim/reconfigured_autopilot.h); the run that owns the detector schedules the switch
+/// (TwinSimulation::ScheduleRecovery). Off by default.
+struct RecoverySettings {
+  bool enabled = false;
+  double delay_s = 0.0;  ///< From the classification to the switch (a crew's decision time).
+  /// Speed commanded at the switch; none keeps the maneuver's speed. The constant-speed mode holds
+  /// U, so U ramps to it at ramp_m_s2, stepping once per sample.
+  std::optional<double> speed_after_m_s;
+  double ramp_m_s2 = 0.1 * kKnotsToMetersPerSecond;  ///< In (0, kMaxRecoveryRampMS2].
+};
+
 struct Scenario {
   std::string name = "custom";
   double vehicle_length_m = 0.0;
@@ -41,6 +59,7 @@ struct Scenario {
   std::uint64_t noise_seed = 1;
   ModelMismatch model_mismatch;  ///< Of the real vehicle; the basis and autopilot stay nominal.
   OdeIntegrator::Options integrator;
+  RecoverySettings recovery;
 
   /// Whether noise_seed changes the run: it seeds the sensor noise and biases, and the model
   /// mismatch when that has no seed of its own.

@@ -1,5 +1,7 @@
 #include "sim/twin_simulation.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "sim/vehicle_loop.h"
@@ -34,8 +36,10 @@ TwinSimulation::TwinSimulation(const Scenario& scenario)
   }
   basis_ = std::make_unique<VehicleLoop>(vehicle_, autopilot_, scenario_, std::vector<Fault>{},
                                          std::vector<NoiseSpec>{});
-  real_ = std::make_unique<VehicleLoop>(real_vehicle(), autopilot_, scenario_, scenario_.faults,
-                                        scenario_.noise);
+  const auto& recovery = scenario_.recovery;
+  if (recovery.enabled && recovery.speed_after_m_s) recovery_vehicle_.emplace(real_vehicle());
+  real_ = std::make_unique<VehicleLoop>(recovery_vehicle_ ? *recovery_vehicle_ : real_vehicle(),
+                                        autopilot_, scenario_, scenario_.faults, scenario_.noise);
 }
 
 TwinSimulation::~TwinSimulation() = default;
@@ -46,10 +50,43 @@ Sample TwinSimulation::Step() {
   sample.index = next_index_;
   sample.t_s = static_cast<double>(next_index_) * scenario_.sample_time_s;
   sample.reference = scenario_.maneuver.At(sample.t_s);
+  if (pending_recovery_ && !recovery_ && sample.t_s >= pending_recovery_->t_s) {
+    SwitchToRecovery(sample.t_s);
+  }
+  if (recovery_vehicle_ && recovery_switch_t_s_) {
+    recovery_vehicle_->set_speed_m_s(RecoverySpeedAt(sample.t_s));
+  }
   sample.basis = basis_->Step(sample.t_s, sample.reference);
   sample.real = real_->Step(sample.t_s, sample.reference);
   ++next_index_;
   return sample;
+}
+
+void TwinSimulation::ScheduleRecovery(FaultKind diagnosis, double switch_t_s) {
+  if (!scenario_.recovery.enabled) {
+    throw std::logic_error("TwinSimulation::ScheduleRecovery without scenario.recovery.enabled");
+  }
+  if (!pending_recovery_) pending_recovery_ = PendingRecovery{diagnosis, switch_t_s};
+}
+
+void TwinSimulation::SwitchToRecovery(double t_s) {
+  const double speed = scenario_.recovery.speed_after_m_s.value_or(scenario_.maneuver.speed_m_s);
+  const ConstantSpeedVehicle design_vehicle(model_, speed, scenario_.BuoyancyError(),
+                                            scenario_.actuator_dynamics);
+  const FaultKind diagnosis = pending_recovery_->diagnosis;
+  recovery_.emplace(DesignReconfiguredAutopilot(
+      design_vehicle, scenario_.maneuver.depth_m.initial, scenario_.autopilot,
+      scenario_.sample_time_s, diagnosis, real_->applied_rad(JammedSurface(diagnosis))));
+  real_->Reconfigure(&*recovery_);
+  recovery_switch_t_s_ = t_s;
+}
+
+double TwinSimulation::RecoverySpeedAt(double t_s) const {
+  const double from = scenario_.maneuver.speed_m_s;
+  const double to = scenario_.recovery.speed_after_m_s.value_or(from);
+  const double change =
+      std::min(scenario_.recovery.ramp_m_s2 * (t_s - *recovery_switch_t_s_), std::abs(to - from));
+  return to >= from ? from + change : from - change;
 }
 
 std::vector<Sample> SimulateScenario(const Scenario& scenario,

@@ -17,6 +17,7 @@
 
 #include "sim/autopilot.h"
 #include "sim/constant_speed_vehicle.h"
+#include "sim/reconfigured_autopilot.h"
 #include "sim/scenario.h"
 #include "sim/vehicle_loop.h"
 
@@ -50,6 +51,21 @@ class TwinSimulation {
   std::size_t sample_count() const { return sample_count_; }
   bool done() const { return next_index_ >= sample_count_; }
 
+  /// Switches the real vehicle's autopilot to the controller reconfigured for `diagnosis`
+  /// (sim/reconfigured_autopilot.h) at the first sample at or after switch_t_s. It is designed on
+  /// the nominal model at scenario.recovery's speed (the maneuver's without one), with the
+  /// diagnosed surface frozen at its deflection at that sample: the jam angle when the diagnosis
+  /// is right, the surface's angle of the moment when it is wrong (the paper's detector estimates
+  /// no angle). From the switch on, U ramps to the recovery speed. Only the first call counts.
+  /// Throws std::logic_error unless scenario.recovery.enabled.
+  void ScheduleRecovery(FaultKind diagnosis, double switch_t_s);
+  /// The controller the real vehicle flies since the switch; nullptr before.
+  const ReconfiguredAutopilot* recovery_controller() const {
+    return recovery_ ? &*recovery_ : nullptr;
+  }
+  /// The time of the switch's sample, once it has happened.
+  std::optional<double> recovery_switch_t_s() const { return recovery_switch_t_s_; }
+
   /// The next sample; afterwards both vehicles have been integrated to the following sample time.
   /// Throws std::logic_error when done, OdeIntegrationError or std::domain_error if a vehicle's
   /// motion leaves the model's domain.
@@ -64,8 +80,20 @@ class TwinSimulation {
   std::optional<ConstantSpeedVehicle> real_vehicle_;
   std::size_t sample_count_;
   std::size_t next_index_ = 0;
+  /// Only under recovery with a speed change: the real loop's vehicle, whose U is ramped.
+  std::optional<ConstantSpeedVehicle> recovery_vehicle_;
+  struct PendingRecovery {
+    FaultKind diagnosis;
+    double t_s;
+  };
+  std::optional<PendingRecovery> pending_recovery_;
+  std::optional<ReconfiguredAutopilot> recovery_;
+  std::optional<double> recovery_switch_t_s_;
   std::unique_ptr<VehicleLoop> basis_;
   std::unique_ptr<VehicleLoop> real_;
+
+  void SwitchToRecovery(double t_s);
+  double RecoverySpeedAt(double t_s) const;
 };
 
 /// Runs the whole scenario. `on_sample` (optional) sees each sample as it is made and may return

@@ -39,7 +39,9 @@ VehicleSample VehicleLoop::Step(double t_s, const Measurement& reference) {
   VehicleSample out;
   out.true_measured = vehicle_.Measure(state_);
   out.measured = noise_.empty() ? out.true_measured : noise_.Measure(out.true_measured);
-  const SurfaceAngles raw = AutopilotCommand(autopilot_, reference, out.measured);
+  const SurfaceAngles raw = reconfigured_
+                                ? ReconfiguredCommand(*reconfigured_, reference, out.measured)
+                                : AutopilotCommand(autopilot_, reference, out.measured);
   for (int s = 0; s < kSurfaceCount; ++s) {
     const double limit = limits_.max_deflection_rad[s];
     double command = std::clamp(raw[s], -limit, limit);

@@ -10,6 +10,7 @@
 #include "sim/constant_speed_vehicle.h"
 #include "sim/measurement_noise.h"
 #include "sim/ode_integrator.h"
+#include "sim/reconfigured_autopilot.h"
 #include "sim/scenario.h"
 
 namespace subfdc::sim {
@@ -55,12 +56,19 @@ class VehicleLoop {
 
   const OdeIntegrator& integrator() const { return integrator_; }
 
+  /// From the next Step on, the commands come from `controller` instead of the nominal autopilot
+  /// (nullptr: the nominal one again). It must outlive its use. Snapshot() does not carry it.
+  void Reconfigure(const ReconfiguredAutopilot* controller) { reconfigured_ = controller; }
+  /// The deflection of `s` acting now [rad] (a jammed surface's frozen angle).
+  double applied_rad(Surface s) const { return state_(kRudderState + Index(s)); }
+
  private:
   void ApplyFaultsUpTo(double t_s);
   void Integrate(double from_s, double to_s);
 
   const ConstantSpeedVehicle& vehicle_;
   const AutopilotDesign& autopilot_;
+  const ReconfiguredAutopilot* reconfigured_ = nullptr;
   SurfaceLimits limits_;
   double dt_;
   std::vector<Fault> faults_;

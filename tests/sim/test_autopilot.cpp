@@ -4,20 +4,12 @@
 
 #include "sim/autopilot.h"
 #include "sim/scenario.h"
+#include "tests/sim/dare_residual.h"
 
 namespace subfdc::sim {
 namespace {
 
-double DareResidual(const DiscreteStateSpace& plant, const LqrGain& lqr, const Eigen::MatrixXd& q,
-                    const Eigen::MatrixXd& r) {
-  const auto& a = plant.A;
-  const auto& b = plant.B;
-  const auto& p = lqr.P;
-  const Eigen::MatrixXd rhs =
-      a.transpose() * p * a -
-      a.transpose() * p * b * (r + b.transpose() * p * b).inverse() * b.transpose() * p * a + q;
-  return (p - rhs).norm() / p.norm();
-}
+using testing::DareResidual;
 
 class AutopilotTest : public ::testing::Test {
  protected:
