@@ -31,6 +31,10 @@ RunResult RunExperiment(const RunRequest& request, const RunOptions& options) {
   RunResult result;
   if (options.keep_samples) result.samples.reserve(simulation.sample_count());
   double last_t_s = 0.0;
+  const bool recovery = request.scenario.recovery.enabled;
+  const auto first_fault = FirstFault(request.scenario);
+  std::optional<RecoveryMonitor> monitor;
+  if (recovery) monitor.emplace(first_fault ? first_fault->time_s : 0.0);
   while (!simulation.done()) {
     if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
       result.cancelled = true;
@@ -42,15 +46,23 @@ RunResult RunExperiment(const RunRequest& request, const RunOptions& options) {
     if (options.on_sample) options.on_sample(sample);
     const auto block = detector.Push(sample.basis.measured.transpose(),
                                      sample.real.measured.transpose(), sample.t_s);
+    if (monitor) monitor->Add(sample);
     if (options.keep_samples) result.samples.push_back(sample);
     if (block) {
       if (options.on_block) options.on_block(*block);
       result.blocks.push_back(*block);
-      if (options.stop_at_detection && detector.first_detection()) break;
+      const auto& detection = detector.first_detection();
+      if (recovery && detection) {
+        if (const auto kind = sim::FaultKindFromName(detection->fault_class)) {
+          simulation.ScheduleRecovery(*kind, detection->t_s + request.scenario.recovery.delay_s);
+        }
+      }
+      if (options.stop_at_detection && !recovery && detection) break;
     }
   }
+  if (monitor) result.recovery = monitor->Finish(simulation);
   result.detection = detector.first_detection();
-  const auto fault = FirstFault(request.scenario);
+  const auto& fault = first_fault;
   const double run_end_s = result.cancelled || (options.stop_at_detection && result.detection)
                                ? request.scenario.maneuver.duration_s
                                : last_t_s;

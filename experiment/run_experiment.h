@@ -11,6 +11,7 @@
 #include "detect/block_detector.h"
 #include "detect/campaign_statistics.h"
 #include "experiment/detector_settings.h"
+#include "experiment/recovery_outcome.h"
 #include "sim/twin_simulation.h"
 
 namespace subfdc::experiment {
@@ -46,13 +47,19 @@ struct RunResult {
   detect::RunRecord record;
   std::size_t samples_simulated = 0;
   bool cancelled = false;
+  /// With scenario.recovery.enabled: the switch and the motion after the jam.
+  std::optional<RecoveryOutcome> recovery;
 };
 
 /// The earliest fault of the scenario, if any: its time and its class name.
 std::optional<sim::Fault> FirstFault(const sim::Scenario& scenario);
 
-/// Runs the request. Throws std::invalid_argument for a bad request; simulation failures
-/// (OdeIntegrationError, std::domain_error) propagate.
+/// Runs the request. With scenario.recovery.enabled, the paper's detector's first classification
+/// at t_d schedules the real vehicle's switch to the controller for that class at t_d +
+/// recovery.delay_s (a class that names no jam kind switches nothing), and the run's recovery
+/// section follows it; stop_at_detection is then ignored, since the recovery comes after. Throws
+/// std::invalid_argument for a bad request; simulation failures (OdeIntegrationError,
+/// std::domain_error) propagate.
 RunResult RunExperiment(const RunRequest& request, const RunOptions& options = {});
 
 }  // namespace subfdc::experiment
