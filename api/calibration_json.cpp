@@ -67,7 +67,13 @@ sim::Scenario ReadScenarioOf(const json& doc, const std::string& pointer,
   if (const auto it = doc.find("scenario"); doc.is_object() && it != doc.end()) {
     request["scenario"] = *it;
   }
-  return ParseRunRequest(request, pointer, problems).scenario;
+  sim::Scenario scenario = ParseRunRequest(request, pointer, problems).scenario;
+  if (scenario.recovery.enabled) {
+    // Calibrations and evaluations judge detection; they never reconfigure the autopilot.
+    problems->push_back({pointer + "/scenario/recovery/enabled", true,
+                         "calibrations and evaluations do not apply recovery"});
+  }
+  return scenario;
 }
 
 json ChartToJson(const detect::ChartSettings& chart) {

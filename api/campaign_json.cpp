@@ -194,6 +194,10 @@ CampaignSpec ParseCampaignSpec(const json& doc, std::size_t max_runs) {
   {
     FieldReader root(&doc, "", &problems);
     if (const json* base = root.Get("base")) spec.base = ParseRunRequest(*base, "/base", &problems);
+    if (spec.base.scenario.recovery.enabled) {
+      // A campaign's runs stop at their detection, before any recovery would act.
+      root.Problem("/base/scenario/recovery/enabled", true, "campaigns do not apply recovery");
+    }
     int given = 0;
     for (const char* key : {"sweep", "parameter_study", "noise_study"}) given += root.Has(key);
     if (given != 1) {

@@ -187,6 +187,17 @@ bool FieldReader::Unsigned(std::string_view key, std::uint64_t hi, std::uint64_t
   return true;
 }
 
+bool FieldReader::Boolean(std::string_view key, bool* out) {
+  const auto* v = Get(key);
+  if (!v) return false;
+  if (!v->is_boolean()) {
+    problems_->push_back({PointerTo(key), ProblemValue(*v), "must be true or false"});
+    return false;
+  }
+  *out = v->get<bool>();
+  return true;
+}
+
 bool FieldReader::String(std::string_view key, std::size_t min_length, std::size_t max_length,
                          std::string* out) {
   const auto* v = Get(key);

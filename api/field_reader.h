@@ -58,6 +58,8 @@ class FieldReader {
   bool Unsigned(std::string_view key, std::uint64_t hi, std::uint64_t* out);
   bool String(std::string_view key, std::size_t min_length, std::size_t max_length,
               std::string* out);
+  /// A JSON boolean.
+  bool Boolean(std::string_view key, bool* out);
   /// A string among `names`: its index.
   std::optional<int> Enum(std::string_view key, const std::vector<std::string_view>& names);
   /// An array of at most `max_items` (at least `min_items`), or null when absent or wrong.

@@ -130,13 +130,32 @@ json RecordToJson(const detect::RunRecord& r) {
                           r.outcome == detect::RunOutcome::kTrueNegative}};
 }
 
+json RecoveryToJson(const experiment::RecoveryOutcome& r) {
+  return {
+      {"switch_t_s", Optional(r.switch_t_s)},
+      {"controller", StringOrNull(r.controller)},
+      {"frozen_angle_deg", r.frozen_angle_rad ? Finite(*r.frozen_angle_rad / kDeg) : json(nullptr)},
+      {"speed_kn_after", Finite(r.speed_after_m_s / kKn)},
+      {"from_t_s", Finite(r.from_t_s)},
+      {"peak_depth_excursion_ft", Finite(r.peak_depth_error_m / kFt)},
+      {"peak_pitch_deg", Finite(r.peak_pitch_rad / kDeg)},
+      {"peak_roll_deg", Finite(r.peak_roll_rad / kDeg)},
+      {"peak_heading_error_deg", Finite(r.peak_heading_error_rad / kDeg)},
+      {"final_depth_error_ft", Finite(r.final_depth_error_m / kFt)},
+      {"final_heading_error_deg", Finite(r.final_heading_error_rad / kDeg)},
+      {"band_ft", Finite(experiment::kRecoveryBandM / kFt)},
+      {"return_within_band_s", Optional(r.return_within_band_s)}};
+}
+
 json RunSummaryToJson(const experiment::RunResult& result,
                       const experiment::DetectorSettings& settings) {
-  return {{"record", RecordToJson(result.record)},
-          {"detection", DetectionToJson(result.detection, GroupNames(settings))},
-          {"blocks", result.blocks.size()},
-          {"samples", result.samples_simulated},
-          {"cancelled", result.cancelled}};
+  json j = {{"record", RecordToJson(result.record)},
+            {"detection", DetectionToJson(result.detection, GroupNames(settings))},
+            {"blocks", result.blocks.size()},
+            {"samples", result.samples_simulated},
+            {"cancelled", result.cancelled}};
+  if (result.recovery) j["recovery"] = RecoveryToJson(*result.recovery);
+  return j;
 }
 
 json CampaignSummaryToJson(const detect::CampaignSummary& s) {

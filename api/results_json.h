@@ -35,7 +35,14 @@ nlohmann::json DetectionToJson(const std::optional<detect::Detection>& detection
 ///  reported_detection_time_s, delay_s, outcome, correct}; absent values are null.
 nlohmann::json RecordToJson(const detect::RunRecord& record);
 
-/// A finished run: {record, detection, blocks (count), samples (count), cancelled}.
+/// A run's recovery section: {switch_t_s, controller, frozen_angle_deg, speed_kn_after, from_t_s,
+/// peak_depth_excursion_ft, peak_pitch_deg, peak_roll_deg, peak_heading_error_deg,
+/// final_depth_error_ft, final_heading_error_deg, band_ft, return_within_band_s}; switch_t_s,
+/// controller, frozen_angle_deg and return_within_band_s are null when absent.
+nlohmann::json RecoveryToJson(const experiment::RecoveryOutcome& recovery);
+
+/// A finished run: {record, detection, blocks (count), samples (count), cancelled}, and
+/// {recovery} when the scenario asked for it.
 nlohmann::json RunSummaryToJson(const experiment::RunResult& result,
                                 const experiment::DetectorSettings& settings);
 

@@ -40,6 +40,10 @@ const Bounds kInitialStep{0.0, 1.0};
 // In the order of sim::OdeIntegrator::Method.
 constexpr const char* kIntegratorMethodNames[] = {"adams", "bdf", "rk23", "rk45", "rk3_fixed"};
 const Bounds kMaxStep{0.0, 1.0};
+const Bounds kRecoveryDelayS{0.0, sim::kMaxDurationS};
+// sim::kMinRecoverySpeedMS, kMaxRecoverySpeedMS and kMaxRecoveryRampMS2 in knots.
+const Bounds kRecoverySpeedKn{2.0, 24.0};
+const Bounds kRecoveryRampKnS{0.0, 2.0, true};
 
 // The fields of a noise variable, each followed on the wire by the variable's unit suffix.
 constexpr const char* kSensorFields[] = {"amplitude", "quantization", "bias"};
@@ -204,6 +208,17 @@ void ReadIntegrator(FieldReader r, sim::Scenario* s) {
   r.Number("max_step_s", kOne, kMaxStep, &s->integrator.max_step_s);
 }
 
+void ReadRecovery(FieldReader r, sim::Scenario* s) {
+  auto& rec = s->recovery;
+  r.Boolean("enabled", &rec.enabled);
+  r.Number("delay_s", kOne, kRecoveryDelayS, &rec.delay_s);
+  double speed_m_s = 0.0;
+  if (r.Number("speed_kn_after", kKn, kRecoverySpeedKn, &speed_m_s)) {
+    rec.speed_after_m_s = speed_m_s;
+  }
+  r.Number("ramp_kn_per_s", kKn, kRecoveryRampKnS, &rec.ramp_m_s2);
+}
+
 void ReadScenario(FieldReader r, sim::Scenario* s) {
   r.String("name", 1, kMaxNameLength, &s->name);
   ReadVehicle(r.Object("vehicle"), s);
@@ -213,6 +228,7 @@ void ReadScenario(FieldReader r, sim::Scenario* s) {
   ReadNoise(r.Object("noise"), s);
   ReadModelMismatch(r.Object("model_mismatch"), s);
   ReadIntegrator(r.Object("integrator"), s);
+  ReadRecovery(r.Object("recovery"), s);
 }
 
 void ReadGroups(FieldReader& r, experiment::DetectorSettings* d) {
@@ -296,6 +312,9 @@ constexpr DomainField kDomainFields[] = {
     {"noise", "/scenario/noise/variables"},
     {"model_mismatch.coefficient_fraction", "/scenario/model_mismatch/coefficient_fraction"},
     {"model_mismatch.weight_offset_fraction", "/scenario/model_mismatch/weight_offset_fraction"},
+    {"recovery.delay_s", "/scenario/recovery/delay_s"},
+    {"recovery.speed_after_m_s", "/scenario/recovery/speed_kn_after"},
+    {"recovery.ramp_m_s2", "/scenario/recovery/ramp_kn_per_s"},
     {"DetectorConfig.n_obsv", "/detector/n_obsv"},
     {"DetectorConfig.alpha", "/detector/alpha"},
     {"DetectorConfig.components.n_var", "/detector/n_var"},
@@ -446,7 +465,7 @@ json ScenarioToJson(const sim::Scenario& s) {
   json mismatch = {{"coefficient_fraction", s.model_mismatch.coefficient_fraction},
                    {"weight_offset_fraction", s.model_mismatch.weight_offset_fraction}};
   if (s.model_mismatch.seed) mismatch["seed"] = *s.model_mismatch.seed;
-  return {
+  json j = {
       {"name", s.name},
       {"vehicle",
        {{"length_m", s.vehicle_length_m},
@@ -484,6 +503,19 @@ json ScenarioToJson(const sim::Scenario& s) {
         {"initial_step_s", s.integrator.initial_step_s},
         {"max_step_s", s.integrator.max_step_s}}},
   };
+  // Written only when it differs from the default, so that documents of runs without recovery
+  // (GET /v1/scenarios/paper among them) stay as they were.
+  const auto& rec = s.recovery;
+  const sim::RecoverySettings none;
+  if (rec.enabled || rec.delay_s != none.delay_s || rec.speed_after_m_s ||
+      rec.ramp_m_s2 != none.ramp_m_s2) {
+    json recovery = {{"enabled", rec.enabled},
+                     {"delay_s", rec.delay_s},
+                     {"ramp_kn_per_s", ToWire(rec.ramp_m_s2, kKn)}};
+    if (rec.speed_after_m_s) recovery["speed_kn_after"] = ToWire(*rec.speed_after_m_s, kKn);
+    j["recovery"] = std::move(recovery);
+  }
+  return j;
 }
 
 json DetectorToJson(const experiment::DetectorSettings& d) {

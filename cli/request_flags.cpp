@@ -14,10 +14,7 @@ namespace {
 using sim::MeasuredVariable;
 
 sim::FaultKind ParseFaultKind(const std::string& flag, const std::string& text) {
-  for (const auto kind :
-       {sim::FaultKind::kSternPlaneJam, sim::FaultKind::kRudderJam, sim::FaultKind::kBowPlaneJam}) {
-    if (text == sim::FaultKindName(kind)) return kind;
-  }
+  if (const auto kind = sim::FaultKindFromName(text)) return *kind;
   throw UsageError(flag + " " + text +
                    ": fault kind must be stern_plane_jam, rudder_jam or bow_plane_jam");
 }

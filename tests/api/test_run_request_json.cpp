@@ -151,6 +151,25 @@ TEST(RunRequestJson, ConvertsWireUnitsToSiAgainstHandValues) {
   EXPECT_EQ(back["scenario"]["noise"]["variables"][1]["amplitude_deg_s"], 0.5);
 }
 
+TEST(RunRequestJson, RecoveryInWireUnitsRoundTripsAndIsAbsentByDefault) {
+  EXPECT_FALSE(ToJson(experiment::PaperRunRequest())["scenario"].contains("recovery"));
+  const json doc = {{"scenario",
+                     {{"recovery",
+                       {{"enabled", true},
+                        {"delay_s", 10.0},
+                        {"speed_kn_after", 6.0},
+                        {"ramp_kn_per_s", 0.5}}}}}};
+  const auto request = ParseRunRequest(doc);
+  const auto& r = request.scenario.recovery;
+  EXPECT_TRUE(r.enabled);
+  EXPECT_EQ(r.delay_s, 10.0);
+  ASSERT_TRUE(r.speed_after_m_s);
+  EXPECT_DOUBLE_EQ(*r.speed_after_m_s, 6.0 * 1852.0 / 3600.0);
+  EXPECT_DOUBLE_EQ(r.ramp_m_s2, 0.5 * 1852.0 / 3600.0);
+  const json back = ToJson(request)["scenario"]["recovery"];
+  EXPECT_EQ(back, doc["scenario"]["recovery"]);
+}
+
 TEST(RunRequestJson, SensorQuantizationAndBiasInTheVariablesUnit) {
   const json doc = {{"scenario",
                      {{"noise",
@@ -229,6 +248,16 @@ INSTANTIATE_TEST_SUITE_P(
                 "/scenario/maneuver/speed_kn"},
         BadCase{"unknown_field", PaperWith("/scenario/maneuver/depth/initial_m", 60.0),
                 "/scenario/maneuver/depth/initial_m"},
+        BadCase{"recovery_enabled_not_boolean", PaperWith("/scenario/recovery/enabled", 1),
+                "/scenario/recovery/enabled"},
+        BadCase{"recovery_negative_delay", PaperWith("/scenario/recovery/delay_s", -1.0),
+                "/scenario/recovery/delay_s"},
+        BadCase{"recovery_speed_too_high", PaperWith("/scenario/recovery/speed_kn_after", 30.0),
+                "/scenario/recovery/speed_kn_after"},
+        BadCase{"recovery_zero_ramp", PaperWith("/scenario/recovery/ramp_kn_per_s", 0.0),
+                "/scenario/recovery/ramp_kn_per_s"},
+        BadCase{"recovery_unknown_field", PaperWith("/scenario/recovery/speed_after_kn", 6.0),
+                "/scenario/recovery/speed_after_kn"},
         BadCase{"unknown_fault_kind",
                 PaperWith("/scenario/faults",
                           json::array({{{"kind", "periscope_jam"}, {"time_s", 250}}})),

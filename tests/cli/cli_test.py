@@ -174,6 +174,24 @@ class RequestDocuments(unittest.TestCase):
         self.assertIn("not valid JSON", run("run", "--request", path, expect=2).stderr)
 
 
+class Recovery(unittest.TestCase):
+    def test_recovery_flags_switch_and_print_the_recovery_section(self):
+        proc = run("run", "--duration-s", "400", "--fault", "stern_plane_jam@250", "--recovery",
+                   "--recovery-delay-s", "10", "--recovery-speed-kn", "8",
+                   "--recovery-ramp-kn-s", "0.5")
+        lines = [l for l in proc.stdout.splitlines() if l.startswith("recovery: ")]
+        self.assertEqual(len(lines), 1, proc.stdout)
+        section = json.loads(lines[0][len("recovery: "):])
+        self.assertEqual(section["controller"], "stern_plane_jam")
+        detection = float(proc.stdout.split("detection: stern_plane_jam at ")[1].split(" s")[0])
+        self.assertGreaterEqual(section["switch_t_s"], detection + 10)
+        self.assertAlmostEqual(section["speed_kn_after"], 8.0, places=9)
+
+    def test_a_run_without_recovery_prints_no_section(self):
+        proc = run("run", "--duration-s", "300", "--fault", "stern_plane_jam@250")
+        self.assertNotIn("recovery", proc.stdout)
+
+
 class CalibrateAndEvaluate(unittest.TestCase):
     """A small calibration of a short noisy scenario written by `calibrate`, reused by `evaluate`."""
 
@@ -241,6 +259,9 @@ class BadInput(unittest.TestCase):
             (("run", "--coefficient-mismatch", "0.7"), "model_mismatch.coefficient_fraction"),
             (("run", "--weight-offset", "0.05"), "model_mismatch.weight_offset_fraction"),
             (("run", "--n-obsv"), "missing value"),
+            (("run", "--recovery", "--recovery-speed-kn", "40"), "recovery.speed_after_m_s"),
+            (("run", "--recovery", "--recovery-ramp-kn-s", "0"), "recovery.ramp_m_s2"),
+            (("run", "--recovery-delay-s", "soon"), "--recovery-delay-s"),
             (("sweep", "--step-s", "0"), "step_s"),
             (("sweep", "--first-s", "50", "--last-s", "1e9", "--step-s", "0.001"), "at most"),
             (("study", "--n-var-list", "1,x"), "--n-var-list"),

@@ -111,9 +111,12 @@ describe('service', () => {
   test('the paper scenario spells out every field of the schema', async () => {
     const r = await call(contract, S.base, 'GET', '/v1/scenarios/paper', { expect: 200 });
     const schemas = contract.deref.components.schemas;
-    // Optional alternatives the paper does not use (calibration_id names a stored calibration).
+    // Optional alternatives the paper does not use (calibration_id names a stored calibration;
+    // recovery, off by default, is written only when set, so that scenario documents and the
+    // scenario hash of calibrations stay as they were before it existed).
     const alternatives = new Set([
-      'parallel_analysis', 'angle_deg', '/scenario/model_mismatch/seed', 'calibration_id']);
+      'parallel_analysis', 'angle_deg', '/scenario/model_mismatch/seed', 'calibration_id',
+      '/scenario/recovery']);
     const complete = (schema, value, where) => {
       if (schema.type !== 'object' || !schema.properties) return;
       for (const [key, sub] of Object.entries(schema.properties)) {
