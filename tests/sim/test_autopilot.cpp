@@ -10,6 +10,7 @@ namespace subfdc::sim {
 namespace {
 
 using testing::DareResidual;
+using testing::GainResidual;
 
 class AutopilotTest : public ::testing::Test {
  protected:
@@ -29,12 +30,8 @@ TEST_F(AutopilotTest, RiccatiSolutionsSatisfyTheirEquations) {
                          design_.horizontal_weights.Q, design_.horizontal_weights.R),
             1e-9);
   // The gain is the one the Riccati solution implies: K = (R + B'PB)^-1 B'PA.
-  const auto& plant = design_.vertical_plant;
-  const Eigen::MatrixXd& p = design_.vertical_lqr.P;
-  const Eigen::MatrixXd k = (design_.vertical_weights.R + plant.B.transpose() * p * plant.B)
-                                .ldlt()
-                                .solve(plant.B.transpose() * p * plant.A);
-  EXPECT_LE((k - design_.vertical_lqr.K).norm(), 1e-9 * k.norm());
+  EXPECT_LE(GainResidual(design_.vertical_plant, design_.vertical_lqr, design_.vertical_weights.R),
+            1e-9);
 }
 
 TEST_F(AutopilotTest, ClosedLoopsAreStable) {

@@ -15,6 +15,7 @@ namespace subfdc::sim {
 namespace {
 
 using testing::DareResidual;
+using testing::GainResidual;
 
 constexpr double kDeg = kDegToRad;
 
@@ -38,12 +39,7 @@ TEST_P(ReconfiguredAutopilotTest, ReducedRiccatiSolutionSatisfiesItsEquation) {
   EXPECT_LE(
       DareResidual(r.vertical_plant, r.vertical_lqr, r.vertical_weights.Q, r.vertical_weights.R),
       1e-9);
-  const auto& plant = r.vertical_plant;
-  const Eigen::MatrixXd& p = r.vertical_lqr.P;
-  const Eigen::MatrixXd k = (r.vertical_weights.R + plant.B.transpose() * p * plant.B)
-                                .ldlt()
-                                .solve(plant.B.transpose() * p * plant.A);
-  EXPECT_LE((k - r.vertical_lqr.K).norm(), 1e-9 * k.norm());
+  EXPECT_LE(GainResidual(r.vertical_plant, r.vertical_lqr, r.vertical_weights.R), 1e-9);
 }
 
 TEST_P(ReconfiguredAutopilotTest, LoopAsFlownIsStableAtBothSpeeds) {
@@ -114,6 +110,21 @@ TEST_P(ReconfiguredAutopilotTest, CommandHoldsTheJammedSurfaceAndTrimsOnTheEquil
 
 INSTANTIATE_TEST_SUITE_P(PlaneJams, ReconfiguredAutopilotTest,
                          ::testing::Values(FaultKind::kSternPlaneJam, FaultKind::kBowPlaneJam));
+
+TEST_F(ReconfiguredAutopilotTest, BowPlaneAuthorityBoundsTheBalancedSternJamBySpeed) {
+  // The stern plane of the paper's run jams at 0.94 deg at 250 s. In the linearization the bow
+  // planes' steady authority over it is small at 12 kn (hydrodynamic moments scale with U^2, the
+  // hydrostatic restoring moment does not): balancing it there needs more than their 25 deg
+  // limit, at 6 kn less.
+  const SurfaceLimits limits;
+  const double jam = 0.94 * kDeg;
+  const int bow = Index(Surface::kBowPlane);
+  EXPECT_GT(std::abs(Design(FaultKind::kSternPlaneJam, jam).trim_rad[bow]),
+            limits.max_deflection_rad[bow]);
+  vehicle_.set_speed_m_s(6.0 * kKnotsToMetersPerSecond);
+  EXPECT_LT(std::abs(Design(FaultKind::kSternPlaneJam, jam).trim_rad[bow]),
+            limits.max_deflection_rad[bow]);
+}
 
 TEST_F(ReconfiguredAutopilotTest, RudderJamLeavesNoHeadingControlAndTheNominalPlanes) {
   const ReconfiguredAutopilot r = Design(FaultKind::kRudderJam, -4.0 * kDeg);
