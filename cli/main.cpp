@@ -8,6 +8,7 @@
 #include "cli/evaluate_command.h"
 #include "cli/monitor_command.h"
 #include "cli/plot_command.h"
+#include "cli/recovery_report_command.h"
 #include "cli/reproduce_command.h"
 #include "cli/robust_report_command.h"
 #include "cli/run_command.h"
@@ -25,7 +26,9 @@ int main(int argc, char** argv) {
       "  reproduce    every experiment of the paper, written to docs/reproduction.md\n"
       "  calibrate    calibrate the residual detectors on no-fault runs; write the model\n"
       "  evaluate     calibrate the residual detectors and evaluate them beside the paper's\n"
-      "  robust-report  every documented case of evaluate, written to docs/robust-detection.md\n\n"
+      "  robust-report  every documented case of evaluate, written to docs/robust-detection.md\n"
+      "  recovery-report  jams flown with the reconfigured autopilot, written to "
+      "docs/recovery.md\n\n"
       "`subfdc <command> --help` describes a command.\n";
   if (args.empty()) {
     std::cerr << usage;
@@ -45,6 +48,9 @@ int main(int argc, char** argv) {
   if (command == "reproduce") return subfdc::cli::RunReproduceCommand(rest, std::cout, std::cerr);
   if (command == "robust-report") {
     return subfdc::cli::RunRobustReportCommand(rest, std::cout, std::cerr);
+  }
+  if (command == "recovery-report") {
+    return subfdc::cli::RunRecoveryReportCommand(rest, std::cout, std::cerr);
   }
   if (command == "calibrate") return subfdc::cli::RunCalibrateCommand(rest, std::cout, std::cerr);
   if (command == "evaluate") return subfdc::cli::RunEvaluateCommand(rest, std::cout, std::cerr);

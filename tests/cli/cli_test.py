@@ -279,7 +279,7 @@ class BadInput(unittest.TestCase):
 
     def test_every_command_documents_itself(self):
         for command in ("run", "sweep", "study", "noise-study", "plot", "monitor", "reproduce",
-                        "calibrate"):
+                        "calibrate", "recovery-report"):
             with self.subTest(command=command):
                 proc = run(command, "--help")
                 self.assertIn("usage: subfdc " + command, proc.stdout)
