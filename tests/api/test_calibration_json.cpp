@@ -138,6 +138,11 @@ TEST(CalibrationJson, RequestProblemsCarryPointers) {
   twice["calibration"]["methods"][1]["name"] = twice["calibration"]["methods"][0]["name"];
   EXPECT_EQ(PointersOf([&] { ParseCalibrationRequest(twice, kNoLimit); }),
             std::vector<std::string>{"/calibration/methods/1/name"});
+  // Calibrations never reconfigure the autopilot.
+  json recovering = small;
+  recovering["scenario"]["recovery"] = {{"enabled", true}};
+  EXPECT_EQ(PointersOf([&] { ParseCalibrationRequest(recovering, kNoLimit); }),
+            std::vector<std::string>{"/scenario/recovery/enabled"});
 }
 
 TEST(CalibrationJson, ScenarioHashIgnoresFaultsAndSeedOnly) {
