@@ -174,6 +174,13 @@ std::vector<PlannedRun> PlanNoiseStudy(const RunRequest& base, const NoiseStudy&
 }
 
 CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& options) {
+  for (const auto& p : plan) {
+    if (p.request.scenario.recovery.enabled) {
+      throw std::invalid_argument(
+          "recovery.enabled = 1: campaigns do not apply recovery (their runs stop at the "
+          "detection)");
+    }
+  }
   std::map<std::size_t, JudgedRun> judged;  // by CampaignRun::index
   std::optional<DetectorSettings> paper;
   if (options.calibration && !plan.empty()) {

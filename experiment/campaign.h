@@ -106,7 +106,8 @@ std::vector<PlannedRun> PlanParameterStudy(const RunRequest& base, const Paramet
 std::vector<PlannedRun> PlanNoiseStudy(const RunRequest& base, const NoiseStudy& study);
 
 /// Runs every planned run (each stops at its detection) and summarizes. Throws
-/// std::invalid_argument if the plan is empty, exceeds kMaxCampaignRuns, or a request is bad.
+/// std::invalid_argument if the plan is empty, exceeds kMaxCampaignRuns, a request is bad, or a
+/// request enables recovery (which would act after the detection, where the runs stop).
 /// A fault-time sweep (experiment/sweep_shape.h) takes the branching fast path
 /// (experiment/branching_sweep.h), whose records equal the naive path's; any other plan runs
 /// naively.

@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "experiment/campaign.h"
 #include "experiment/run_experiment.h"
 
 namespace subfdc::experiment {
@@ -99,6 +100,16 @@ TEST(Recovery, DisabledRecoveryHasNoSectionAndTheSameSamples) {
     ASSERT_EQ(a.samples[k].real.eta, b.samples[k].real.eta) << k;
   }
   EXPECT_EQ(a.record.detection_time_s, b.record.detection_time_s);
+}
+
+TEST(Recovery, CampaignsRejectIt) {
+  const RunRequest base = JamWithRecovery(sim::FaultKind::kSternPlaneJam, 0.0);
+  FaultTimeSweep sweep;
+  sweep.kind = sim::FaultKind::kSternPlaneJam;
+  sweep.first_fault_s = 100.0;
+  sweep.last_fault_s = 140.0;
+  sweep.step_s = 20.0;
+  EXPECT_THROW(RunCampaign(PlanSweep(base, sweep)), std::invalid_argument);
 }
 
 }  // namespace
