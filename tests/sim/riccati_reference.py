@@ -11,7 +11,13 @@ time, then the scipy results. Output, one item a line, matrices column-major:
   matrix <name> <rows> <cols> <values...>
   end
 Complex vectors are printed as two real matrices <name>_re and <name>_im.
+
+With a FILE argument it instead reads one discrete system from it, in the same "matrix" lines
+(Ad, Bd, Q, R), and prints scipy's DARE solution X_dare, the gain K and the poles of Ad - Bd K
+for it (tests/sim/test_reconfigured_autopilot.cpp passes the reconfigured autopilot's plant).
 """
+
+import sys
 
 import numpy as np
 import scipy.linalg
@@ -88,5 +94,35 @@ def main():
         print("end")
 
 
+def read_matrices(path):
+    matrices = {}
+    with open(path) as f:
+        for line in f:
+            words = line.split()
+            if not words or words[0] != "matrix":
+                continue
+            name, rows, cols = words[1], int(words[2]), int(words[3])
+            values = np.array([float(v) for v in words[4:4 + rows * cols]])
+            matrices[name] = values.reshape((rows, cols), order="F")
+    return matrices
+
+
+def solve_given(path):
+    m = read_matrices(path)
+    Ad, Bd, Q, R = m["Ad"], m["Bd"], m["Q"], m["R"]
+    print("system given")
+    X = scipy.linalg.solve_discrete_are(Ad, Bd, Q, R)
+    print_matrix("X_dare", X)
+    K = np.linalg.solve(R + Bd.T @ X @ Bd, Bd.T @ X @ Ad)
+    print_matrix("K", K)
+    poles = np.linalg.eigvals(Ad - Bd @ K)
+    print_matrix("poles_re", poles.real.reshape(-1, 1))
+    print_matrix("poles_im", poles.imag.reshape(-1, 1))
+    print("end")
+
+
 if __name__ == "__main__":
-    main()
+    if len(sys.argv) > 1:
+        solve_given(sys.argv[1])
+    else:
+        main()

@@ -1,6 +1,7 @@
 #pragma once
 // Runs tests/sim/riccati_reference.py under Debian's numpy/scipy interpreter and parses what it
-// prints: the fixed test systems and scipy's Riccati, zero-order-hold and LQR results for them.
+// prints: the fixed test systems and scipy's Riccati, zero-order-hold and LQR results for them,
+// or scipy's discrete LQR for one system a test passes in a file.
 
 #include <Eigen/Dense>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace subfdc::sim::testing {
@@ -33,9 +35,8 @@ struct ReferenceSystem {
 /// The parsed reference, computed once per test process (the interpreter takes ~0.4 s to start).
 inline const std::vector<ReferenceSystem>& ScipyReference();
 
-inline std::vector<ReferenceSystem> LoadScipyReference() {
-  const std::string command =
-      std::string(SUBFDC_SCIPY_PYTHON) + " " + SUBFDC_TESTS_DIR + "/riccati_reference.py";
+/// Runs `command` and parses what it prints (the format of riccati_reference.py).
+inline std::vector<ReferenceSystem> RunReference(const std::string& command) {
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
   if (!pipe) throw std::runtime_error("cannot run " + command);
   std::string output;
@@ -72,6 +73,36 @@ inline std::vector<ReferenceSystem> LoadScipyReference() {
   }
   if (systems.empty()) throw std::runtime_error(command + " printed no systems");
   return systems;
+}
+
+inline std::string ReferenceScript() {
+  return std::string(SUBFDC_SCIPY_PYTHON) + " " + SUBFDC_TESTS_DIR + "/riccati_reference.py";
+}
+
+inline std::vector<ReferenceSystem> LoadScipyReference() {
+  return RunReference(ReferenceScript());
+}
+
+/// scipy's DARE solution, gain and poles for one discrete system (X_dare, K, poles_re, poles_im),
+/// passed to the script through a file at `path` (overwritten).
+inline ReferenceSystem ScipyDiscreteLqr(const Eigen::MatrixXd& ad, const Eigen::MatrixXd& bd,
+                                        const Eigen::MatrixXd& q, const Eigen::MatrixXd& r,
+                                        const std::string& path) {
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write " + path);
+    for (const auto& [name, m] : {std::pair<const char*, const Eigen::MatrixXd*>{"Ad", &ad},
+                                  {"Bd", &bd},
+                                  {"Q", &q},
+                                  {"R", &r}}) {
+      std::fprintf(f, "matrix %s %ld %ld", name, static_cast<long>(m->rows()),
+                   static_cast<long>(m->cols()));
+      for (Eigen::Index k = 0; k < m->size(); ++k) std::fprintf(f, " %.17g", m->data()[k]);
+      std::fprintf(f, "\n");
+    }
+    std::fclose(f);
+  }
+  return RunReference(ReferenceScript() + " " + path).front();
 }
 
 inline const std::vector<ReferenceSystem>& ScipyReference() {

@@ -1,5 +1,6 @@
-// The autopilot reconfigured for a jam: its re-solved Riccati equation, the stability of the loop
-// it closes, its trim against the nonlinear model, and its switch in a twin simulation.
+// The autopilot reconfigured for a jam: its re-solved Riccati equation (residual, and against
+// scipy), the stability of the loop it closes, its trim against the nonlinear model, and its switch
+// in a twin simulation.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include "sim/scenario.h"
 #include "sim/twin_simulation.h"
 #include "tests/sim/dare_residual.h"
+#include "tests/sim/scipy_reference.h"
 
 namespace subfdc::sim {
 namespace {
@@ -40,6 +42,30 @@ TEST_P(ReconfiguredAutopilotTest, ReducedRiccatiSolutionSatisfiesItsEquation) {
       DareResidual(r.vertical_plant, r.vertical_lqr, r.vertical_weights.Q, r.vertical_weights.R),
       1e-9);
   EXPECT_LE(GainResidual(r.vertical_plant, r.vertical_lqr, r.vertical_weights.R), 1e-9);
+}
+
+TEST_P(ReconfiguredAutopilotTest, ReducedRiccatiSolutionAndGainMatchScipy) {
+  // scipy.linalg.solve_discrete_are (tests/sim/riccati_reference.py), independent of SLICOT, on
+  // the reduced plant and weights the design solved: to 1e-10, as the nominal design's tests ask,
+  // except for the bow planes alone at 12 kn (a stern plane jam). There the pair is poorly
+  // conditioned (its controllability matrix [B AB A^2B A^3B] has a condition number of 8.4e8)
+  // and scipy's own DARE residual is 4.6e-12 against about 1e-15 in the other three cases; the
+  // two solvers agree to 3e-8 there, so that case asks 1e-7.
+  for (const double speed_kn : {12.0, 6.0}) {
+    vehicle_.set_speed_m_s(speed_kn * kKnotsToMetersPerSecond);
+    const ReconfiguredAutopilot r = Design(GetParam(), 2.0 * kDeg);
+    const bool ill_conditioned = GetParam() == FaultKind::kSternPlaneJam && speed_kn == 12.0;
+    const double tolerance = ill_conditioned ? 1e-7 : 1e-10;
+    const std::string path = ::testing::TempDir() + "reconfigured_lqr_" +
+                             std::string(FaultKindName(GetParam())) + "_" +
+                             std::to_string(static_cast<int>(speed_kn)) + "kn.txt";
+    const auto reference = testing::ScipyDiscreteLqr(
+        r.vertical_plant.A, r.vertical_plant.B, r.vertical_weights.Q, r.vertical_weights.R, path);
+    EXPECT_LT(testing::RelativeError(r.vertical_lqr.P, reference.matrix("X_dare")), tolerance)
+        << speed_kn << " kn";
+    EXPECT_LT(testing::RelativeError(r.vertical_lqr.K, reference.matrix("K")), tolerance)
+        << speed_kn << " kn";
+  }
 }
 
 TEST_P(ReconfiguredAutopilotTest, LoopAsFlownIsStableAtBothSpeeds) {
