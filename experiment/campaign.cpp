@@ -190,6 +190,26 @@ CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& 
   return result;
 }
 
+CampaignResult MergeCampaignShares(std::vector<CampaignRun> runs, std::size_t planned_runs) {
+  std::sort(runs.begin(), runs.end(),
+            [](const CampaignRun& a, const CampaignRun& b) { return a.index < b.index; });
+  CampaignResult result;
+  result.planned_runs = planned_runs;
+  std::vector<detect::RunRecord> records;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (runs[i].index >= planned_runs || (i > 0 && runs[i].index == runs[i - 1].index)) {
+      throw std::invalid_argument("campaign run index " + std::to_string(runs[i].index) +
+                                  ": repeated or not below the plan's " +
+                                  std::to_string(planned_runs) + " runs");
+    }
+    if (runs[i].error.empty()) records.push_back(runs[i].record);
+  }
+  result.summary = detect::Summarize(records);
+  result.runs = std::move(runs);
+  result.cancelled = result.runs.size() < planned_runs;
+  return result;
+}
+
 CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOptions& options) {
   if (plan.empty()) throw std::invalid_argument("campaign has no runs");
   if (plan.size() > kMaxCampaignRuns) {

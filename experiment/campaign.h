@@ -94,6 +94,13 @@ struct CampaignOptions {
   /// plan's scenarios must be the calibrated one apart from faults and noise seed: the caller
   /// checks that (api::ScenarioHash), since the verdicts fly the calibrated scenario.
   const Calibration* calibration = nullptr;
+  /// When set, only these runs of the plan (positions in it, strictly ascending) run: one
+  /// process's share of a campaign spread over several. The result holds only them
+  /// (planned_runs is still the plan's size, cancelled means a share's run was not reached),
+  /// its summaries cover only them, and on_progress counts against their number;
+  /// MergeCampaignShares summarizes the whole. The plan is still checked and prepared whole,
+  /// so a share's records equal those of the same runs in the whole campaign.
+  std::optional<std::vector<std::size_t>> only_runs = std::nullopt;
 };
 
 /// The requests a campaign runs, in index order, each with its CampaignRun parameters filled.
@@ -111,6 +118,13 @@ std::vector<PlannedRun> PlanNoiseStudy(const RunRequest& base, const NoiseStudy&
 /// (experiment/branching_sweep.h), whose records equal the naive path's; any other plan runs
 /// naively.
 CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& options = {});
+
+/// The whole result of a campaign run in shares (CampaignOptions::only_runs) from the runs of
+/// every share: the runs sorted by index and summarized as RunCampaign summarizes the whole plan
+/// (errors left out of the summary, cancelled when fewer than `planned_runs` runs arrived).
+/// Calibrated verdicts are kept per run but not summarized (residual_summaries stays empty).
+/// Throws std::invalid_argument if a run index repeats or is not below planned_runs.
+CampaignResult MergeCampaignShares(std::vector<CampaignRun> runs, std::size_t planned_runs);
 
 /// The naive path -- every run re-simulates both vehicles from t = 0 -- kept
 /// callable for the benchmark and the equivalence test. Same contract as RunCampaign.

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <mutex>
+#include <numeric>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 namespace subfdc::experiment {
@@ -20,7 +23,21 @@ std::vector<std::optional<double>> DecidingMargins(
 
 CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const CampaignOptions& options,
                              const std::function<CampaignWorker()>& make_worker) {
-  std::vector<std::optional<CampaignRun>> finished(plan.size());
+  std::vector<std::size_t> order;  // Positions in the plan to run, ascending.
+  if (options.only_runs) {
+    order = *options.only_runs;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      if (order[i] >= plan.size() || (i > 0 && order[i] <= order[i - 1])) {
+        throw std::invalid_argument(
+            "only_runs[" + std::to_string(i) + "] = " + std::to_string(order[i]) +
+            ": must be ascending and below the plan's " + std::to_string(plan.size()) + " runs");
+      }
+    }
+  } else {
+    order.resize(plan.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+  }
+  std::vector<std::optional<CampaignRun>> finished(order.size());
   std::atomic<std::size_t> next{0};
   std::size_t done = 0;
   std::mutex progress_mutex;
@@ -29,35 +46,33 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
   };
   auto worker = [&] {
     const CampaignWorker worker_fn = make_worker();
-    for (std::size_t i = next++; i < plan.size() && !cancelled(); i = next++) {
-      CampaignRun run = plan[i].run;
+    for (std::size_t i = next++; i < order.size() && !cancelled(); i = next++) {
+      const PlannedRun& planned = plan[order[i]];
+      CampaignRun run = planned.run;
       try {
-        if (!worker_fn(plan[i], run)) break;
+        if (!worker_fn(planned, run)) break;
       } catch (const std::exception& e) {
         run.error = e.what();
       }
       finished[i] = std::move(run);
       std::lock_guard<std::mutex> lock(progress_mutex);
       ++done;
-      if (options.on_progress) options.on_progress(done, plan.size());
+      if (options.on_progress) options.on_progress(done, order.size());
     }
   };
-  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(plan.size())));
+  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(order.size())));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
 
-  CampaignResult result;
-  result.planned_runs = plan.size();
-  std::vector<detect::RunRecord> records;
+  std::vector<CampaignRun> runs;
   for (auto& run : finished) {
-    if (!run) continue;
-    if (run->error.empty()) records.push_back(run->record);
-    result.runs.push_back(std::move(*run));
+    if (run) runs.push_back(std::move(*run));
   }
-  result.cancelled = result.runs.size() < plan.size();
-  result.summary = detect::Summarize(records);
+  const std::size_t reached = runs.size();
+  CampaignResult result = MergeCampaignShares(std::move(runs), plan.size());
+  result.cancelled = reached < order.size();
   return result;
 }
 

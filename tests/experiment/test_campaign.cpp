@@ -97,5 +97,79 @@ TEST(Campaign, CancellationStopsEarlyAndKeepsFinishedRuns) {
   EXPECT_EQ(result.planned_runs, 11u);
 }
 
+// Every field of two runs that a campaign's records, summary and figures are made of.
+void ExpectSameRun(const CampaignRun& a, const CampaignRun& b) {
+  EXPECT_EQ(a.index, b.index);
+  EXPECT_EQ(a.fault_kind, b.fault_kind);
+  EXPECT_EQ(a.fault_time_s, b.fault_time_s);
+  EXPECT_EQ(a.noise_seed, b.noise_seed);
+  EXPECT_EQ(a.record.detection_time_s, b.record.detection_time_s) << a.index;
+  EXPECT_EQ(a.record.detected_class, b.record.detected_class) << a.index;
+  EXPECT_EQ(a.record.run_end_s, b.record.run_end_s) << a.index;
+  EXPECT_EQ(a.record.outcome, b.record.outcome) << a.index;
+  EXPECT_EQ(a.deciding_margins, b.deciding_margins) << a.index;
+  EXPECT_EQ(a.error, b.error);
+}
+
+// Runs `plan` in `shares` (each with only_runs) and merges them as a job spread over processes.
+CampaignResult RunInShares(const std::vector<PlannedRun>& plan,
+                           const std::vector<std::vector<std::size_t>>& shares) {
+  std::vector<CampaignRun> runs;
+  for (const auto& share : shares) {
+    CampaignOptions options;
+    options.threads = 2;
+    options.only_runs = share;
+    const CampaignResult part = RunCampaign(plan, options);
+    EXPECT_EQ(part.runs.size(), share.size());
+    EXPECT_EQ(part.planned_runs, plan.size());
+    EXPECT_FALSE(part.cancelled);
+    for (std::size_t i = 0; i < share.size(); ++i) EXPECT_EQ(part.runs[i].index, share[i]);
+    runs.insert(runs.end(), part.runs.begin(), part.runs.end());
+  }
+  return MergeCampaignShares(std::move(runs), plan.size());
+}
+
+TEST(Campaign, SharesOfASweepMergeToTheWholeSweep) {
+  // The branching fast path, with one share of a single run (not a sweep on its own).
+  const auto plan = PlanSweep(PaperRunRequest(), {sim::FaultKind::kSternPlaneJam, 60, 580, 40});
+  const auto whole = RunCampaign(plan);
+  const auto merged = RunInShares(plan, {{0, 1, 2, 3, 4, 5}, {6}, {7, 9, 11, 13}, {8, 10, 12}});
+  ASSERT_EQ(merged.runs.size(), whole.runs.size());
+  for (std::size_t i = 0; i < whole.runs.size(); ++i) ExpectSameRun(merged.runs[i], whole.runs[i]);
+  EXPECT_EQ(merged.summary.correct, whole.summary.correct);
+  EXPECT_EQ(merged.summary.correct_delay.mean_s, whole.summary.correct_delay.mean_s);
+  EXPECT_EQ(merged.summary.correct_delay.median_s, whole.summary.correct_delay.median_s);
+  EXPECT_FALSE(merged.cancelled);
+}
+
+TEST(Campaign, SharesOfANoiseStudyMergeToTheWholeStudy) {
+  RunRequest noisy = PaperRunRequest();
+  noisy.scenario.noise = {{sim::MeasuredVariable::kDepth, sim::NoiseDistribution::kUniform,
+                           0.224 * sim::kFeetToMeters}};
+  const auto plan = PlanNoiseStudy(noisy, {3, 1, 250.0});
+  const auto whole = RunCampaign(plan);
+  const auto merged = RunInShares(plan, {{0, 1, 2, 3}, {}, {4, 5, 6, 7, 8}});
+  ASSERT_EQ(merged.runs.size(), whole.runs.size());
+  for (std::size_t i = 0; i < whole.runs.size(); ++i) ExpectSameRun(merged.runs[i], whole.runs[i]);
+  EXPECT_EQ(merged.summary.false_alarm, whole.summary.false_alarm);
+  EXPECT_EQ(merged.summary.detected_delay.mean_s, whole.summary.detected_delay.mean_s);
+}
+
+TEST(Campaign, AMissingShareIsCancelledAndBadSharesAreRejected) {
+  const auto plan = PlanSweep(PaperRunRequest(), {sim::FaultKind::kRudderJam, 100, 200, 50});
+  const auto merged = RunInShares(plan, {{0, 2}});
+  EXPECT_TRUE(merged.cancelled);
+  EXPECT_EQ(merged.runs.size(), 2u);
+  CampaignOptions options;
+  options.only_runs = std::vector<std::size_t>{1, 0};
+  EXPECT_THROW(RunCampaign(plan, options), std::invalid_argument);
+  options.only_runs = std::vector<std::size_t>{3};
+  EXPECT_THROW(RunCampaign(plan, options), std::invalid_argument);
+  const auto once = RunCampaign(plan);
+  std::vector<CampaignRun> twice = once.runs;
+  twice.push_back(once.runs.front());
+  EXPECT_THROW(MergeCampaignShares(twice, plan.size()), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace subfdc::experiment
