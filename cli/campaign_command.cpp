@@ -152,7 +152,7 @@ CampaignCommandOptions Parse(const std::string& command, const std::vector<std::
 }  // namespace
 
 int RunCampaignCommand(const std::string& command, const std::vector<std::string>& args,
-                       std::ostream& out, std::ostream& err) {
+                       std::ostream& out, std::ostream& err, const CampaignExecution* execution) {
   const std::string name = "subfdc " + command;
   CampaignCommandOptions o;
   std::vector<experiment::PlannedRun> plan;
@@ -166,6 +166,9 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
            : command == "study" ? experiment::PlanParameterStudy(o.base, o.study)
                                 : experiment::PlanNoiseStudy(o.base, o.noise);
     for (const auto& p : plan) p.request.Validate();
+    if (execution && !execution->calibration && !o.calibration_file.empty()) {
+      throw UsageError("--calibration is not available here; run it with subfdc " + command);
+    }
   } catch (const UsageError& e) {
     err << name << ": " << e.what() << '\n';
     return 2;
@@ -193,7 +196,14 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
       progress.Update(done, total);
     };
     const auto started = std::chrono::steady_clock::now();
-    const experiment::CampaignResult result = experiment::RunCampaign(std::move(plan), options);
+    std::optional<experiment::CampaignResult> gathered;
+    if (execution) {
+      gathered = execution->run(plan, options);
+      if (!gathered) return 0;  // Another process writes the outputs.
+    } else {
+      gathered = experiment::RunCampaign(std::move(plan), options);
+    }
+    const experiment::CampaignResult& result = *gathered;
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     experiment::WriteCampaignSummary(out, result.summary);
@@ -201,7 +211,11 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
       out << "\nresidual methods of " << o.calibration_file << ":\n"
           << MethodOutcomeTable(result.residual_summaries);
     }
-    out << "wall time " << wall_s << " s on " << o.threads << " threads\n";
+    out << "wall time " << wall_s << " s on ";
+    if (execution && execution->processes > 1) out << execution->processes << " processes of ";
+    out << o.threads << " threads";
+    if (execution && execution->detail) out << execution->detail();
+    out << '\n';
     if (!o.residual_out.empty()) {
       std::ofstream file(o.residual_out);
       file << nlohmann::json{{"methods", api::MethodSummariesToJson(result.residual_summaries)},
