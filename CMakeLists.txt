@@ -4,7 +4,7 @@ project(subfdc VERSION 0.1.0 LANGUAGES C CXX)
 # subfdc: T^2 fault detection and classification for a simulated submarine.
 # Libraries: sim (vehicle, autopilot, maneuver), detect (PCA / T^2), render (offscreen plots);
 # api maps JSON to them, server hosts it over HTTP (with the browser page of web/), cli runs the
-# same work offline.
+# same work offline; cluster spreads cli's campaigns over an MPI job.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -42,6 +42,13 @@ find_library(SLICOT_LIBRARY slicot REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
+# Optional: with MPI (Debian's openmpi-bin and libopenmpi-dev) the campaigns also run over the
+# processes of an MPI job (build/bin/subfdc-mpi, cluster/); without it that binary is absent.
+set(MPI_CXX_SKIP_MPICXX ON)  # The C API only; MPI's C++ bindings are deprecated.
+find_package(MPI COMPONENTS CXX)
+if(NOT MPI_CXX_FOUND)
+  message(STATUS "MPI not found: subfdc-mpi is not built")
+endif()
 
 add_subdirectory(rng)
 add_subdirectory(sim)
@@ -52,6 +59,7 @@ add_subdirectory(api)
 add_subdirectory(web)
 add_subdirectory(server)
 add_subdirectory(cli)
+add_subdirectory(cluster)
 
 if(SUBFDC_BUILD_TESTS)
   enable_testing()

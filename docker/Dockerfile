@@ -16,6 +16,7 @@ RUN apt-get update \
       libboost-dev \
       libosmesa6-dev libfreetype-dev fonts-dejavu-core libpng-dev \
       libcpp-httplib-dev nlohmann-json3-dev prometheus-cpp-dev libsqlite3-dev \
+      openmpi-bin libopenmpi-dev \
       googletest libgtest-dev libgmock-dev libbenchmark-dev \
       python3 python3-numpy python3-scipy \
       nodejs npm \

@@ -27,6 +27,8 @@ packages=(
   libosmesa6-dev libfreetype-dev fonts-dejavu-core libpng-dev
   # api/ and server/: HTTP, JSON, metrics, durable jobs
   libcpp-httplib-dev nlohmann-json3-dev prometheus-cpp-dev libsqlite3-dev
+  # cluster/: campaigns over the processes of an MPI job (subfdc-mpi and its tests)
+  openmpi-bin libopenmpi-dev
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-scipy

@@ -1,0 +1,168 @@
+// subfdc-mpi: subfdc's campaign commands over the processes of an MPI job, with subfdc's flags,
+// checks and outputs (cli::RunCampaignCommand). Every process plans the same campaign from the
+// same flags (planning is deterministic), runs its block of run indices (cluster/run_partition.h)
+// on --threads threads, and sends its runs as bytes (cluster/campaign_run_codec.h) to rank 0,
+// which merges them and writes exactly what `subfdc <command>` writes. The only code that calls
+// MPI.
+#include <mpi.h>
+
+#include <climits>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli/campaign_command.h"
+#include "cluster/campaign_run_codec.h"
+#include "cluster/run_partition.h"
+
+namespace {
+
+using subfdc::experiment::CampaignOptions;
+using subfdc::experiment::CampaignResult;
+using subfdc::experiment::CampaignRun;
+using subfdc::experiment::PlannedRun;
+
+/// Every process's bytes at rank 0, in rank order (empty elsewhere). Sizes travel first
+/// (MPI_Gather), then the bytes (MPI_Gatherv); MPI counts are int, so rank 0's total must stay
+/// under 2 GiB (a 100,000-run campaign gathers about 10 MB).
+std::vector<std::string> GatherAtRoot(const std::string& bytes, int rank, int processes) {
+  if (bytes.size() > static_cast<std::size_t>(INT_MAX)) {
+    throw std::runtime_error("this process's runs are over 2 GiB as bytes");
+  }
+  const int size = static_cast<int>(bytes.size());
+  std::vector<int> sizes(rank == 0 ? processes : 0);
+  MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<int> offsets(sizes.size());
+  long long total = 0;
+  for (std::size_t p = 0; p < sizes.size(); ++p) {
+    if (total + sizes[p] > INT_MAX) throw std::runtime_error("the gathered runs are over 2 GiB");
+    offsets[p] = static_cast<int>(total);
+    total += sizes[p];
+  }
+  std::string all(static_cast<std::size_t>(total), '\0');
+  MPI_Gatherv(bytes.data(), size, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, 0,
+              MPI_COMM_WORLD);
+  std::vector<std::string> parts;
+  for (std::size_t p = 0; p < sizes.size(); ++p) {
+    parts.push_back(
+        all.substr(static_cast<std::size_t>(offsets[p]), static_cast<std::size_t>(sizes[p])));
+  }
+  return parts;
+}
+
+/// For the tests of a failing process only: SUBFDC_MPI_TEST_FAIL=RANK:abort makes that rank die
+/// (abort()), RANK:throw makes it throw, once its runs are done and before they are gathered.
+void FailForTestIfAsked(int rank) {
+  const char* value = std::getenv("SUBFDC_MPI_TEST_FAIL");
+  if (!value) return;
+  const std::string spec(value);
+  const std::string me = std::to_string(rank) + ":";
+  if (spec == me + "abort") std::abort();
+  if (spec == me + "throw")
+    throw std::runtime_error("SUBFDC_MPI_TEST_FAIL asked this rank to fail");
+}
+
+/// This process's share of the plan, gathered at rank 0: the whole result there, nullopt on the
+/// other ranks. A failure anywhere ends the whole job (MPI_Abort, exit status 1) after naming
+/// the rank and the reason: there is no partial result.
+std::optional<CampaignResult> RunShare(const std::vector<PlannedRun>& plan,
+                                       const CampaignOptions& options, int rank, int processes,
+                                       std::size_t& gathered_bytes) {
+  try {
+    CampaignOptions share = options;
+    share.only_runs = subfdc::cluster::RunsOfRank(plan.size(), processes, rank);
+    if (rank != 0) share.on_progress = nullptr;  // Progress is rank 0's own share.
+    std::vector<CampaignRun> runs;
+    if (!share.only_runs->empty()) runs = subfdc::experiment::RunCampaign(plan, share).runs;
+    if (runs.size() != share.only_runs->size()) {
+      throw std::runtime_error(std::to_string(share.only_runs->size() - runs.size()) +
+                               " of its runs did not finish");
+    }
+    FailForTestIfAsked(rank);
+    const std::vector<std::string> parts =
+        GatherAtRoot(subfdc::cluster::EncodeCampaignRuns(runs), rank, processes);
+    if (rank != 0) return std::nullopt;
+    std::vector<CampaignRun> all;
+    all.reserve(plan.size());
+    gathered_bytes = 0;
+    for (const auto& part : parts) {
+      gathered_bytes += part.size();
+      for (auto& run : subfdc::cluster::DecodeCampaignRuns(part)) all.push_back(std::move(run));
+    }
+    CampaignResult result = subfdc::experiment::MergeCampaignShares(std::move(all), plan.size());
+    if (result.runs.size() != plan.size()) {
+      throw std::runtime_error("gathered " + std::to_string(result.runs.size()) + " of " +
+                               std::to_string(plan.size()) + " runs");
+    }
+    return result;
+  } catch (const std::exception& e) {
+    std::cerr << "subfdc-mpi: rank " << rank << " of " << processes << ": failed: " << e.what()
+              << "; ending the job\n"
+              << std::flush;
+    MPI_Abort(MPI_COMM_WORLD, 1);
+    std::abort();  // MPI_Abort does not return.
+  }
+}
+
+int Main(const std::vector<std::string>& args, int rank, int processes) {
+  std::ostream silent(nullptr);  // Only rank 0 speaks.
+  std::ostream& out = rank == 0 ? std::cout : silent;
+  std::ostream& err = rank == 0 ? std::cerr : silent;
+  const std::string usage =
+      "usage: mpirun -n N subfdc-mpi <command> [options]\n\n"
+      "subfdc's campaign commands over the processes of an MPI job: the runs are split in\n"
+      "contiguous blocks of run indices, each process runs its block on --threads threads, and\n"
+      "rank 0 writes exactly what `subfdc <command>` writes. commands:\n"
+      "  sweep        a fault-time sweep (the paper's B.1 and B.2)\n"
+      "  study        a parameter study (the paper's Fig. 4)\n"
+      "  noise-study  runs under measurement noise (the paper's Section 3.C)\n\n"
+      "`subfdc-mpi <command> --help` describes a command's options (those of subfdc's);\n"
+      "--calibration is not available here. docs/cluster.md: hostfiles, Slurm.\n";
+  if (args.empty()) {
+    err << usage;
+    return 2;
+  }
+  const std::string& command = args[0];
+  if (command == "--help" || command == "-h" || command == "help") {
+    out << usage;
+    return 0;
+  }
+  if (command != "sweep" && command != "study" && command != "noise-study") {
+    err << "subfdc-mpi: unknown command \"" << command << "\"\n" << usage;
+    return 2;
+  }
+  subfdc::cli::CampaignExecution execution;
+  execution.processes = processes;
+  execution.calibration = false;
+  std::size_t gathered_bytes = 0, runs = 0;
+  execution.run = [&, rank, processes](const std::vector<PlannedRun>& plan,
+                                       const CampaignOptions& options) {
+    runs = plan.size();
+    return RunShare(plan, options, rank, processes, gathered_bytes);
+  };
+  // The communication volume, measured: every byte rank 0 received (its own share included).
+  execution.detail = [&] {
+    char per_run[32];
+    std::snprintf(per_run, sizeof per_run, "%.1f", static_cast<double>(gathered_bytes) / runs);
+    return "; gathered " + std::to_string(gathered_bytes) + " bytes, " + per_run + " per run";
+  };
+  return subfdc::cli::RunCampaignCommand(command, {args.begin() + 1, args.end()}, out, err,
+                                         &execution);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int rank = 0;
+  int processes = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &processes);
+  const int status = Main({argv + 1, argv + argc}, rank, processes);
+  MPI_Finalize();
+  return status;
+}

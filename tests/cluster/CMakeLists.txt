@@ -1,0 +1,12 @@
+# Tests of cluster/: the split of runs over processes and the runs as bytes (GoogleTest, no MPI),
+# and subfdc-mpi under mpirun against subfdc (mpi_test.py, where MPI was found).
+file(GLOB CLUSTER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+subfdc_add_gtest(cluster_tests SOURCES ${CLUSTER_TEST_SOURCES} LIBS subfdc_cluster)
+
+# Seconds: 19 mpirun jobs of 4 to 23 short runs each. Not registered without MPI.
+if(TARGET subfdc-mpi AND TARGET subfdc AND MPIEXEC_EXECUTABLE)
+  add_test(NAME cluster.mpi_matches_subfdc
+           COMMAND ${SUBFDC_SCIPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.py
+                   ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:subfdc-mpi> $<TARGET_FILE:subfdc>)
+  set_tests_properties(cluster.mpi_matches_subfdc PROPERTIES TIMEOUT 300 LABELS mpi)
+endif()

@@ -1,0 +1,127 @@
+"""subfdc-mpi under mpirun against subfdc: the same files byte for byte, and a failing rank fails
+the job.
+
+Usage: mpi_test.py MPIRUN SUBFDC_MPI SUBFDC   (CTest passes them where MPI was found)
+
+For 1, 2 and 3 processes (--oversubscribe: more processes than cores is fine for a test), a
+small sweep, a small noise study and a small parameter study give records CSV, figure and summary
+identical to `subfdc` with 2 threads (the summary's wall-time line aside). CI runs as root, which
+Open MPI refuses unless OMPI_ALLOW_RUN_AS_ROOT and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM are set (its
+documented switches); they are set here for every run.
+"""
+import filecmp
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+MPIRUN = SUBFDC_MPI = SUBFDC = None
+ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+ENV.pop("SUBFDC_MPI_TEST_FAIL", None)
+
+CAMPAIGNS = {
+    "sweep": ["sweep", "--kind", "stern_plane_jam", "--first-s", "50", "--last-s", "600",
+              "--step-s", "25"],  # 23 runs
+    "noise": ["noise-study", "--seeds", "3", "--first-seed", "11"],  # 9 runs
+    "study": ["study", "--n-var-list", "1,2", "--extra-obsv-list", "10,25", "--alpha-list",
+              "0.05"],  # 4 runs
+}
+
+
+def run(cmd, expect=0, env=ENV):
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=env)
+    if expect is not None and proc.returncode != expect:
+        raise AssertionError(f"{' '.join(cmd)} exited {proc.returncode}, expected {expect}\n"
+                             f"stdout: {proc.stdout}\nstderr: {proc.stderr}")
+    return proc
+
+
+def mpirun(n, *args):
+    return [MPIRUN, "--oversubscribe", "-n", str(n), SUBFDC_MPI, *args]
+
+
+def without_wall_time(text):
+    return [line for line in text.splitlines() if not line.startswith("wall time ")]
+
+
+class SameFilesAsOneProcess(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="subfdc-mpi-")
+        cls.reference = {}
+        for name, args in CAMPAIGNS.items():
+            cls.reference[name] = cls.outputs(name, "one", [SUBFDC, *args, "--threads", "2"])
+
+    @classmethod
+    def outputs(cls, name, tag, cmd):
+        records = os.path.join(cls.dir, f"{name}-{tag}.csv")
+        plot = os.path.join(cls.dir, f"{name}-{tag}.png")
+        proc = run([*cmd, "--records-out", records, "--plot", plot, "--quiet"])
+        return records, plot, proc.stdout
+
+    def check(self, name, processes):
+        records, plot, stdout = self.outputs(
+            name, f"n{processes}", mpirun(processes, *CAMPAIGNS[name], "--threads", "1"))
+        ref_records, ref_plot, ref_stdout = self.reference[name]
+        self.assertTrue(filecmp.cmp(records, ref_records, shallow=False),
+                        f"{name} records with {processes} processes differ")
+        self.assertTrue(filecmp.cmp(plot, ref_plot, shallow=False),
+                        f"{name} figure with {processes} processes differs")
+        self.assertEqual(without_wall_time(stdout), without_wall_time(ref_stdout))
+        self.assertIn(f"on {processes} processes of 1 threads" if processes > 1 else
+                      "on 1 threads", stdout)
+        self.assertRegex(stdout, r"; gathered [1-9][0-9]* bytes, [0-9.]+ per run")
+        with open(ref_records) as f:
+            rows = f.read().splitlines()
+        self.assertEqual(len(rows) - 1, {"sweep": 23, "noise": 9, "study": 4}[name])
+
+    def test_sweep(self):
+        for n in (1, 2, 3):
+            with self.subTest(processes=n):
+                self.check("sweep", n)
+
+    def test_noise_study(self):
+        for n in (1, 2, 3):
+            with self.subTest(processes=n):
+                self.check("noise", n)
+
+    def test_parameter_study(self):
+        for n in (2, 3):
+            with self.subTest(processes=n):
+                self.check("study", n)
+
+
+class FailuresFailTheJob(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.mkdtemp(prefix="subfdc-mpi-fail-")
+        self.records = os.path.join(self.dir, "records.csv")
+
+    def failing(self, how):
+        env = dict(ENV, SUBFDC_MPI_TEST_FAIL=f"1:{how}")
+        return run(mpirun(2, *CAMPAIGNS["sweep"], "--threads", "1", "--records-out",
+                          self.records), expect=None, env=env)
+
+    def test_a_rank_that_dies_fails_the_job_without_records(self):
+        proc = self.failing("abort")
+        self.assertNotEqual(proc.returncode, 0, proc.stdout + proc.stderr)
+        self.assertFalse(os.path.exists(self.records))
+        self.assertNotIn("runs 23", proc.stdout)
+
+    def test_a_rank_that_throws_fails_the_job_naming_the_rank(self):
+        proc = self.failing("throw")
+        self.assertNotEqual(proc.returncode, 0, proc.stdout + proc.stderr)
+        self.assertIn("subfdc-mpi: rank 1 of 2: failed: SUBFDC_MPI_TEST_FAIL", proc.stderr)
+        self.assertFalse(os.path.exists(self.records))
+
+    def test_bad_flags_are_reported_once_with_status_2(self):
+        proc = run(mpirun(2, "sweep", "--step-s", "-1"), expect=2)
+        self.assertEqual(proc.stderr.count("sweep.step_s = -1"), 1, proc.stderr)
+        proc = run(mpirun(2, "noise-study", "--calibration", "cal.json"), expect=2)
+        self.assertEqual(proc.stderr.count("--calibration is not available here"), 1, proc.stderr)
+        run(mpirun(1, "evaluate"), expect=2)
+
+
+if __name__ == "__main__":
+    MPIRUN, SUBFDC_MPI, SUBFDC = sys.argv[1:4]
+    unittest.main(argv=sys.argv[:1], verbosity=2)

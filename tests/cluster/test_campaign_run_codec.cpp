@@ -1,0 +1,119 @@
+// A campaign's runs as bytes: exactly the runs back, bit for bit, and clear errors for bad bytes.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+
+#include "cluster/campaign_run_codec.h"
+#include "experiment/campaign_table.h"
+#include "sim/environment.h"
+
+namespace subfdc::cluster {
+namespace {
+
+std::uint64_t Bits(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+void ExpectSameBits(const std::optional<double>& a, const std::optional<double>& b) {
+  ASSERT_EQ(a.has_value(), b.has_value());
+  if (a) {
+    EXPECT_EQ(Bits(*a), Bits(*b));
+  }
+}
+
+experiment::CampaignRun Unusual() {
+  experiment::CampaignRun run;
+  run.index = 99999;
+  run.fault_kind = sim::FaultKind::kBowPlaneJam;
+  run.fault_time_s = 0.1 + 0.2;  // Not a short decimal.
+  run.n_var = 0;
+  run.n_obsv = 62;
+  run.alpha = std::nextafter(0.05, 1.0);
+  run.noise_seed = std::numeric_limits<std::uint64_t>::max();
+  run.record = detect::MakeRunRecord(run.fault_time_s, "bow_plane_jam", -0.0, "rudder_jam", 1e3);
+  run.deciding_margins = {std::nullopt, std::numeric_limits<double>::quiet_NaN(), -1e-300,
+                          std::numeric_limits<double>::infinity()};
+  run.error = "a, b\nc";
+  return run;
+}
+
+TEST(CampaignRunCodec, UnusualValuesComeBackBitForBit) {
+  experiment::CampaignRun none;  // No fault, no seed, no detection, no margins.
+  none.record = detect::MakeRunRecord(std::nullopt, "", std::nullopt, "", 1000.0);
+  const std::vector<experiment::CampaignRun> runs = {Unusual(), none};
+  const auto back = DecodeCampaignRuns(EncodeCampaignRuns(runs));
+  ASSERT_EQ(back.size(), 2u);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& a = runs[i];
+    const auto& b = back[i];
+    EXPECT_EQ(a.index, b.index);
+    EXPECT_EQ(a.fault_kind, b.fault_kind);
+    ExpectSameBits(a.fault_time_s, b.fault_time_s);
+    EXPECT_EQ(a.n_var, b.n_var);
+    EXPECT_EQ(a.n_obsv, b.n_obsv);
+    EXPECT_EQ(Bits(a.alpha), Bits(b.alpha));
+    EXPECT_EQ(a.noise_seed, b.noise_seed);
+    ExpectSameBits(a.record.fault_time_s, b.record.fault_time_s);
+    EXPECT_EQ(a.record.expected_class, b.record.expected_class);
+    ExpectSameBits(a.record.detection_time_s, b.record.detection_time_s);
+    EXPECT_EQ(a.record.detected_class, b.record.detected_class);
+    EXPECT_EQ(Bits(a.record.run_end_s), Bits(b.record.run_end_s));
+    EXPECT_EQ(a.record.outcome, b.record.outcome);
+    ASSERT_EQ(a.deciding_margins.size(), b.deciding_margins.size());
+    for (std::size_t m = 0; m < a.deciding_margins.size(); ++m) {
+      ExpectSameBits(a.deciding_margins[m], b.deciding_margins[m]);
+    }
+    EXPECT_EQ(a.error, b.error);
+  }
+  EXPECT_TRUE(DecodeCampaignRuns(EncodeCampaignRuns({})).empty());
+}
+
+TEST(CampaignRunCodec, ANoiseStudysRunsGiveTheSameRecordsCsv) {
+  experiment::RunRequest noisy = experiment::PaperRunRequest();
+  noisy.scenario.noise = {{sim::MeasuredVariable::kDepth, sim::NoiseDistribution::kUniform,
+                           0.224 * sim::kFeetToMeters}};
+  const auto result = experiment::RunCampaign(experiment::PlanNoiseStudy(noisy, {2, 1, 250.0}));
+  experiment::CampaignResult back = result;
+  back.runs = DecodeCampaignRuns(EncodeCampaignRuns(result.runs));
+  std::ostringstream a, b;
+  experiment::WriteCampaignRecordsCsv(a, result);
+  experiment::WriteCampaignRecordsCsv(b, back);
+  const std::string csv = a.str();
+  EXPECT_EQ(csv, b.str());
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // The header and six runs.
+}
+
+TEST(CampaignRunCodec, BadBytesAreRejectedWithTheirOffset) {
+  const std::string bytes = EncodeCampaignRuns({Unusual()});
+  for (const std::size_t cut : {std::size_t{0}, std::size_t{5}, bytes.size() - 1}) {
+    try {
+      DecodeCampaignRuns(std::string_view(bytes).substr(0, cut));
+      ADD_FAILURE() << "cut at " << cut;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(DecodeCampaignRuns(bytes + "x"), std::invalid_argument);
+  std::string bad_kind = bytes;
+  bad_kind[16] = 7;  // After the run count and the index: the fault kind.
+  EXPECT_THROW(DecodeCampaignRuns(bad_kind), std::invalid_argument);
+  std::string huge_count = bytes;
+  huge_count[7] = 1;  // The run count's high byte (little-endian machines).
+  EXPECT_THROW(DecodeCampaignRuns(huge_count), std::invalid_argument);
+}
+
+TEST(CampaignRunCodec, ResidualVerdictsAreRefusedNotDropped) {
+  experiment::CampaignRun run = Unusual();
+  run.residual_verdicts.emplace_back();
+  EXPECT_THROW(EncodeCampaignRuns({run}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace subfdc::cluster
