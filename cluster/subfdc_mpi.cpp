@@ -6,6 +6,7 @@
 // MPI.
 #include <mpi.h>
 
+#include <chrono>
 #include <climits>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli/campaign_command.h"
@@ -54,6 +56,20 @@ std::vector<std::string> GatherAtRoot(const std::string& bytes, int rank, int pr
   return parts;
 }
 
+/// Returns once every rank has called it, without spinning: a blocking MPI collective polls at
+/// full speed while it waits, so a rank done with its block would take a core from the ranks
+/// (and threads) still running on its node. Polls every millisecond instead.
+void WaitForEveryRank() {
+  MPI_Request request;
+  MPI_Ibarrier(MPI_COMM_WORLD, &request);
+  int done = 0;
+  MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+  while (!done) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+  }
+}
+
 /// For the tests of a failing process only: SUBFDC_MPI_TEST_FAIL=RANK:abort makes that rank die
 /// (abort()), RANK:throw makes it throw, once its runs are done and before they are gathered.
 void FailForTestIfAsked(int rank) {
@@ -83,6 +99,7 @@ std::optional<CampaignResult> RunShare(const std::vector<PlannedRun>& plan,
                                " of its runs did not finish");
     }
     FailForTestIfAsked(rank);
+    WaitForEveryRank();
     const std::vector<std::string> parts =
         GatherAtRoot(subfdc::cluster::EncodeCampaignRuns(runs), rank, processes);
     if (rank != 0) return std::nullopt;

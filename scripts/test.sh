@@ -24,7 +24,11 @@ if [[ "${SUBFDC_SANITIZE:-1}" != 0 ]]; then
   # target, not per file). -Wno-maybe-uninitialized: ASan makes GCC 12 report false positives
   # inside libstdc++'s <regex> (the GCC manual advises against -Werror with sanitizers); the
   # first pass above checks that warning on the same sources. The generated-document checks
-  # (minutes of simulation, checked by the first pass) are left out here.
+  # (minutes of simulation, checked by the first pass) are left out here, and so is subfdc-mpi
+  # under mpirun (label "mpi"): Open MPI 4.1's own MPI_Init/MPI_Finalize leave allocations that
+  # LeakSanitizer reports from components already unloaded ("<unknown module>", so no library
+  # suppression names them: an empty MPI program compiled with -fsanitize=address leaked 116 KB
+  # in 3,339 allocations here). Its MPI-free parts (cluster_tests) run in this pass.
   san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DSUBFDC_WERROR=ON -DCMAKE_UNITY_BUILD=ON \
     -DSUBFDC_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS="-O1 -g1 -Wno-maybe-uninitialized $san" \
@@ -33,5 +37,5 @@ if [[ "${SUBFDC_SANITIZE:-1}" != 0 ]]; then
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1" \
     LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-    ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900 -LE "generated-docs|browser"
+    ctest --test-dir build-asan --output-on-failure -j"$jobs" --timeout 900 -LE "generated-docs|browser|mpi"
 fi
