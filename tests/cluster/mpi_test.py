@@ -7,7 +7,10 @@ For 1, 2 and 3 processes (--oversubscribe: more processes than cores is fine for
 small sweep, a small noise study and a small parameter study give records CSV, figure and summary
 identical to `subfdc` with 2 threads (the summary's wall-time line aside). CI runs as root, which
 Open MPI refuses unless OMPI_ALLOW_RUN_AS_ROOT and OMPI_ALLOW_RUN_AS_ROOT_CONFIRM are set (its
-documented switches); they are set here for every run.
+documented switches); they are set here for every run. In a container (the image's build stage
+runs these tests) Open MPI's shared-memory transport cannot use cross-memory attach for large
+messages without ptrace rights; btl_vader_single_copy_mechanism=none makes it copy through the
+shared segment instead (the usual setting in containers).
 """
 import filecmp
 import os
@@ -17,7 +20,8 @@ import tempfile
 import unittest
 
 MPIRUN = SUBFDC_MPI = SUBFDC = None
-ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+           OMPI_MCA_btl_vader_single_copy_mechanism="none")
 ENV.pop("SUBFDC_MPI_TEST_FAIL", None)
 
 CAMPAIGNS = {
