@@ -95,6 +95,15 @@ class SameFilesAsOneProcess(unittest.TestCase):
             with self.subTest(processes=n):
                 self.check("study", n)
 
+    def test_more_processes_than_runs(self):
+        # Two runs on three ranks: rank 0's block is empty, it still gathers and writes.
+        args = ["sweep", "--first-s", "100", "--last-s", "105", "--step-s", "5"]
+        ref_records, _, ref_stdout = self.outputs("tiny", "one", [SUBFDC, *args])
+        records, _, stdout = self.outputs("tiny", "n3", mpirun(3, *args, "--threads", "1"))
+        self.assertTrue(filecmp.cmp(records, ref_records, shallow=False))
+        self.assertEqual(without_wall_time(stdout), without_wall_time(ref_stdout))
+        self.assertIn("runs 2", stdout)
+
 
 class FailuresFailTheJob(unittest.TestCase):
     def setUp(self):
