@@ -1,10 +1,11 @@
 #pragma once
 // How a campaign's runs are split over the processes of a job: contiguous blocks of run indices
 // in rank order, sizes differing by at most one. Blocks rather than round robin: the plans
-// repeat a pattern along the index (a noise study cycles stern plane jam, rudder jam, no fault;
-// a no-fault run flies the whole maneuver, a jam stops at its detection), and dealing every
-// p-th run to a process would hand one process all the long runs when p divides the period.
-// Blocks also arrive at the gathering process already in index order.
+// repeat a pattern along the index (a noise study cycles stern plane jam, rudder jam, no fault,
+// and a run stops at its first detection, which comes at different times in the three cases),
+// and dealing every p-th run to a process would give each process the runs of one case only
+// when p is a multiple of the period. Blocks also arrive at the gathering process already in
+// index order.
 
 #include <cstddef>
 #include <vector>
