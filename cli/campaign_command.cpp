@@ -166,9 +166,6 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
            : command == "study" ? experiment::PlanParameterStudy(o.base, o.study)
                                 : experiment::PlanNoiseStudy(o.base, o.noise);
     for (const auto& p : plan) p.request.Validate();
-    if (execution && !execution->calibration && !o.calibration_file.empty()) {
-      throw UsageError("--calibration is not available here; run it with subfdc " + command);
-    }
   } catch (const UsageError& e) {
     err << name << ": " << e.what() << '\n';
     return 2;

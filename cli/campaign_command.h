@@ -20,8 +20,6 @@ struct CampaignExecution {
   int processes = 1;  ///< For the wall-time line: processes of --threads threads each.
   /// When set, appended to the wall-time line after the runs (what travelled between processes).
   std::function<std::string()> detail;
-  /// Whether --calibration is offered (its verdicts are not yet gathered across processes).
-  bool calibration = true;
 };
 
 /// `subfdc sweep`, `subfdc study` and `subfdc noise-study`: the paper's campaigns. `command`

@@ -70,6 +70,7 @@ class Reader {
   }
   std::size_t offset() const { return at_; }
   bool AtEnd() const { return at_ == bytes_.size(); }
+  std::size_t size() const { return bytes_.size(); }
   [[noreturn]] void Fail(const std::string& what) const {
     throw std::invalid_argument("campaign runs at byte " + std::to_string(at_) + " of " +
                                 std::to_string(bytes_.size()) + ": " + what);
@@ -83,16 +84,91 @@ class Reader {
   std::size_t at_ = 0;
 };
 
+void PutRecord(Writer& w, const detect::RunRecord& r) {
+  w.PutOptional(r.fault_time_s);
+  w.PutString(r.expected_class);
+  w.PutOptional(r.detection_time_s);
+  w.PutString(r.detected_class);
+  w.Put<double>(r.run_end_s);
+  w.Put<std::uint8_t>(static_cast<std::uint8_t>(r.outcome));
+}
+
+sim::FaultKind ToFaultKind(const Reader& r, std::uint8_t kind) {
+  if (kind > static_cast<std::uint8_t>(sim::FaultKind::kBowPlaneJam)) {
+    r.Fail("fault kind " + std::to_string(kind));
+  }
+  return static_cast<sim::FaultKind>(kind);
+}
+
+detect::RunRecord GetRecord(Reader& r) {
+  detect::RunRecord record;
+  record.fault_time_s = r.GetOptional<double>();
+  record.expected_class = r.GetString();
+  record.detection_time_s = r.GetOptional<double>();
+  record.detected_class = r.GetString();
+  record.run_end_s = r.Get<double>();
+  const auto outcome = r.Get<std::uint8_t>();
+  if (outcome > static_cast<std::uint8_t>(detect::RunOutcome::kTrueNegative)) {
+    r.Fail("outcome " + std::to_string(outcome));
+  }
+  record.outcome = static_cast<detect::RunOutcome>(outcome);
+  return record;
+}
+
+void PutVerdict(Writer& w, const experiment::MethodVerdict& v) {
+  PutRecord(w, v.record);
+  w.PutOptional(v.alarm_time_s);
+  w.Put<std::uint8_t>(v.diagnosis ? 1 : 0);
+  if (!v.diagnosis) return;
+  const experiment::SignatureDiagnosis& d = *v.diagnosis;
+  w.Put<std::uint8_t>(static_cast<std::uint8_t>(d.kind));
+  w.Put<double>(d.decision_time_s);
+  w.Put<std::uint8_t>(d.by_margin ? 1 : 0);
+  w.Put<double>(d.jam_time_s);
+  w.Put<double>(d.jam_angle_rad);
+  w.Put<double>(d.log_likelihood);
+  w.Put<double>(d.no_fault_log_likelihood);
+  w.Put<std::uint32_t>(static_cast<std::uint32_t>(d.classes.size()));
+  for (const auto& c : d.classes) {
+    w.Put<std::uint8_t>(static_cast<std::uint8_t>(c.kind));
+    w.Put<double>(c.log_likelihood);
+    w.Put<double>(c.jam_time_s);
+    w.Put<double>(c.jam_angle_rad);
+  }
+}
+
+experiment::MethodVerdict GetVerdict(Reader& r) {
+  experiment::MethodVerdict v;
+  v.record = GetRecord(r);
+  v.alarm_time_s = r.GetOptional<double>();
+  if (!r.Flag()) return v;
+  experiment::SignatureDiagnosis& d = v.diagnosis.emplace();
+  d.kind = ToFaultKind(r, r.Get<std::uint8_t>());
+  d.decision_time_s = r.Get<double>();
+  d.by_margin = r.Flag();
+  d.jam_time_s = r.Get<double>();
+  d.jam_angle_rad = r.Get<double>();
+  d.log_likelihood = r.Get<double>();
+  d.no_fault_log_likelihood = r.Get<double>();
+  const auto classes = r.Get<std::uint32_t>();
+  if (classes > r.size()) r.Fail("class count " + std::to_string(classes));
+  for (std::uint32_t i = 0; i < classes; ++i) {
+    experiment::ClassLikelihood c;
+    c.kind = ToFaultKind(r, r.Get<std::uint8_t>());
+    c.log_likelihood = r.Get<double>();
+    c.jam_time_s = r.Get<double>();
+    c.jam_angle_rad = r.Get<double>();
+    d.classes.push_back(c);
+  }
+  return v;
+}
+
 }  // namespace
 
 std::string EncodeCampaignRuns(const std::vector<experiment::CampaignRun>& runs) {
   Writer w;
   w.Put<std::uint64_t>(runs.size());
   for (const auto& run : runs) {
-    if (!run.residual_verdicts.empty()) {
-      throw std::invalid_argument("campaign run " + std::to_string(run.index) +
-                                  ": residual verdicts are not encoded");
-    }
     w.Put<std::uint64_t>(run.index);
     w.Put<std::uint8_t>(run.fault_kind ? static_cast<std::uint8_t>(*run.fault_kind) : kNoFaultKind);
     w.PutOptional(run.fault_time_s);
@@ -100,16 +176,12 @@ std::string EncodeCampaignRuns(const std::vector<experiment::CampaignRun>& runs)
     w.Put<std::int32_t>(run.n_obsv);
     w.Put<double>(run.alpha);
     w.PutOptional(run.noise_seed);
-    const detect::RunRecord& r = run.record;
-    w.PutOptional(r.fault_time_s);
-    w.PutString(r.expected_class);
-    w.PutOptional(r.detection_time_s);
-    w.PutString(r.detected_class);
-    w.Put<double>(r.run_end_s);
-    w.Put<std::uint8_t>(static_cast<std::uint8_t>(r.outcome));
+    PutRecord(w, run.record);
     w.Put<std::uint32_t>(static_cast<std::uint32_t>(run.deciding_margins.size()));
     for (const auto& m : run.deciding_margins) w.PutOptional(m);
     w.PutString(run.error);
+    w.Put<std::uint32_t>(static_cast<std::uint32_t>(run.residual_verdicts.size()));
+    for (const auto& v : run.residual_verdicts) PutVerdict(w, v);
   }
   return w.Take();
 }
@@ -123,28 +195,13 @@ std::vector<experiment::CampaignRun> DecodeCampaignRuns(std::string_view bytes) 
   for (auto& run : runs) {
     run.index = static_cast<std::size_t>(r.Get<std::uint64_t>());
     const auto kind = r.Get<std::uint8_t>();
-    if (kind != kNoFaultKind) {
-      if (kind > static_cast<std::uint8_t>(sim::FaultKind::kBowPlaneJam)) {
-        r.Fail("fault kind " + std::to_string(kind));
-      }
-      run.fault_kind = static_cast<sim::FaultKind>(kind);
-    }
+    if (kind != kNoFaultKind) run.fault_kind = ToFaultKind(r, kind);
     run.fault_time_s = r.GetOptional<double>();
     run.n_var = r.Get<std::int32_t>();
     run.n_obsv = r.Get<std::int32_t>();
     run.alpha = r.Get<double>();
     run.noise_seed = r.GetOptional<std::uint64_t>();
-    detect::RunRecord& record = run.record;
-    record.fault_time_s = r.GetOptional<double>();
-    record.expected_class = r.GetString();
-    record.detection_time_s = r.GetOptional<double>();
-    record.detected_class = r.GetString();
-    record.run_end_s = r.Get<double>();
-    const auto outcome = r.Get<std::uint8_t>();
-    if (outcome > static_cast<std::uint8_t>(detect::RunOutcome::kTrueNegative)) {
-      r.Fail("outcome " + std::to_string(outcome));
-    }
-    record.outcome = static_cast<detect::RunOutcome>(outcome);
+    run.record = GetRecord(r);
     const auto margins = r.Get<std::uint32_t>();
     if (margins > bytes.size()) r.Fail("margin count " + std::to_string(margins));
     run.deciding_margins.reserve(margins);
@@ -152,6 +209,10 @@ std::vector<experiment::CampaignRun> DecodeCampaignRuns(std::string_view bytes) 
       run.deciding_margins.push_back(r.GetOptional<double>());
     }
     run.error = r.GetString();
+    const auto verdicts = r.Get<std::uint32_t>();
+    if (verdicts > bytes.size()) r.Fail("verdict count " + std::to_string(verdicts));
+    run.residual_verdicts.reserve(verdicts);
+    for (std::uint32_t v = 0; v < verdicts; ++v) run.residual_verdicts.push_back(GetVerdict(r));
   }
   if (!r.AtEnd()) r.Fail("bytes after the last run");
   return runs;

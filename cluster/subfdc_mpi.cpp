@@ -20,6 +20,7 @@
 #include "cli/campaign_command.h"
 #include "cluster/campaign_run_codec.h"
 #include "cluster/run_partition.h"
+#include "experiment/campaign_verdicts.h"
 
 namespace {
 
@@ -115,6 +116,9 @@ std::optional<CampaignResult> RunShare(const std::vector<PlannedRun>& plan,
       throw std::runtime_error("gathered " + std::to_string(result.runs.size()) + " of " +
                                std::to_string(plan.size()) + " runs");
     }
+    if (options.calibration) {
+      subfdc::experiment::SummarizeResidualVerdicts(*options.calibration, plan, result);
+    }
     return result;
   } catch (const std::exception& e) {
     std::cerr << "subfdc-mpi: rank " << rank << " of " << processes << ": failed: " << e.what()
@@ -137,8 +141,8 @@ int Main(const std::vector<std::string>& args, int rank, int processes) {
       "  sweep        a fault-time sweep (the paper's B.1 and B.2)\n"
       "  study        a parameter study (the paper's Fig. 4)\n"
       "  noise-study  runs under measurement noise (the paper's Section 3.C)\n\n"
-      "`subfdc-mpi <command> --help` describes a command's options (those of subfdc's);\n"
-      "--calibration is not available here. docs/cluster.md: hostfiles, Slurm.\n";
+      "`subfdc-mpi <command> --help` describes a command's options (those of subfdc's).\n"
+      "docs/cluster.md: hostfiles, Slurm.\n";
   if (args.empty()) {
     err << usage;
     return 2;
@@ -154,7 +158,6 @@ int Main(const std::vector<std::string>& args, int rank, int processes) {
   }
   subfdc::cli::CampaignExecution execution;
   execution.processes = processes;
-  execution.calibration = false;
   std::size_t gathered_bytes = 0, runs = 0;
   execution.run = [&, rank, processes](const std::vector<PlannedRun>& plan,
                                        const CampaignOptions& options) {

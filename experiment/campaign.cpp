@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <stdexcept>
 
 #include "experiment/branching_sweep.h"
+#include "experiment/campaign_verdicts.h"
 #include "experiment/parallel_for.h"
 #include "experiment/parallel_runs.h"
 #include "experiment/sweep_shape.h"
@@ -56,6 +58,31 @@ struct JudgedRun {
   std::vector<sim::Fault> faults;
 };
 
+// result.residual_methods and residual_summaries from the verdicts of result.runs' successful
+// runs; seed_of(index) is the noise seed that run flew.
+void SummarizeVerdicts(const Calibration& calibration,
+                       const std::function<std::uint64_t(std::size_t)>& seed_of,
+                       CampaignResult& result) {
+  result.residual_methods.clear();
+  for (const auto& m : calibration.methods) result.residual_methods.push_back(m.method.name);
+  std::vector<sim::FaultKind> kinds;
+  std::vector<EvaluationRun> runs;
+  for (const CampaignRun& run : result.runs) {
+    if (!run.error.empty()) continue;
+    EvaluationRun e;
+    e.seed = seed_of(run.index);
+    e.kind = run.fault_kind;
+    e.fault_time_s = run.fault_time_s;
+    e.verdicts = run.residual_verdicts;
+    if (e.kind && std::find(kinds.begin(), kinds.end(), *e.kind) == kinds.end()) {
+      kinds.push_back(*e.kind);
+    }
+    runs.push_back(std::move(e));
+  }
+  std::sort(kinds.begin(), kinds.end());
+  result.residual_summaries = SummarizeEvaluation(result.residual_methods, kinds, runs);
+}
+
 void JudgeRuns(const Calibration& calibration, const DetectorSettings& paper,
                const std::map<std::size_t, JudgedRun>& judged, const CampaignOptions& options,
                CampaignResult& result) {
@@ -63,8 +90,9 @@ void JudgeRuns(const Calibration& calibration, const DetectorSettings& paper,
   for (std::size_t i = 0; i < result.runs.size(); ++i) {
     if (result.runs[i].error.empty()) succeeded.push_back(i);
   }
+  // Every run of the result has finished (with a share, all of the share's).
   const auto on_judged = [&](std::size_t) {
-    if (options.on_progress) options.on_progress(result.runs.size(), result.planned_runs);
+    if (options.on_progress) options.on_progress(result.runs.size(), result.runs.size());
   };
   try {
     ParallelFor(succeeded.size(), options.threads, options.cancel, on_judged, [&](std::size_t i) {
@@ -79,23 +107,8 @@ void JudgeRuns(const Calibration& calibration, const DetectorSettings& paper,
     result.cancelled = true;
     return;
   }
-  for (const auto& m : calibration.methods) result.residual_methods.push_back(m.method.name);
-  std::vector<sim::FaultKind> kinds;
-  std::vector<EvaluationRun> runs;
-  for (const std::size_t i : succeeded) {
-    const CampaignRun& run = result.runs[i];
-    EvaluationRun e;
-    e.seed = judged.at(run.index).seed;
-    e.kind = run.fault_kind;
-    e.fault_time_s = run.fault_time_s;
-    e.verdicts = run.residual_verdicts;
-    if (e.kind && std::find(kinds.begin(), kinds.end(), *e.kind) == kinds.end()) {
-      kinds.push_back(*e.kind);
-    }
-    runs.push_back(std::move(e));
-  }
-  std::sort(kinds.begin(), kinds.end());
-  result.residual_summaries = SummarizeEvaluation(result.residual_methods, kinds, runs);
+  SummarizeVerdicts(
+      calibration, [&](std::size_t index) { return judged.at(index).seed; }, result);
 }
 
 }  // namespace
@@ -208,6 +221,21 @@ CampaignResult MergeCampaignShares(std::vector<CampaignRun> runs, std::size_t pl
   result.runs = std::move(runs);
   result.cancelled = result.runs.size() < planned_runs;
   return result;
+}
+
+void SummarizeResidualVerdicts(const Calibration& calibration, const std::vector<PlannedRun>& plan,
+                               CampaignResult& result) {
+  SummarizeVerdicts(
+      calibration,
+      [&](std::size_t index) {
+        if (index >= plan.size()) {
+          throw std::invalid_argument("campaign run index " + std::to_string(index) +
+                                      ": not in the plan's " + std::to_string(plan.size()) +
+                                      " runs");
+        }
+        return plan[index].request.scenario.noise_seed;
+      },
+      result);
 }
 
 CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOptions& options) {

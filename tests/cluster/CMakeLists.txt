@@ -3,8 +3,8 @@
 file(GLOB CLUSTER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 subfdc_add_gtest(cluster_tests SOURCES ${CLUSTER_TEST_SOURCES} LIBS subfdc_cluster)
 
-# 20 mpirun jobs of 2 to 23 short runs each, about 1 s of MPI start-up apiece: 25 s at load 5,
-# 45 s at load 7 on 2 cores. Not registered without MPI.
+# 21 mpirun jobs of 2 to 23 short runs each, about 1 s of MPI start-up apiece, and a small
+# calibration: 30-50 s at load 5-7 on 2 cores. Not registered without MPI.
 if(TARGET subfdc-mpi AND TARGET subfdc AND MPIEXEC_EXECUTABLE)
   add_test(NAME cluster.mpi_matches_subfdc
            COMMAND ${SUBFDC_SCIPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.py

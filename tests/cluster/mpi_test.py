@@ -1,5 +1,5 @@
-"""subfdc-mpi under mpirun against subfdc: the same files byte for byte, and a failing rank fails
-the job.
+"""subfdc-mpi under mpirun against subfdc: the same files byte for byte (with a calibration too),
+and a failing rank fails the job.
 
 Usage: mpi_test.py MPIRUN SUBFDC_MPI SUBFDC   (CTest passes them where MPI was found)
 
@@ -105,6 +105,30 @@ class SameFilesAsOneProcess(unittest.TestCase):
         self.assertIn("runs 2", stdout)
 
 
+class CalibratedVerdictsAsOneProcess(unittest.TestCase):
+    def test_noise_study_with_a_calibration(self):
+        # A small calibration (20 + 20 no-fault runs), then a 3-seed noise study judged by it:
+        # records, residual verdicts and summaries (--residual-out) and the summary identical.
+        work = tempfile.mkdtemp(prefix="subfdc-mpi-cal-")
+        cal = os.path.join(work, "cal.json")
+        run([SUBFDC, "calibrate", "--depth-noise-ft", "0.224", "--model-runs", "20",
+             "--threshold-runs", "20", "--out", cal, "--quiet"])
+        args = ["noise-study", "--depth-noise-ft", "0.224", "--seeds", "3", "--calibration", cal]
+        outputs = {}
+        for tag, cmd in (("one", [SUBFDC, *args, "--threads", "2"]),
+                         ("n3", mpirun(3, *args, "--threads", "1"))):
+            records = os.path.join(work, f"{tag}.csv")
+            verdicts = os.path.join(work, f"{tag}.json")
+            proc = run([*cmd, "--records-out", records, "--residual-out", verdicts, "--quiet"])
+            outputs[tag] = (records, verdicts, proc.stdout)
+        self.assertTrue(filecmp.cmp(outputs["one"][0], outputs["n3"][0], shallow=False))
+        self.assertTrue(filecmp.cmp(outputs["one"][1], outputs["n3"][1], shallow=False))
+        self.assertEqual(without_wall_time(outputs["one"][2]), without_wall_time(outputs["n3"][2]))
+        self.assertIn("residual methods of", outputs["n3"][2])
+        with open(outputs["n3"][1]) as f:
+            self.assertGreater(f.read().count('"index"'), 8)
+
+
 class FailuresFailTheJob(unittest.TestCase):
     def setUp(self):
         self.dir = tempfile.mkdtemp(prefix="subfdc-mpi-fail-")
@@ -130,8 +154,6 @@ class FailuresFailTheJob(unittest.TestCase):
     def test_bad_flags_are_reported_once_with_status_2(self):
         proc = run(mpirun(2, "sweep", "--step-s", "-1"), expect=2)
         self.assertEqual(proc.stderr.count("sweep.step_s = -1"), 1, proc.stderr)
-        proc = run(mpirun(2, "noise-study", "--calibration", "cal.json"), expect=2)
-        self.assertEqual(proc.stderr.count("--calibration is not available here"), 1, proc.stderr)
         run(mpirun(1, "evaluate"), expect=2)
 
 

@@ -109,10 +109,54 @@ TEST(CampaignRunCodec, BadBytesAreRejectedWithTheirOffset) {
   EXPECT_THROW(DecodeCampaignRuns(huge_count), std::invalid_argument);
 }
 
-TEST(CampaignRunCodec, ResidualVerdictsAreRefusedNotDropped) {
+TEST(CampaignRunCodec, CalibratedVerdictsComeBackBitForBit) {
   experiment::CampaignRun run = Unusual();
-  run.residual_verdicts.emplace_back();
-  EXPECT_THROW(EncodeCampaignRuns({run}), std::invalid_argument);
+  experiment::MethodVerdict silent;  // No alarm, no diagnosis.
+  silent.record = detect::MakeRunRecord(250.0, "rudder_jam", std::nullopt, "", 1000.0);
+  experiment::MethodVerdict named;
+  named.record = detect::MakeRunRecord(250.0, "rudder_jam", 251.125, "rudder_jam", 1000.0);
+  named.alarm_time_s = 250.5;
+  experiment::SignatureDiagnosis& d = named.diagnosis.emplace();
+  d.kind = sim::FaultKind::kRudderJam;
+  d.decision_time_s = 251.125;
+  d.by_margin = true;
+  d.jam_time_s = 0.1 + 250.2;
+  d.jam_angle_rad = -std::numeric_limits<double>::denorm_min();
+  d.log_likelihood = -1234.5678;
+  d.no_fault_log_likelihood = std::numeric_limits<double>::quiet_NaN();
+  d.classes = {{sim::FaultKind::kSternPlaneJam, -2000.25, 250.0, 0.01},
+               {sim::FaultKind::kBowPlaneJam, -1e300, 249.875, -0.0}};
+  run.residual_verdicts = {silent, named};
+  const auto back = DecodeCampaignRuns(EncodeCampaignRuns({run}));
+  ASSERT_EQ(back.size(), 1u);
+  ASSERT_EQ(back[0].residual_verdicts.size(), 2u);
+  const auto& s = back[0].residual_verdicts[0];
+  EXPECT_FALSE(s.alarm_time_s.has_value());
+  EXPECT_FALSE(s.diagnosis.has_value());
+  EXPECT_EQ(s.record.outcome, silent.record.outcome);
+  const auto& n = back[0].residual_verdicts[1];
+  ExpectSameBits(n.alarm_time_s, named.alarm_time_s);
+  ExpectSameBits(n.record.detection_time_s, named.record.detection_time_s);
+  EXPECT_EQ(n.record.detected_class, "rudder_jam");
+  ASSERT_TRUE(n.diagnosis.has_value());
+  const auto& b = *n.diagnosis;
+  EXPECT_EQ(b.kind, d.kind);
+  EXPECT_EQ(b.by_margin, true);
+  EXPECT_EQ(Bits(b.decision_time_s), Bits(d.decision_time_s));
+  EXPECT_EQ(Bits(b.jam_time_s), Bits(d.jam_time_s));
+  EXPECT_EQ(Bits(b.jam_angle_rad), Bits(d.jam_angle_rad));
+  EXPECT_EQ(Bits(b.log_likelihood), Bits(d.log_likelihood));
+  EXPECT_EQ(Bits(b.no_fault_log_likelihood), Bits(d.no_fault_log_likelihood));
+  ASSERT_EQ(b.classes.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(b.classes[i].kind, d.classes[i].kind);
+    EXPECT_EQ(Bits(b.classes[i].log_likelihood), Bits(d.classes[i].log_likelihood));
+    EXPECT_EQ(Bits(b.classes[i].jam_time_s), Bits(d.classes[i].jam_time_s));
+    EXPECT_EQ(Bits(b.classes[i].jam_angle_rad), Bits(d.classes[i].jam_angle_rad));
+  }
+  // Cut inside the last verdict's diagnosis: an error.
+  const std::string bytes = EncodeCampaignRuns({run});
+  EXPECT_THROW(DecodeCampaignRuns(bytes.substr(0, bytes.size() - 1)), std::invalid_argument);
 }
 
 }  // namespace
