@@ -20,6 +20,7 @@ struct VariableGroup {
 /// n_var fixed for every block (Eq. 3).
 struct FixedComponents {
   int n_var = 2;
+  bool operator==(const FixedComponents&) const = default;
 };
 
 /// n_var chosen per block and group by the Parallel Analysis Method (Section 2.C): noise singular
@@ -27,6 +28,7 @@ struct FixedComponents {
 struct ParallelAnalysis {
   int num_matrices = 20;
   std::uint64_t seed = 1;
+  bool operator==(const ParallelAnalysis&) const = default;
 };
 
 using ComponentSelection = std::variant<FixedComponents, ParallelAnalysis>;

@@ -15,6 +15,7 @@ struct GroupSpec {
   std::string name;
   std::string fault_class;
   std::vector<sim::MeasuredVariable> variables;
+  bool operator==(const GroupSpec&) const = default;
 };
 
 struct DetectorSettings {
@@ -33,6 +34,7 @@ struct DetectorSettings {
   detect::DetectorConfig ToDetectorConfig() const;
   /// Throws std::invalid_argument naming the field and the rule (detect's rules included).
   void Validate() const;
+  bool operator==(const DetectorSettings&) const = default;
 };
 
 /// The paper's B.1/B.2 settings: n_var = 2, n_obsv = 17, alpha = 0.05, groups

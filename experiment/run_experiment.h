@@ -22,6 +22,7 @@ struct RunRequest {
 
   /// Scenario rules, then detector rules; std::invalid_argument names the field.
   void Validate() const;
+  bool operator==(const RunRequest&) const = default;
 };
 
 /// The paper's scenario and detector, no fault.

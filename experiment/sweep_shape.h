@@ -9,12 +9,10 @@
 
 namespace subfdc::experiment {
 
-/// True when `a` and `b` are equal in every field that changes a run, fault times aside: same
-/// scenario fields (vehicle, limits, actuators, buoyancy, maneuver, autopilot, sampling, noise and
-/// seed, integrator options), same detector settings, and faults that pair up in order with the
-/// same kind and angle. Compares exactly (==) on doubles: a difference of one ulp means
-/// "different". A field added to Scenario or DetectorSettings must be added here, or it will be
-/// ignored.
+/// True when `a` and `b` are equal in every field, fault times aside: b with its fault times
+/// set to a's (faults paired in order) == a, the comparison the compiler writes for RunRequest
+/// and everything in it, so a field added to any of them is compared too. Doubles compare
+/// exactly: a difference of one ulp means "different".
 bool SameExceptFaultTimes(const RunRequest& a, const RunRequest& b);
 
 /// True for a plan of at least two runs, each with exactly one fault, all SameExceptFaultTimes

@@ -21,6 +21,7 @@ using SurfaceAngles = std::array<double, kSurfaceCount>;
 /// Deflection limits [rad]; the paper saturates at +-35, +-20 and +-25 deg.
 struct SurfaceLimits {
   SurfaceAngles max_deflection_rad = {35.0 * kDegToRad, 20.0 * kDegToRad, 25.0 * kDegToRad};
+  bool operator==(const SurfaceLimits&) const = default;
 };
 
 /// Actuator dynamics. With no lag (time constant 0) a surface takes its saturated command at the
@@ -30,6 +31,7 @@ struct SurfaceLimits {
 struct ActuatorDynamics {
   double time_constant_s = 0.0;   ///< 0: none.
   double rate_limit_rad_s = 0.0;  ///< 0: none.
+  bool operator==(const ActuatorDynamics&) const = default;
 };
 
 }  // namespace subfdc::sim

@@ -27,6 +27,7 @@ struct AutopilotWeights {
 
   /// Throws std::invalid_argument naming the entry that is not finite and positive.
   void Validate() const;
+  bool operator==(const AutopilotWeights&) const = default;
 };
 
 /// The defaults of the paper scenario (documented in README.md, "Autopilot").

@@ -50,6 +50,7 @@ struct Fault {
   FaultKind kind = FaultKind::kSternPlaneJam;
   double time_s = 0.0;
   std::optional<double> angle_rad;
+  bool operator==(const Fault&) const = default;
 };
 
 }  // namespace subfdc::sim

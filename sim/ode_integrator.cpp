@@ -138,6 +138,15 @@ struct OdeIntegrator::Impl : SundialsCallbacks {
   }
 };
 
+bool OdeIntegrator::Options::operator==(const Options& o) const {
+  return method == o.method && relative_tolerance == o.relative_tolerance &&
+         absolute_tolerance == o.absolute_tolerance &&
+         absolute_tolerances.size() == o.absolute_tolerances.size() &&
+         (absolute_tolerances.size() == 0 || absolute_tolerances == o.absolute_tolerances) &&
+         max_steps_per_call == o.max_steps_per_call && max_step_s == o.max_step_s &&
+         initial_step_s == o.initial_step_s;
+}
+
 OdeIntegrator::OdeIntegrator(int state_size, RightHandSide rhs, Options options)
     : impl_(std::make_unique<Impl>()) {
   if (state_size < 1) {

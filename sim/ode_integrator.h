@@ -64,6 +64,10 @@ class OdeIntegrator {
     /// First internal step after each Restart [s]; 0 lets CVODE (or ARKODE for the Runge-Kutta
     /// methods) estimate it, which costs rhs calls.
     double initial_step_s = 0.0;
+
+    /// Every field equal; tolerance vectors of different sizes differ (Eigen's == would not
+    /// check the sizes).
+    bool operator==(const Options& other) const;
   };
 
   /// Cumulative over the integrator's life (CVODE's own counters restart at every ReInit).

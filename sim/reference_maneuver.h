@@ -40,6 +40,7 @@ struct RateTransition {
   double Acceleration(double t_s) const;
   /// The largest |rate|: 2 |change| / T (raised cosine) or |change| / (T (1 - ramp_fraction)).
   double PeakRate() const;
+  bool operator==(const RateTransition&) const = default;
 };
 
 /// The maneuver at constant speed. Invariants (Validate): speed > 0; each window has end > start
@@ -54,6 +55,7 @@ struct ReferenceManeuver {
   void Validate() const;
   /// Reference values of the eight measured variables at t_s.
   Measurement At(double t_s) const;
+  bool operator==(const ReferenceManeuver&) const = default;
 };
 
 }  // namespace subfdc::sim

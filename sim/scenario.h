@@ -42,6 +42,7 @@ struct RecoverySettings {
   /// U, so U ramps to it at ramp_m_s2, stepping once per sample.
   std::optional<double> speed_after_m_s;
   double ramp_m_s2 = 0.1 * kKnotsToMetersPerSecond;  ///< In (0, kMaxRecoveryRampMS2].
+  bool operator==(const RecoverySettings&) const = default;
 };
 
 struct Scenario {
@@ -71,6 +72,8 @@ struct Scenario {
   BuoyancyErrorModel BuoyancyError() const;
   /// Throws std::invalid_argument with a message naming the field, its value and the rule.
   void Validate() const;
+  /// Every field equal (doubles exactly, so one ulp differs): what changes a run is compared.
+  bool operator==(const Scenario&) const = default;
 };
 
 /// Integrator settings of the default scenario: adaptive explicit Bogacki-Shampine 3(2) (ARKODE
