@@ -18,7 +18,7 @@ target_link_libraries(numerics_bench PRIVATE subfdc_sim benchmark::benchmark sub
 add_executable(sim_bench sim_bench.cpp)
 target_link_libraries(sim_bench PRIVATE subfdc_experiment benchmark::benchmark subfdc_warnings)
 
-# Issue 6: the experiment's costs (rhs, one sample per integrator, one run, sweeps naive vs branching).
+# The experiment's costs (rhs, one sample per integrator, one run, sweeps naive vs branching).
 add_executable(campaign_bench campaign_bench.cpp)
 target_link_libraries(campaign_bench PRIVATE subfdc_experiment benchmark::benchmark subfdc_warnings)
 
