@@ -194,10 +194,6 @@ CampaignSpec ParseCampaignSpec(const json& doc, std::size_t max_runs) {
   {
     FieldReader root(&doc, "", &problems);
     if (const json* base = root.Get("base")) spec.base = ParseRunRequest(*base, "/base", &problems);
-    if (spec.base.scenario.recovery.enabled) {
-      // A campaign's runs stop at their detection, before any recovery would act.
-      root.Problem("/base/scenario/recovery/enabled", true, "campaigns do not apply recovery");
-    }
     int given = 0;
     for (const char* key : {"sweep", "parameter_study", "noise_study"}) given += root.Has(key);
     if (given != 1) {
@@ -220,7 +216,7 @@ json ToJson(const CampaignSpec& spec) {
 }
 
 json CampaignRunToJson(const experiment::CampaignRun& run) {
-  return {
+  json out = {
       {"index", run.index},
       {"fault_kind", run.fault_kind ? json(sim::FaultKindName(*run.fault_kind)) : json(nullptr)},
       {"fault_time_s", OptionalNumber(run.fault_time_s)},
@@ -230,6 +226,8 @@ json CampaignRunToJson(const experiment::CampaignRun& run) {
       {"noise_seed", run.noise_seed ? json(*run.noise_seed) : json(nullptr)},
       {"record", run.error.empty() ? RecordToJson(run.record) : json(nullptr)},
       {"error", run.error.empty() ? json(nullptr) : json(run.error)}};
+  if (run.recovery && run.error.empty()) out["recovery"] = RecoveryToJson(*run.recovery);
+  return out;
 }
 
 json CampaignResidualRunsToJson(const experiment::CampaignResult& result) {
@@ -247,6 +245,7 @@ json CampaignResultSummaryToJson(const experiment::CampaignResult& result) {
   if (!result.residual_methods.empty()) {
     summary["residual_detection"] = MethodSummariesToJson(result.residual_summaries);
   }
+  if (result.recovery) summary["recovery"] = RecoverySummaryToJson(*result.recovery);
   return summary;
 }
 
@@ -260,33 +259,6 @@ json CampaignResultToJson(const experiment::CampaignResult& result) {
               {"runs", runs}};
   if (!result.residual_methods.empty())
     out["residual_detection"] = CampaignResidualRunsToJson(result);
-  return out;
-}
-
-std::string CampaignRunsToCsv(const std::vector<experiment::CampaignRun>& runs) {
-  std::string out =
-      "index,fault_kind,fault_time_s,n_var,n_obsv,alpha,noise_seed,detection_time_s,"
-      "detected_class,reported_detection_time_s,delay_s,outcome,error\n";
-  const auto number = [](const std::optional<double>& v) {
-    return v ? FormatNumber(*v) : std::string();
-  };
-  for (const auto& r : runs) {
-    const bool ok = r.error.empty();
-    std::optional<double> delay;
-    if (ok && r.record.fault_time_s && r.record.detection_time_s &&
-        *r.record.detection_time_s >= *r.record.fault_time_s) {
-      delay = *r.record.detection_time_s - *r.record.fault_time_s;
-    }
-    out += std::to_string(r.index) + "," +
-           (r.fault_kind ? std::string(sim::FaultKindName(*r.fault_kind)) : "") + "," +
-           number(r.fault_time_s) + "," + (r.n_var ? std::to_string(r.n_var) : "") + "," +
-           std::to_string(r.n_obsv) + "," + FormatNumber(r.alpha) + "," +
-           (r.noise_seed ? std::to_string(*r.noise_seed) : "") + "," +
-           (ok ? number(r.record.detection_time_s) : "") + "," +
-           (ok ? CsvField(r.record.detected_class) : "") + "," +
-           (ok ? FormatNumber(r.record.ReportedDetectionTimeS()) : "") + "," + number(delay) + "," +
-           (ok ? detect::ToString(r.record.outcome) : "") + "," + CsvField(r.error) + "\n";
-  }
   return out;
 }
 

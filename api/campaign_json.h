@@ -35,18 +35,18 @@ std::vector<experiment::PlannedRun> PlanCampaign(const CampaignSpec& spec, std::
 /// The document of a spec with every default spelled out; ParseCampaignSpec reads it back.
 nlohmann::json ToJson(const CampaignSpec& spec);
 
-/// One run: {index, fault_kind, fault_time_s, n_var, n_obsv, alpha, noise_seed, record, error}.
+/// One run: {index, fault_kind, fault_time_s, n_var, n_obsv, alpha, noise_seed, record, error},
+/// and {recovery} (RecoveryToJson) when the run's scenario asked for it.
 nlohmann::json CampaignRunToJson(const experiment::CampaignRun& run);
 /// The calibrated methods' verdicts per run, for a campaign run with a calibration:
 /// [{index, verdicts: VerdictsToJson}] over the runs that have them (empty without one).
 nlohmann::json CampaignResidualRunsToJson(const experiment::CampaignResult& result);
 /// The summary: CampaignSummaryToJson(result.summary), with a calibration also
-/// "residual_detection": MethodSummariesToJson(result.residual_summaries).
+/// "residual_detection": MethodSummariesToJson(result.residual_summaries), with recovery also
+/// "recovery": RecoverySummaryToJson(*result.recovery).
 nlohmann::json CampaignResultSummaryToJson(const experiment::CampaignResult& result);
 /// {planned_runs, finished_runs, cancelled, summary: CampaignResultSummaryToJson, runs: [...]},
 /// with a calibration also residual_detection: CampaignResidualRunsToJson.
 nlohmann::json CampaignResultToJson(const experiment::CampaignResult& result);
-/// One line per run: index, the varied parameters, the record, the error.
-std::string CampaignRunsToCsv(const std::vector<experiment::CampaignRun>& runs);
 
 }  // namespace subfdc::api

@@ -1,6 +1,5 @@
 #include "api/results_json.h"
 
-#include <charconv>
 #include <cmath>
 
 #include "api/units.h"
@@ -138,13 +137,40 @@ json RecoveryToJson(const experiment::RecoveryOutcome& r) {
       {"speed_kn_after", Finite(r.speed_after_m_s / kKn)},
       {"from_t_s", Finite(r.from_t_s)},
       {"peak_depth_excursion_ft", Finite(r.peak_depth_error_m / kFt)},
+      {"depth_excursion_before_switch_ft", Finite(r.depth_error_before_switch_m / kFt)},
       {"peak_pitch_deg", Finite(r.peak_pitch_rad / kDeg)},
       {"peak_roll_deg", Finite(r.peak_roll_rad / kDeg)},
       {"peak_heading_error_deg", Finite(r.peak_heading_error_rad / kDeg)},
+      {"heading_error_before_switch_deg", Finite(r.heading_error_before_switch_rad / kDeg)},
       {"final_depth_error_ft", Finite(r.final_depth_error_m / kFt)},
       {"final_heading_error_deg", Finite(r.final_heading_error_rad / kDeg)},
       {"band_ft", Finite(experiment::kRecoveryBandM / kFt)},
       {"return_within_band_s", Optional(r.return_within_band_s)}};
+}
+
+namespace {
+
+json SpreadToJson(const experiment::Spread& s, double unit) {
+  return {{"count", s.count},
+          {"median", Finite(s.median / unit)},
+          {"p95", Finite(s.p95 / unit)},
+          {"max", Finite(s.max / unit)}};
+}
+
+}  // namespace
+
+json RecoverySummaryToJson(const experiment::RecoverySummary& s) {
+  return {
+      {"runs", s.runs},
+      {"switched", s.switched},
+      {"matching_controller", s.matching_controller},
+      {"back_within_band", s.back_within_band},
+      {"band_ft", Finite(experiment::kRecoveryBandM / kFt)},
+      {"peak_depth_excursion_ft", SpreadToJson(s.peak_depth_error_m, kFt)},
+      {"depth_excursion_before_switch_ft", SpreadToJson(s.depth_error_before_switch_m, kFt)},
+      {"peak_heading_error_deg", SpreadToJson(s.peak_heading_error_rad, kDeg)},
+      {"heading_error_before_switch_deg", SpreadToJson(s.heading_error_before_switch_rad, kDeg)},
+      {"return_within_band_s", SpreadToJson(s.return_within_band_s, 1.0)}};
 }
 
 json RunSummaryToJson(const experiment::RunResult& result,
@@ -209,23 +235,6 @@ json SamplesToJson(const std::vector<sim::Sample>& samples) {
     rows.push_back(std::move(row));
   }
   return {{"columns", SampleColumns()}, {"rows", std::move(rows)}};
-}
-
-std::string FormatNumber(double value) {
-  if (!std::isfinite(value)) return "";
-  char text[32];
-  const auto result = std::to_chars(text, text + sizeof text, value);
-  return std::string(text, result.ptr);
-}
-
-std::string CsvField(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
 }
 
 std::string SamplesToCsv(const std::vector<sim::Sample>& samples) {

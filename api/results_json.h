@@ -10,6 +10,7 @@
 
 #include "detect/block_detector.h"
 #include "detect/campaign_statistics.h"
+#include "experiment/csv_text.h"
 #include "experiment/run_experiment.h"
 
 namespace subfdc::api {
@@ -36,10 +37,14 @@ nlohmann::json DetectionToJson(const std::optional<detect::Detection>& detection
 nlohmann::json RecordToJson(const detect::RunRecord& record);
 
 /// A run's recovery section: {switch_t_s, controller, frozen_angle_deg, speed_kn_after, from_t_s,
-/// peak_depth_excursion_ft, peak_pitch_deg, peak_roll_deg, peak_heading_error_deg,
-/// final_depth_error_ft, final_heading_error_deg, band_ft, return_within_band_s}; switch_t_s,
+/// peak_depth_excursion_ft, depth_excursion_before_switch_ft, peak_pitch_deg, peak_roll_deg,
+/// peak_heading_error_deg, heading_error_before_switch_deg, final_depth_error_ft,
+/// final_heading_error_deg, band_ft, return_within_band_s}; switch_t_s,
 /// controller, frozen_angle_deg and return_within_band_s are null when absent.
 nlohmann::json RecoveryToJson(const experiment::RecoveryOutcome& recovery);
+/// A campaign's recovery figures: counts, and {count, median, p95, max} of each excursion (in the
+/// unit its name carries).
+nlohmann::json RecoverySummaryToJson(const experiment::RecoverySummary& summary);
 
 /// A finished run: {record, detection, blocks (count), samples (count), cancelled}, and
 /// {recovery} when the scenario asked for it.
@@ -60,9 +65,8 @@ nlohmann::json SamplesToJson(const std::vector<sim::Sample>& samples);
 /// A header line and one line per sample; numbers in shortest round-trip form.
 std::string SamplesToCsv(const std::vector<sim::Sample>& samples);
 
-/// A number as the shortest text that reads back as the same double ("" for non-finite).
-std::string FormatNumber(double value);
-/// A CSV field, quoted when it holds a comma, quote or line break (RFC 4180).
-std::string CsvField(const std::string& text);
+/// The project's one CSV number and field format (experiment/csv_text.h).
+using experiment::CsvField;
+using experiment::FormatNumber;
 
 }  // namespace subfdc::api

@@ -86,7 +86,9 @@ on depth. Defaults: 10 seeds from 1, faults at 250 s.
                                    give its scenario (the same flags as the calibration's)
   --residual-out FILE.json         with --calibration: each run's verdicts and the summaries
 )" + RenderFlagsUsage() +
-         "\n" + RequestFlagsUsage() +
+         "\n" + RequestFlagsUsage() + RecoveryFlagsUsage() +
+         "  With --recovery every run flies to the end of the maneuver (no stop at the detection)\n"
+         "  and the records and the summary carry the recovery figures; not with --calibration.\n" +
          "\nExit status: 0 on success, 2 on bad flags, 1 if the campaign fails.\n";
 }
 
@@ -135,12 +137,18 @@ CampaignCommandOptions Parse(const std::string& command, const std::vector<std::
       o.noise.first_seed = ParseNumber<std::uint64_t>(f, r.Value());
     } else if (command == "noise-study" && f == "--fault-time-s") {
       o.noise.fault_time_s = ParseNumber<double>(f, r.Value());
-    } else if (!ApplyRequestFlag(r, o.base) && !ApplyRenderFlag(r, o.render)) {
+    } else if (!ApplyRequestFlag(r, o.base) && !ApplyRecoveryFlag(r, o.base.scenario.recovery) &&
+               !ApplyRenderFlag(r, o.render)) {
       r.Unknown();
     }
   }
   if (!o.residual_out.empty() && o.calibration_file.empty()) {
     throw UsageError("--residual-out needs --calibration");
+  }
+  if (o.base.scenario.recovery.enabled && !o.calibration_file.empty()) {
+    throw UsageError(
+        "--recovery with --calibration: the calibrated methods judge the real vehicle without "
+        "the switch");
   }
   if (command == "noise-study" && o.base.scenario.noise.empty()) {
     o.base.scenario.noise.push_back({sim::MeasuredVariable::kDepth,
@@ -204,6 +212,7 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
     const double wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     experiment::WriteCampaignSummary(out, result.summary);
+    if (result.recovery) experiment::WriteRecoverySummary(out, *result.recovery);
     if (calibration) {
       out << "\nresidual methods of " << o.calibration_file << ":\n"
           << MethodOutcomeTable(result.residual_summaries);
@@ -224,7 +233,7 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
     if (!o.records_out.empty()) {
       std::ofstream file(o.records_out);
       if (!file) throw UsageError("cannot write " + o.records_out);
-      experiment::WriteCampaignRecordsCsv(file, result);
+      experiment::WriteCampaignRecordsCsv(file, result.runs);
     }
     if (!o.plot_out.empty()) {
       render::Renderer renderer;

@@ -5,10 +5,15 @@
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "cli/arguments.h"
 #include "cli/report_format.h"
+#include "experiment/campaign.h"
+#include "experiment/figure_inputs.h"
 #include "experiment/run_experiment.h"
+#include "render/png_codec.h"
+#include "render/renderer.h"
 #include "sim/reconfigured_autopilot.h"
 
 namespace subfdc::cli {
@@ -24,8 +29,13 @@ constexpr double kJamS = 250.0;
 // A delay past the run's end: the switch never comes, the figures are those of a run without it.
 constexpr double kNoSwitchDelayS = 5000.0;
 
+// The sweeps' fault times: the paper's 50-600 s, every 5 s rather than every 0.25 s, since every
+// run flies the whole maneuver once recovery is on.
+constexpr double kSweepFirstS = 50.0, kSweepLastS = 600.0, kSweepStepS = 5.0;
+
 struct ReportOptions {
   std::string out = "docs/recovery.md";
+  std::string figures_dir = "docs/figures";
   bool quiet = false;
   bool help = false;
 };
@@ -38,6 +48,7 @@ classification (recovery delays, speed reductions, a wrong class), computes the 
 authority over a stern plane jam by speed from the linearization, and writes docs/recovery.md:
 every number in it comes from this run.
   --out FILE.md            the report (default docs/recovery.md)
+  --figures-dir DIR        its figures (default docs/figures)
   --quiet                  no progress output
 )";
 }
@@ -50,6 +61,8 @@ ReportOptions Parse(const std::vector<std::string>& args) {
       o.help = true;
     } else if (r.flag() == "--out") {
       o.out = r.Value();
+    } else if (r.flag() == "--figures-dir") {
+      o.figures_dir = r.Value();
     } else if (r.flag() == "--quiet") {
       r.NoValue();
       o.quiet = true;
@@ -67,25 +80,34 @@ struct Case {
   double ramp_kn_s = 0.1;
 };
 
-experiment::RunResult Fly(FaultKind kind, const Case& c) {
+experiment::RunRequest Request(const Case& c) {
   experiment::RunRequest request = experiment::PaperRunRequest();
-  request.scenario.faults = {{kind, kJamS, std::nullopt}};
   auto& recovery = request.scenario.recovery;
   recovery.enabled = true;
   recovery.delay_s = c.delay_s;
   if (c.speed_kn) recovery.speed_after_m_s = *c.speed_kn * kKn;
   recovery.ramp_m_s2 = c.ramp_kn_s * kKn;
+  return request;
+}
+
+experiment::RunResult Fly(FaultKind kind, const Case& c) {
+  experiment::RunRequest request = Request(c);
+  request.scenario.faults = {{kind, kJamS, std::nullopt}};
   return experiment::RunExperiment(request);
 }
 
-std::string Command(FaultKind kind, const Case& c) {
-  std::string command = "`subfdc run --fault " + std::string(sim::FaultKindName(kind)) + "@250 " +
-                        "--recovery --recovery-delay-s " + Fixed(c.delay_s, 0);
+std::string RecoveryFlags(const Case& c) {
+  std::string flags = "--recovery --recovery-delay-s " + Fixed(c.delay_s, 0);
   if (c.speed_kn) {
-    command += " --recovery-speed-kn " + Fixed(*c.speed_kn, 0) + " --recovery-ramp-kn-s " +
-               Fixed(c.ramp_kn_s, 1);
+    flags += " --recovery-speed-kn " + Fixed(*c.speed_kn, 0) + " --recovery-ramp-kn-s " +
+             Fixed(c.ramp_kn_s, 1);
   }
-  return command + "`";
+  return flags;
+}
+
+std::string Command(FaultKind kind, const Case& c) {
+  return "`subfdc run --fault " + std::string(sim::FaultKindName(kind)) + "@250 " +
+         RecoveryFlags(c) + "`";
 }
 
 std::string SwitchTime(const experiment::RecoveryOutcome& r) {
@@ -140,6 +162,88 @@ void SternPlaneTable(std::ostream& md) {
      << commands.str();
 }
 
+std::string Spread(const experiment::Spread& s, double unit, int digits) {
+  return Fixed(s.median / unit, digits) + " / " + Fixed(s.p95 / unit, digits) + " / " +
+         Fixed(s.max / unit, digits);
+}
+
+// The median over a sweep's switched runs of (peak before the switch) / (peak after the jam).
+double MedianShareBeforeSwitch(const experiment::CampaignResult& sweep, bool depth) {
+  std::vector<double> shares;
+  for (const auto& run : sweep.runs) {
+    if (!run.recovery || !run.recovery->switch_t_s) continue;
+    const auto& r = *run.recovery;
+    const double peak = depth ? r.peak_depth_error_m : r.peak_heading_error_rad;
+    const double before = depth ? r.depth_error_before_switch_m : r.heading_error_before_switch_rad;
+    if (peak > 0.0) shares.push_back(before / peak);
+  }
+  return experiment::SpreadOf(std::move(shares)).median;
+}
+
+struct SweepCase {
+  Case c;
+  experiment::CampaignResult result;
+};
+
+// The B.1 (stern plane) or B.2 (rudder) sweep flown under each case, its table, and the figure
+// of the quantity that jam disturbs.
+void SweepTable(std::ostream& md, FaultKind kind, const std::string& name,
+                const std::vector<Case>& cases, const std::string& figures_dir,
+                const std::string& prefix, const std::string& figure) {
+  experiment::FaultTimeSweep sweep;
+  sweep.kind = kind;
+  sweep.first_fault_s = kSweepFirstS;
+  sweep.last_fault_s = kSweepLastS;
+  sweep.step_s = kSweepStepS;
+  experiment::CampaignOptions options;
+  options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<SweepCase> flown;
+  for (const Case& c : cases) {
+    flown.push_back(
+        {c, experiment::RunCampaign(experiment::PlanSweep(Request(c), sweep), options)});
+  }
+  md << "| " << name
+     << " | runs | detected correctly | switched (to the jam's controller) | back "
+        "within 50 ft at the end | peak depth excursion (ft) | before the switch (ft) | peak "
+        "heading error (deg) | before the switch (deg) |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  std::ostringstream commands;
+  std::vector<experiment::LabelledCampaign> labelled;
+  for (const SweepCase& f : flown) {
+    const experiment::RecoverySummary& r = *f.result.recovery;
+    md << "| " << f.c.label << " | " << r.runs << " | " << f.result.summary.correct << " | "
+       << r.switched << " (" << r.matching_controller << ") | " << r.back_within_band << " | "
+       << Spread(r.peak_depth_error_m, kFt, 1) << " | "
+       << Spread(r.depth_error_before_switch_m, kFt, 1) << " | "
+       << Spread(r.peak_heading_error_rad, kDeg, 1) << " | "
+       << Spread(r.heading_error_before_switch_rad, kDeg, 1) << " |\n";
+    commands << "- " << f.c.label << ": `subfdc sweep --kind " << sim::FaultKindName(kind)
+             << " --first-s " << Fixed(kSweepFirstS, 0) << " --last-s " << Fixed(kSweepLastS, 0)
+             << " --step-s " << Fixed(kSweepStepS, 0) << " " << RecoveryFlags(f.c) << "`\n";
+    labelled.push_back({f.c.label, &f.result});
+  }
+  md << "\nEach excursion as median / p95 / max over the sweep's runs, from the jam on. Each row "
+        "is one command:\n\n"
+     << commands.str();
+  const bool depth = kind != FaultKind::kRudderJam;
+  md << "\nThe delay's share: the median over the switched runs of the peak before "
+        "the switch over the peak after the jam is ";
+  for (std::size_t i = 0; i < flown.size(); ++i) {
+    if (flown[i].result.recovery->switched == 0) continue;
+    md << Fixed(MedianShareBeforeSwitch(flown[i].result, depth), 2) << " (" << flown[i].c.label
+       << ")" << (i + 1 < flown.size() ? ", " : ".\n");
+  }
+  render::Renderer renderer;
+  render::WriteFileAtomically(
+      (std::filesystem::path(figures_dir) / figure).string(),
+      renderer.RenderStudyPng(
+          experiment::RecoveryFigure(labelled, depth ? experiment::RecoveryQuantity::kDepthExcursion
+                                                     : experiment::RecoveryQuantity::kHeadingError),
+          {}));
+  md << "\n![" << name << ": " << (depth ? "depth excursion" : "heading error")
+     << " after the jam against its fault time](" << prefix << figure << ")\n";
+}
+
 void AuthorityTable(std::ostream& md) {
   const sim::Scenario paper = sim::PaperScenario();
   const sim::NpsAuvModel model(
@@ -180,7 +284,37 @@ void WrongClassTable(std::ostream& md) {
   }
 }
 
-std::string Report() {
+// The stern plane jam at 250 s slowed to 6 kn 30 s after the classification (so that the switch
+// stands apart from the detection): its motions and its path, the switch marked.
+void SwitchFigures(std::ostream& md, const std::string& figures_dir, const std::string& prefix) {
+  const Case slowed{"", 30.0, 6.0};
+  const experiment::RunResult run = Fly(FaultKind::kSternPlaneJam, slowed);
+  render::Renderer renderer;
+  const auto write = [&](const std::string& name, const std::vector<std::uint8_t>& png) {
+    render::WriteFileAtomically((std::filesystem::path(figures_dir) / name).string(), png);
+  };
+  render::TimeSeriesFigureData series = experiment::TimeSeriesFigure(run);
+  series.title = "Stern plane jam at 250 s, recovered at 6 kn 30 s after the classification";
+  write("recovery_stern_plane_6kn_delay30_timeseries.png",
+        renderer.RenderTimeSeriesPng(series, {}));
+  render::TrajectoryFigureData path = experiment::TrajectoryFigure(run);
+  path.title = "Stern plane jam at 250 s, recovered at 6 kn 30 s after the classification";
+  write("recovery_stern_plane_6kn_delay30_trajectory.png", renderer.RenderTrajectoryPng(path, {}));
+  md << "The run of the row \"6 kn, delay 30 s\" (`"
+     << "subfdc run --fault stern_plane_jam@250 " << RecoveryFlags(slowed) << " --plot-dir DIR"
+     << "`), the switch marked:\n\n"
+     << "![motions and surfaces, the switch marked](" << prefix
+     << "recovery_stern_plane_6kn_delay30_timeseries.png)\n\n"
+     << "![the paths, the switch marked](" << prefix
+     << "recovery_stern_plane_6kn_delay30_trajectory.png)\n";
+}
+
+std::string Report(const ReportOptions& o) {
+  std::filesystem::create_directories(o.figures_dir);
+  const auto report_dir = std::filesystem::absolute(o.out).parent_path();
+  const std::string prefix =
+      std::filesystem::relative(std::filesystem::absolute(o.figures_dir), report_dir).string() +
+      "/";
   std::ostringstream md;
   md << "# Recovery after the diagnosis\n\n"
         "Generated by `build/bin/subfdc recovery-report` (the CTest `docs.recovery_is_current` "
@@ -190,6 +324,29 @@ std::string Report() {
         "on the true motion; \"cut\" is the run without a switch's peak over the row's.\n\n"
         "## The stern plane jam at 250 s\n\n";
   SternPlaneTable(md);
+  md << "\n";
+  SwitchFigures(md, o.figures_dir, prefix);
+  md << "\n## The B.1 and B.2 sweeps with and without recovery\n\n"
+        "The paper's sweeps (Section 3.B) with every run flown to the end of the maneuver "
+        "(1000 s): fault times "
+     << Fixed(kSweepFirstS, 0) << " to " << Fixed(kSweepLastS, 0) << " s every "
+     << Fixed(kSweepStepS, 0)
+     << " s. \"No switch\" keeps the nominal autopilot (a recovery delay past the run's end); "
+        "the others switch at the classification or 30 s after it, slowing to 6 kn at 0.1 kn/s "
+        "where a speed is given. "
+        "\"Before the switch\" is the peak from the jam until the switch: what the detection "
+        "and decision delay leave to the jam alone; with no switch it is the whole peak. "
+        "\"Back within 50 ft at the end\" counts the runs whose last sample lies within 50 ft "
+        "of the depth reference (a jam late in the dive may never have left the band).\n\n";
+  const std::vector<Case> sweep_cases = {{"no switch", kNoSwitchDelayS, std::nullopt},
+                                         {"12 kn, delay 0 s", 0.0, std::nullopt},
+                                         {"6 kn, delay 0 s", 0.0, 6.0},
+                                         {"6 kn, delay 30 s", 30.0, 6.0}};
+  SweepTable(md, FaultKind::kSternPlaneJam, "B.1 (stern plane jam)", sweep_cases, o.figures_dir,
+             prefix, "recovery_b1_depth.png");
+  md << "\n";
+  SweepTable(md, FaultKind::kRudderJam, "B.2 (rudder jam)", sweep_cases, o.figures_dir, prefix,
+             "recovery_b2_heading.png");
   md << "\n## What bounds it: the bow planes' authority\n\n"
         "The trim of the reconfigured controller for 1 deg of stern plane, from the "
         "linearization at each speed (`DesignReconfiguredAutopilot`), and the largest jam the "
@@ -202,8 +359,10 @@ std::string Report() {
         "(delay 0), against the run without a switch:\n\n";
   WrongClassTable(md);
   md << "\n## Not in this report\n\n"
-        "The B.1 and B.2 sweeps with recovery, the figures marking the switch, and recovery "
-        "driven by a calibration's residual methods.\n";
+        "Recovery driven by a calibration's residual methods (only the paper's detector drives "
+        "the switch), the propeller of the surge-dynamics model as the speed lever (the "
+        "constant-speed model's U is ramped instead), and heading control after a rudder jam "
+        "(no input is left for it).\n";
   return md.str();
 }
 
@@ -223,7 +382,7 @@ int RunRecoveryReportCommand(const std::vector<std::string>& args, std::ostream&
     return 0;
   }
   try {
-    const std::string report = Report();
+    const std::string report = Report(o);
     const auto dir = std::filesystem::path(o.out).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir);
     std::ofstream file(o.out);

@@ -214,4 +214,31 @@ vertical=stern_plane_jam:depth,pitch and horizontal=rudder_jam:roll,yaw):
 )";
 }
 
+bool ApplyRecoveryFlag(FlagReader& r, sim::RecoverySettings& recovery) {
+  const std::string& f = r.flag();
+  if (f == "--recovery") {
+    r.NoValue();
+    recovery.enabled = true;
+  } else if (f == "--recovery-delay-s") {
+    recovery.delay_s = ParseNumber<double>(f, r.Value());
+  } else if (f == "--recovery-speed-kn") {
+    recovery.speed_after_m_s = ParseNumber<double>(f, r.Value()) * sim::kKnotsToMetersPerSecond;
+  } else if (f == "--recovery-ramp-kn-s") {
+    recovery.ramp_m_s2 = ParseNumber<double>(f, r.Value()) * sim::kKnotsToMetersPerSecond;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::string RecoveryFlagsUsage() {
+  return R"(Recovery (off by default; docs/api.md, "Recovery"):
+  --recovery                       on the detector's classification, switch the real vehicle's
+                                   autopilot to the controller reconfigured for that class
+  --recovery-delay-s T             the switch T s after the classification (default 0)
+  --recovery-speed-kn U            ramp the speed to U kn from the switch on (2 to 24)
+  --recovery-ramp-kn-s R           the ramp's rate (default 0.1 kn/s, at most 2)
+)";
+}
+
 }  // namespace subfdc::cli

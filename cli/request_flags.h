@@ -17,4 +17,12 @@ bool ApplyRequestFlag(FlagReader& reader, experiment::RunRequest& request);
 /// Help text for the request flags.
 std::string RequestFlagsUsage();
 
+/// If the reader's current flag is a recovery flag (--recovery, --recovery-delay-s,
+/// --recovery-speed-kn, --recovery-ramp-kn-s), applies it and returns true. Kept apart from the
+/// request flags because calibrations and evaluations never reconfigure the autopilot.
+bool ApplyRecoveryFlag(FlagReader& reader, sim::RecoverySettings& recovery);
+
+/// Help text for the recovery flags.
+std::string RecoveryFlagsUsage();
+
 }  // namespace subfdc::cli

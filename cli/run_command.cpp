@@ -28,14 +28,8 @@ std::string Usage() {
   return "usage: subfdc run [options]\n\n"
          "Simulates the basis and the real vehicle on the paper's maneuver, runs the T^2 detector\n"
          "block by block and prints the detection time, the class and the outcome.\n\n" +
-         RequestFlagsUsage() +
-         R"(Recovery (off by default; docs/api.md, "Recovery"):
-  --recovery                       on the detector's classification, switch the real vehicle's
-                                   autopilot to the controller reconfigured for that class
-  --recovery-delay-s T             the switch T s after the classification (default 0)
-  --recovery-speed-kn U            ramp the speed to U kn from the switch on (2 to 24)
-  --recovery-ramp-kn-s R           the ramp's rate (default 0.1 kn/s, at most 2)
-Output:
+         RequestFlagsUsage() + RecoveryFlagsUsage() +
+         R"(Output:
   --samples-out FILE.csv           every sample of both vehicles (units in the column names)
   --blocks-out FILE.csv            T^2_sum and threshold per group and block, and the decision
   --plot-dir DIR                   write trajectory.png, statistics.png and timeseries.png
@@ -58,24 +52,15 @@ RunCommandOptions Parse(const std::vector<std::string>& args) {
     } else if (r.flag() == "--print-request") {
       r.NoValue();
       o.print_request = true;
-    } else if (r.flag() == "--recovery") {
-      r.NoValue();
-      o.request.scenario.recovery.enabled = true;
-    } else if (r.flag() == "--recovery-delay-s") {
-      o.request.scenario.recovery.delay_s = ParseNumber<double>(r.flag(), r.Value());
-    } else if (r.flag() == "--recovery-speed-kn") {
-      o.request.scenario.recovery.speed_after_m_s =
-          ParseNumber<double>(r.flag(), r.Value()) * sim::kKnotsToMetersPerSecond;
-    } else if (r.flag() == "--recovery-ramp-kn-s") {
-      o.request.scenario.recovery.ramp_m_s2 =
-          ParseNumber<double>(r.flag(), r.Value()) * sim::kKnotsToMetersPerSecond;
     } else if (r.flag() == "--samples-out") {
       o.samples_out = r.Value();
     } else if (r.flag() == "--blocks-out") {
       o.blocks_out = r.Value();
     } else if (r.flag() == "--plot-dir") {
       o.plot_dir = r.Value();
-    } else if (!ApplyRequestFlag(r, o.request) && !ApplyRenderFlag(r, o.render)) {
+    } else if (!ApplyRequestFlag(r, o.request) &&
+               !ApplyRecoveryFlag(r, o.request.scenario.recovery) &&
+               !ApplyRenderFlag(r, o.render)) {
       r.Unknown();
     }
   }

@@ -163,6 +163,38 @@ experiment::MethodVerdict GetVerdict(Reader& r) {
   return v;
 }
 
+void PutRecovery(Writer& w, const std::optional<experiment::RecoveryOutcome>& recovery) {
+  w.Put<std::uint8_t>(recovery ? 1 : 0);
+  if (!recovery) return;
+  const experiment::RecoveryOutcome& o = *recovery;
+  w.PutOptional(o.switch_t_s);
+  w.PutString(o.controller);
+  w.PutOptional(o.frozen_angle_rad);
+  for (const double v :
+       {o.speed_after_m_s, o.from_t_s, o.peak_depth_error_m, o.depth_error_before_switch_m,
+        o.peak_pitch_rad, o.peak_roll_rad, o.peak_heading_error_rad,
+        o.heading_error_before_switch_rad, o.final_heading_error_rad, o.final_depth_error_m}) {
+    w.Put<double>(v);
+  }
+  w.PutOptional(o.return_within_band_s);
+}
+
+std::optional<experiment::RecoveryOutcome> GetRecovery(Reader& r) {
+  if (!r.Flag()) return std::nullopt;
+  experiment::RecoveryOutcome o;
+  o.switch_t_s = r.GetOptional<double>();
+  o.controller = r.GetString();
+  o.frozen_angle_rad = r.GetOptional<double>();
+  for (double* v :
+       {&o.speed_after_m_s, &o.from_t_s, &o.peak_depth_error_m, &o.depth_error_before_switch_m,
+        &o.peak_pitch_rad, &o.peak_roll_rad, &o.peak_heading_error_rad,
+        &o.heading_error_before_switch_rad, &o.final_heading_error_rad, &o.final_depth_error_m}) {
+    *v = r.Get<double>();
+  }
+  o.return_within_band_s = r.GetOptional<double>();
+  return o;
+}
+
 }  // namespace
 
 std::string EncodeCampaignRuns(const std::vector<experiment::CampaignRun>& runs) {
@@ -182,6 +214,7 @@ std::string EncodeCampaignRuns(const std::vector<experiment::CampaignRun>& runs)
     w.PutString(run.error);
     w.Put<std::uint32_t>(static_cast<std::uint32_t>(run.residual_verdicts.size()));
     for (const auto& v : run.residual_verdicts) PutVerdict(w, v);
+    PutRecovery(w, run.recovery);
   }
   return w.Take();
 }
@@ -189,7 +222,7 @@ std::string EncodeCampaignRuns(const std::vector<experiment::CampaignRun>& runs)
 std::vector<experiment::CampaignRun> DecodeCampaignRuns(std::string_view bytes) {
   Reader r(bytes);
   const auto count = r.Get<std::uint64_t>();
-  // A run takes at least 54 bytes: a count beyond the buffer is corrupt, not a huge campaign.
+  // A run takes at least 55 bytes: a count beyond the buffer is corrupt, not a huge campaign.
   if (count > bytes.size()) r.Fail("run count " + std::to_string(count) + " exceeds the bytes");
   std::vector<experiment::CampaignRun> runs(static_cast<std::size_t>(count));
   for (auto& run : runs) {
@@ -213,6 +246,7 @@ std::vector<experiment::CampaignRun> DecodeCampaignRuns(std::string_view bytes) 
     if (verdicts > bytes.size()) r.Fail("verdict count " + std::to_string(verdicts));
     run.residual_verdicts.reserve(verdicts);
     for (std::uint32_t v = 0; v < verdicts; ++v) run.residual_verdicts.push_back(GetVerdict(r));
+    run.recovery = GetRecovery(r);
   }
   if (!r.AtEnd()) r.Fail("bytes after the last run");
   return runs;

@@ -12,7 +12,11 @@
 // record (as above), alarm_time_s opt-f64, diagnosis flag u8 and, when 1, kind u8,
 // decision_time_s f64, by_margin u8, jam_time_s f64, jam_angle_rad f64, log_likelihood f64,
 // no_fault_log_likelihood f64, classes u32 count then (kind u8, log_likelihood f64, jam_time_s
-// f64, jam_angle_rad f64) each. An opt-X is a u8 flag (0 or 1) then X when 1; a str is a u32
+// f64, jam_angle_rad f64) each; recovery flag u8 and, when 1, switch_t_s opt-f64, controller
+// str, frozen_angle_rad opt-f64, then f64 each: speed_after_m_s, from_t_s, peak_depth_error_m,
+// depth_error_before_switch_m, peak_pitch_rad, peak_roll_rad, peak_heading_error_rad,
+// heading_error_before_switch_rad, final_heading_error_rad, final_depth_error_m; then
+// return_within_band_s opt-f64. An opt-X is a u8 flag (0 or 1) then X when 1; a str is a u32
 // length then its bytes. The buffer starts with the u64 run count.
 
 #include <string>

@@ -187,12 +187,13 @@ std::vector<PlannedRun> PlanNoiseStudy(const RunRequest& base, const NoiseStudy&
 }
 
 CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& options) {
-  for (const auto& p : plan) {
-    if (p.request.scenario.recovery.enabled) {
-      throw std::invalid_argument(
-          "recovery.enabled = 1: campaigns do not apply recovery (their runs stop at the "
-          "detection)");
-    }
+  const bool recovery = std::any_of(plan.begin(), plan.end(), [](const PlannedRun& p) {
+    return p.request.scenario.recovery.enabled;
+  });
+  if (recovery && options.calibration) {
+    throw std::invalid_argument(
+        "recovery.enabled = 1: a campaign judged by a calibration does not apply recovery (its "
+        "methods judge the real vehicle without the switch)");
   }
   std::map<std::size_t, JudgedRun> judged;  // by CampaignRun::index
   std::optional<DetectorSettings> paper;
@@ -202,8 +203,8 @@ CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& 
       judged[p.run.index] = {p.request.scenario.noise_seed, p.request.scenario.faults};
     }
   }
-  // Fault-time sweeps branch from one no-fault trajectory.
-  CampaignResult result = plan.size() <= kMaxCampaignRuns && IsFaultTimeSweep(plan)
+  // Fault-time sweeps branch from one no-fault trajectory, up to their detections only.
+  CampaignResult result = !recovery && plan.size() <= kMaxCampaignRuns && IsFaultTimeSweep(plan)
                               ? RunBranchingSweep(plan, options)
                               : RunCampaignNaive(std::move(plan), options);
   if (paper && !result.cancelled) JudgeRuns(*options.calibration, *paper, judged, options, result);
@@ -216,15 +217,19 @@ CampaignResult MergeCampaignShares(std::vector<CampaignRun> runs, std::size_t pl
   CampaignResult result;
   result.planned_runs = planned_runs;
   std::vector<detect::RunRecord> records;
+  std::vector<RecoveredRun> recovered;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (runs[i].index >= planned_runs || (i > 0 && runs[i].index == runs[i - 1].index)) {
       throw std::invalid_argument("campaign run index " + std::to_string(runs[i].index) +
                                   ": repeated or not below the plan's " +
                                   std::to_string(planned_runs) + " runs");
     }
-    if (runs[i].error.empty()) records.push_back(runs[i].record);
+    if (!runs[i].error.empty()) continue;
+    records.push_back(runs[i].record);
+    if (runs[i].recovery) recovered.push_back({&*runs[i].recovery, runs[i].record.expected_class});
   }
   result.summary = detect::Summarize(records);
+  if (!recovered.empty()) result.recovery = SummarizeRecovery(recovered);
   result.runs = std::move(runs);
   result.cancelled = result.runs.size() < planned_runs;
   return result;
@@ -262,6 +267,7 @@ CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOpti
       const RunResult r = RunExperiment(planned.request, run_options);
       if (r.cancelled) return false;
       run.record = r.record;
+      run.recovery = r.recovery;
       if (r.detection) {
         for (const auto& block : r.blocks) {
           if (block.t_end_s == r.detection->t_s)

@@ -69,6 +69,8 @@ struct CampaignRun {
   /// vehicle (JudgeRun with the run's noise seed and faults), in the calibration's method order.
   /// Empty without a calibration and for a failed run.
   std::vector<MethodVerdict> residual_verdicts;
+  /// With recovery enabled in the run's scenario: its recovery section (RunResult::recovery).
+  std::optional<RecoveryOutcome> recovery;
 };
 
 struct CampaignResult {
@@ -81,6 +83,9 @@ struct CampaignResult {
   /// kind its outcomes and delays; a campaign has no "unseen" category, every jam counts).
   std::vector<std::string> residual_methods;
   std::vector<MethodSummary> residual_summaries;
+  /// When some run has a recovery section: their figures (SummarizeRecovery over the runs
+  /// without error).
+  std::optional<RecoverySummary> recovery;
 };
 
 struct CampaignOptions {
@@ -112,17 +117,20 @@ std::vector<PlannedRun> PlanSweep(const RunRequest& base, const FaultTimeSweep& 
 std::vector<PlannedRun> PlanParameterStudy(const RunRequest& base, const ParameterStudy& study);
 std::vector<PlannedRun> PlanNoiseStudy(const RunRequest& base, const NoiseStudy& study);
 
-/// Runs every planned run (each stops at its detection) and summarizes. Throws
-/// std::invalid_argument if the plan is empty, exceeds kMaxCampaignRuns, a request is bad, or a
-/// request enables recovery (which would act after the detection, where the runs stop).
-/// A fault-time sweep (experiment/sweep_shape.h) takes the branching fast path
+/// Runs every planned run and summarizes. A run stops at its detection unless its scenario
+/// enables recovery: then it flies to the end, switching its controller as RunExperiment does,
+/// and keeps its recovery section. Throws std::invalid_argument if the plan is empty, exceeds
+/// kMaxCampaignRuns, a request is bad, or recovery is asked for together with a calibration (the
+/// calibrated methods judge the real vehicle without the switch). A fault-time sweep
+/// (experiment/sweep_shape.h) without recovery takes the branching fast path
 /// (experiment/branching_sweep.h), whose records equal the naive path's; any other plan runs
 /// naively.
 CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& options = {});
 
 /// The whole result of a campaign run in shares (CampaignOptions::only_runs) from the runs of
 /// every share: the runs sorted by index and summarized as RunCampaign summarizes the whole plan
-/// (errors left out of the summary, cancelled when fewer than `planned_runs` runs arrived).
+/// (errors left out of the summary, cancelled when fewer than `planned_runs` runs arrived), the
+/// recovery sections summarized when there are any.
 /// Calibrated verdicts are kept per run but not summarized (residual_summaries stays empty).
 /// Throws std::invalid_argument if a run index repeats or is not below planned_runs.
 CampaignResult MergeCampaignShares(std::vector<CampaignRun> runs, std::size_t planned_runs);

@@ -1,15 +1,19 @@
 #include "experiment/campaign_table.h"
 
+#include <algorithm>
 #include <cstdio>
+
+#include "experiment/csv_text.h"
 
 namespace subfdc::experiment {
 
 namespace {
 
-void WriteNumber(std::ostream& out, double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  out << buffer;
+constexpr double kFeetPerMeter = 1.0 / sim::kFeetToMeters;
+constexpr double kDegreesPerRadian = 1.0 / sim::kDegToRad;
+
+std::string Number(const std::optional<double>& value, double scale = 1.0) {
+  return value ? FormatNumber(*value * scale) : std::string();
 }
 
 void WriteDelays(std::ostream& out, const char* what, const detect::DelayStatistics& d) {
@@ -20,31 +24,62 @@ void WriteDelays(std::ostream& out, const char* what, const detect::DelayStatist
   out << line;
 }
 
+void WriteSpread(std::ostream& out, const char* what, const Spread& s, double scale,
+                 const char* unit) {
+  char line[160];
+  std::snprintf(line, sizeof line, "  %-34s median %8.2f %s, p95 %8.2f %s, max %8.2f %s\n", what,
+                s.median * scale, unit, s.p95 * scale, unit, s.max * scale, unit);
+  out << line;
+}
+
+void WriteRecoveryColumns(std::ostream& out, const std::optional<RecoveryOutcome>& recovery) {
+  if (!recovery) {
+    out << std::string(12, ',');
+    return;
+  }
+  const RecoveryOutcome& r = *recovery;
+  out << ',' << Number(r.switch_t_s) << ',' << CsvField(r.controller) << ','
+      << Number(r.frozen_angle_rad, kDegreesPerRadian) << ','
+      << FormatNumber(r.speed_after_m_s / sim::kKnotsToMetersPerSecond) << ','
+      << FormatNumber(r.peak_depth_error_m * kFeetPerMeter) << ','
+      << FormatNumber(r.depth_error_before_switch_m * kFeetPerMeter) << ','
+      << FormatNumber(r.peak_pitch_rad * kDegreesPerRadian) << ','
+      << FormatNumber(r.peak_roll_rad * kDegreesPerRadian) << ','
+      << FormatNumber(r.peak_heading_error_rad * kDegreesPerRadian) << ','
+      << FormatNumber(r.heading_error_before_switch_rad * kDegreesPerRadian) << ','
+      << FormatNumber(r.final_depth_error_m * kFeetPerMeter) << ','
+      << FormatNumber(r.final_heading_error_rad * kDegreesPerRadian) << ','
+      << Number(r.return_within_band_s);
+}
+
 }  // namespace
 
-void WriteCampaignRecordsCsv(std::ostream& out, const CampaignResult& campaign) {
+void WriteCampaignRecordsCsv(std::ostream& out, const std::vector<CampaignRun>& runs) {
+  const bool recovery =
+      std::any_of(runs.begin(), runs.end(), [](const CampaignRun& r) { return r.recovery; });
   out << "index,fault_kind,fault_time_s,n_var,n_obsv,alpha,noise_seed,detection_time_s,"
-         "reported_detection_time_s,delay_s,detected_class,outcome,error\n";
-  for (const auto& run : campaign.runs) {
+         "detected_class,reported_detection_time_s,delay_s,outcome,error";
+  if (recovery) {
+    out << ",switch_t_s,controller,frozen_angle_deg,speed_kn_after,peak_depth_excursion_ft,"
+           "depth_excursion_before_switch_ft,peak_pitch_deg,peak_roll_deg,"
+           "peak_heading_error_deg,heading_error_before_switch_deg,final_depth_error_ft,"
+           "final_heading_error_deg,return_within_band_s";
+  }
+  out << '\n';
+  for (const auto& run : runs) {
+    const bool ok = run.error.empty();
     const auto& r = run.record;
-    out << run.index << ',' << (run.fault_kind ? sim::FaultKindName(*run.fault_kind) : "none")
-        << ',';
-    if (run.fault_time_s) WriteNumber(out, *run.fault_time_s);
-    out << ',' << run.n_var << ',' << run.n_obsv << ',';
-    WriteNumber(out, run.alpha);
-    out << ',';
-    if (run.noise_seed) out << *run.noise_seed;
-    out << ',';
-    if (r.detection_time_s) WriteNumber(out, *r.detection_time_s);
-    out << ',';
-    if (run.error.empty()) WriteNumber(out, r.ReportedDetectionTimeS());
-    out << ',';
-    if (run.fault_time_s && r.detection_time_s)
-      WriteNumber(out, *r.detection_time_s - *run.fault_time_s);
-    out << ',' << r.detected_class << ','
-        << (run.error.empty() ? detect::ToString(r.outcome) : "error") << ',';
-    // Errors are free text: keep the CSV one line per run.
-    for (const char c : run.error) out << (c == ',' || c == '\n' ? ';' : c);
+    std::optional<double> delay;
+    if (ok && run.fault_time_s && r.detection_time_s)
+      delay = *r.detection_time_s - *run.fault_time_s;
+    out << run.index << ',' << (run.fault_kind ? sim::FaultKindName(*run.fault_kind) : "") << ','
+        << Number(run.fault_time_s) << ',' << (run.n_var ? std::to_string(run.n_var) : "") << ','
+        << run.n_obsv << ',' << FormatNumber(run.alpha) << ','
+        << (run.noise_seed ? std::to_string(*run.noise_seed) : "") << ','
+        << (ok ? Number(r.detection_time_s) : "") << ',' << (ok ? CsvField(r.detected_class) : "")
+        << ',' << (ok ? FormatNumber(r.ReportedDetectionTimeS()) : "") << ',' << Number(delay)
+        << ',' << (ok ? detect::ToString(r.outcome) : "error") << ',' << CsvField(run.error);
+    if (recovery) WriteRecoveryColumns(out, ok ? run.recovery : std::nullopt);
     out << '\n';
   }
 }
@@ -68,6 +103,24 @@ void WriteCampaignSummary(std::ostream& out, const detect::CampaignSummary& s) {
   }
   WriteDelays(out, "correct", s.correct_delay);
   WriteDelays(out, "misclassified", s.misclassified_delay);
+}
+
+void WriteRecoverySummary(std::ostream& out, const RecoverySummary& s) {
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "recovery: %d runs, %d switched (%d to the injected jam's controller), %d back "
+                "within %.0f ft of the depth reference at the end\n",
+                s.runs, s.switched, s.matching_controller, s.back_within_band,
+                kRecoveryBandM * kFeetPerMeter);
+  out << line;
+  WriteSpread(out, "peak depth excursion", s.peak_depth_error_m, kFeetPerMeter, "ft");
+  WriteSpread(out, "  up to the switch", s.depth_error_before_switch_m, kFeetPerMeter, "ft");
+  WriteSpread(out, "peak heading error", s.peak_heading_error_rad, kDegreesPerRadian, "deg");
+  WriteSpread(out, "  up to the switch", s.heading_error_before_switch_rad, kDegreesPerRadian,
+              "deg");
+  if (s.return_within_band_s.count > 0) {
+    WriteSpread(out, "back within the band after", s.return_within_band_s, 1.0, "s");
+  }
 }
 
 }  // namespace subfdc::experiment

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <tuple>
 
 namespace subfdc::experiment {
 
@@ -46,6 +47,7 @@ render::TrajectoryFigureData TrajectoryFigure(const RunResult& run) {
   }
   fig.fault_point = PositionAt(run, run.record.fault_time_s);
   fig.detection_point = PositionAt(run, run.record.detection_time_s);
+  if (run.recovery) fig.switch_point = PositionAt(run, run.recovery->switch_t_s);
   return fig;
 }
 
@@ -87,6 +89,7 @@ render::TimeSeriesFigureData TimeSeriesFigure(const RunResult& run) {
   }
   fig.fault_time_s = run.record.fault_time_s;
   fig.detection_time_s = run.record.detection_time_s;
+  if (run.recovery) fig.switch_time_s = run.recovery->switch_t_s;
   return fig;
 }
 
@@ -133,6 +136,44 @@ render::StudyFigureData StudyFigure(const CampaignResult& campaign) {
   render::StudyFigureData fig;
   for (auto& [key, series] : by_setting) fig.series.push_back(std::move(series));
   return fig;
+}
+
+render::StudyFigureData RecoveryFigure(const std::vector<LabelledCampaign>& campaigns,
+                                       RecoveryQuantity quantity) {
+  const bool depth = quantity == RecoveryQuantity::kDepthExcursion;
+  const double scale = depth ? 1.0 / sim::kFeetToMeters : 1.0 / sim::kDegToRad;
+  render::StudyFigureData d;
+  d.title = depth ? "Depth excursion after the jam" : "Heading error after the jam";
+  d.x_label = "fault time (s)";
+  d.y_label = depth ? "peak depth excursion (ft)" : "peak heading error (°)";
+  for (const LabelledCampaign& c : campaigns) {
+    std::vector<std::tuple<double, double, double>> points;  // fault time, peak, before switch
+    bool switched = false;
+    for (const CampaignRun& run : c.campaign->runs) {
+      if (!run.error.empty() || !run.fault_time_s || !run.recovery) continue;
+      const RecoveryOutcome& r = *run.recovery;
+      switched = switched || r.switch_t_s.has_value();
+      points.emplace_back(
+          *run.fault_time_s, (depth ? r.peak_depth_error_m : r.peak_heading_error_rad) * scale,
+          (depth ? r.depth_error_before_switch_m : r.heading_error_before_switch_rad) * scale);
+    }
+    if (points.empty()) continue;
+    std::sort(points.begin(), points.end());
+    const std::string prefix = c.label.empty() ? "" : c.label + ": ";
+    render::StudySeries peak, before;
+    peak.label = prefix + "peak after the jam";
+    before.label = prefix + "peak before the switch";
+    for (const auto& [t, p, b] : points) {
+      if (!peak.n_obsv_minus_n_var.empty() && t <= peak.n_obsv_minus_n_var.back()) continue;
+      for (const auto& [series, y] : {std::pair{&peak, p}, std::pair{&before, b}}) {
+        series->n_obsv_minus_n_var.push_back(t);
+        series->detection_delay_s.push_back(y);
+      }
+    }
+    d.series.push_back(std::move(peak));
+    if (switched) d.series.push_back(std::move(before));
+  }
+  return d;
 }
 
 render::StudyFigureData OperatingCurvesFigure(const Evaluation& evaluation) {

@@ -27,4 +27,18 @@ render::StudyFigureData StudyFigure(const CampaignResult& campaign);
 /// alpha (a point only where some jam was detected after its fault and the fraction is new).
 render::StudyFigureData OperatingCurvesFigure(const Evaluation& evaluation);
 
+/// What a recovery figure plots against the fault time.
+enum class RecoveryQuantity { kDepthExcursion, kHeadingError };
+/// A campaign and the name its series take in a figure ("" for a campaign on its own).
+struct LabelledCampaign {
+  std::string label;
+  const CampaignResult* campaign = nullptr;
+};
+/// Fault-time sweeps flown with recovery: per campaign, the peak depth excursion (ft) or heading
+/// error (deg) after each jam against its fault time and, when some run switched, the peak up to
+/// the switch (what the detection and decision delay leave to the jam alone). Runs without a
+/// fault time or recovery section are left out, and so is a campaign without any.
+render::StudyFigureData RecoveryFigure(const std::vector<LabelledCampaign>& campaigns,
+                                       RecoveryQuantity quantity);
+
 }  // namespace subfdc::experiment

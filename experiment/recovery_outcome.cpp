@@ -12,7 +12,7 @@ using sim::MeasuredVariable;
 
 }  // namespace
 
-void RecoveryMonitor::Add(const sim::Sample& sample) {
+void RecoveryMonitor::Add(const sim::Sample& sample, const std::optional<double>& switch_t_s) {
   last_speed_m_s_ = sample.real.nu.head<3>().norm();
   if (sample.t_s < outcome_.from_t_s) return;
   const auto& y = sample.real.true_measured;
@@ -26,6 +26,11 @@ void RecoveryMonitor::Add(const sim::Sample& sample) {
   o.peak_pitch_rad = std::max(o.peak_pitch_rad, std::abs(y(Index(MeasuredVariable::kPitch))));
   o.peak_roll_rad = std::max(o.peak_roll_rad, std::abs(y(Index(MeasuredVariable::kRoll))));
   o.peak_heading_error_rad = std::max(o.peak_heading_error_rad, std::abs(heading_error));
+  if (!switch_t_s || sample.t_s < *switch_t_s) {
+    o.depth_error_before_switch_m = std::max(o.depth_error_before_switch_m, std::abs(depth_error));
+    o.heading_error_before_switch_rad =
+        std::max(o.heading_error_before_switch_rad, std::abs(heading_error));
+  }
   o.final_heading_error_rad = heading_error;
   o.final_depth_error_m = depth_error;
   if (std::abs(depth_error) > kRecoveryBandM) last_outside_t_s_ = sample.t_s;
@@ -49,6 +54,33 @@ RecoveryOutcome RecoveryMonitor::Finish(const sim::TwinSimulation& simulation) c
     o.return_within_band_s = std::max(0.0, *last_outside_t_s_ + dt - origin);
   }
   return o;
+}
+
+RecoverySummary SummarizeRecovery(const std::vector<RecoveredRun>& runs) {
+  RecoverySummary s;
+  std::vector<double> peak_depth, depth_before, peak_heading, heading_before, returns;
+  for (const RecoveredRun& run : runs) {
+    const RecoveryOutcome& o = *run.outcome;
+    ++s.runs;
+    if (o.switch_t_s) ++s.switched;
+    if (o.switch_t_s && !run.expected_class.empty() && o.controller == run.expected_class) {
+      ++s.matching_controller;
+    }
+    peak_depth.push_back(o.peak_depth_error_m);
+    depth_before.push_back(o.depth_error_before_switch_m);
+    peak_heading.push_back(o.peak_heading_error_rad);
+    heading_before.push_back(o.heading_error_before_switch_rad);
+    if (o.return_within_band_s) {
+      ++s.back_within_band;
+      returns.push_back(*o.return_within_band_s);
+    }
+  }
+  s.peak_depth_error_m = SpreadOf(std::move(peak_depth));
+  s.depth_error_before_switch_m = SpreadOf(std::move(depth_before));
+  s.peak_heading_error_rad = SpreadOf(std::move(peak_heading));
+  s.heading_error_before_switch_rad = SpreadOf(std::move(heading_before));
+  s.return_within_band_s = SpreadOf(std::move(returns));
+  return s;
 }
 
 }  // namespace subfdc::experiment

@@ -1,7 +1,6 @@
 #include "experiment/robust_evaluation.h"
 
 #include <algorithm>
-#include <boost/math/statistics/univariate_statistics.hpp>
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
@@ -12,6 +11,7 @@
 #include "experiment/command_following_twin.h"
 #include "experiment/parallel_for.h"
 #include "experiment/real_vehicle.h"
+#include "experiment/spread.h"
 
 namespace subfdc::experiment {
 
@@ -46,19 +46,8 @@ void EvaluationSettings::Validate() const {
 }
 
 DelaySummary SummarizeDelays(std::vector<double> delays_s) {
-  DelaySummary out;
-  out.count = static_cast<int>(delays_s.size());
-  if (delays_s.empty()) return out;
-  std::sort(delays_s.begin(), delays_s.end());
-  out.median_s = boost::math::statistics::median(delays_s);
-  std::sort(delays_s.begin(), delays_s.end());  // median() may reorder.
-  const double position = 0.95 * static_cast<double>(delays_s.size() - 1);
-  const auto below = static_cast<std::size_t>(std::floor(position));
-  const std::size_t above = std::min(below + 1, delays_s.size() - 1);
-  out.p95_s = delays_s[below] +
-              (position - static_cast<double>(below)) * (delays_s[above] - delays_s[below]);
-  out.max_s = delays_s.back();
-  return out;
+  const Spread spread = SpreadOf(std::move(delays_s));
+  return {spread.count, spread.median, spread.p95, spread.max};
 }
 
 namespace {

@@ -46,7 +46,7 @@ RunResult RunExperiment(const RunRequest& request, const RunOptions& options) {
     if (options.on_sample) options.on_sample(sample);
     const auto block = detector.Push(sample.basis.measured.transpose(),
                                      sample.real.measured.transpose(), sample.t_s);
-    if (monitor) monitor->Add(sample);
+    if (monitor) monitor->Add(sample, simulation.recovery_switch_t_s());
     if (options.keep_samples) result.samples.push_back(sample);
     if (block) {
       if (options.on_block) options.on_block(*block);

@@ -45,6 +45,8 @@ struct TrajectoryFigureData {
   std::vector<Point3> real;  // may be empty (a basis-only run)
   std::optional<Point3> fault_point;
   std::optional<Point3> detection_point;
+  /// Where the reconfigured controller took over (a run with recovery), if it did.
+  std::optional<Point3> switch_point;
   double azimuth_deg = -37.5;
   double elevation_deg = 30.0;
   std::string title = "Trajectory";
@@ -92,12 +94,14 @@ struct StudySeries {
 };
 
 /// The paper's Fig. 4: detection delay against n_obsv - n_var, one series per (n_var, alpha).
-/// Any other increasing abscissa with its own x_label draws the same way (the operating curves
-/// of docs/robust-detection.md: delay against the log of the false-alarm probability per run).
+/// Any other increasing abscissa and ordinate with their own labels draw the same way (the
+/// operating curves of docs/robust-detection.md: delay against the log of the false-alarm
+/// probability per run; a recovery sweep's depth excursion against the fault time).
 struct StudyFigureData {
   std::vector<StudySeries> series;
   std::string title = "Detection delay against block length";
   std::string x_label = "n_{obsv} \u2212 n_{var}";
+  std::string y_label = "detection delay (s)";
 };
 
 /// The recorded motions and surfaces of one vehicle, sampled at TimeSeriesFigureData::t_s.
@@ -119,6 +123,8 @@ struct TimeSeriesFigureData {
   VehicleTimeSeries real;
   std::optional<double> fault_time_s;
   std::optional<double> detection_time_s;
+  /// When the reconfigured controller took over (a run with recovery), if it did.
+  std::optional<double> switch_time_s;
   std::string title = "Motions and control surfaces";
 };
 

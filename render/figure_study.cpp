@@ -19,7 +19,7 @@ FigureLayout LayoutStudy(const Font& font, const StudyFigureData& d, const Rende
   }
   spec.x_min = x_min;
   spec.x_max = x_max;
-  spec.panels.push_back({y_min, y_max, 0.06, "detection delay (s)", false, ""});
+  spec.panels.push_back({y_min, y_max, 0.06, d.y_label, false, ""});
   for (std::size_t i = 0; i < d.series.size(); ++i) {
     const std::string label =
         d.series[i].label.empty() ? "series " + std::to_string(i + 1) : d.series[i].label;

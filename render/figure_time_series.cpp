@@ -27,6 +27,7 @@ const std::array<Channel, 7> kChannels = {{
 }};
 
 const Dash kFaultLineDash{6, 4};
+const Dash kSwitchLineDash{2, 3};
 
 std::string FormatSeconds(double t) {
   char buffer[64];
@@ -67,6 +68,10 @@ FigureLayout LayoutTimeSeries(const Font& font, const TimeSeriesFigureData& d,
                            std::nullopt,
                            false});
   }
+  if (d.switch_time_s) {
+    spec.legend.push_back({"controller switched at " + FormatSeconds(*d.switch_time_s),
+                           palette::kSwitch, true, 2.0, kSwitchLineDash, std::nullopt, false});
+  }
   return LayoutFigure2D(font, options, spec);
 }
 
@@ -78,7 +83,8 @@ void DrawTimeSeries(Canvas& canvas, const FigureLayout& layout, const TimeSeries
     canvas.SetClip(p.plot);
     for (const auto& [t, color, width, dash] :
          {std::tuple{d.fault_time_s, palette::kFault, 1.5, kFaultLineDash},
-          std::tuple{d.detection_time_s, palette::kDetection, 2.0, Dash{}}}) {
+          std::tuple{d.detection_time_s, palette::kDetection, 2.0, Dash{}},
+          std::tuple{d.switch_time_s, palette::kSwitch, 2.0, kSwitchLineDash}}) {
       if (!t) continue;
       const double x = p.XToPixel(*t);
       canvas.Line({x, p.plot.y}, {x, p.plot.bottom()}, width * s, color,

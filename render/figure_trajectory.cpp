@@ -86,6 +86,7 @@ TrajectoryLayout LayoutTrajectory(const Font& font, const TrajectoryFigureData& 
   for (const Point3& p : d.real) extend(p);
   if (d.fault_point) extend(*d.fault_point);
   if (d.detection_point) extend(*d.detection_point);
+  if (d.switch_point) extend(*d.switch_point);
   l.east_ft = NiceAxis(e0, e1, 5, 0.0, true);
   l.north_ft = NiceAxis(n0, n1, 5, 0.0, true);
   l.up_ft = NiceAxis(u0, u1, 4, 0.0, true);
@@ -99,6 +100,10 @@ TrajectoryLayout LayoutTrajectory(const Font& font, const TrajectoryFigureData& 
     legend.push_back({"fault", palette::kFault, false, 0, {}, MarkerShape::kCross, false});
   if (d.detection_point) {
     legend.push_back({"detection", palette::kDetection, false, 0, {}, MarkerShape::kCircle, true});
+  }
+  if (d.switch_point) {
+    legend.push_back(
+        {"controller switch", palette::kSwitch, false, 0, {}, MarkerShape::kDiamond, true});
   }
   top += LayoutLegend(font, type, s, legend, 2 * pad, top, W - 4 * pad, l.frame) + pad;
 
@@ -257,6 +262,10 @@ void DrawTrajectory(Canvas& canvas, const TrajectoryLayout& l, const TrajectoryF
   if (d.detection_point) {
     canvas.Marker(l.ToPixel(*d.detection_point), MarkerShape::kCircle, 11 * s, palette::kDetection,
                   true, 0);
+  }
+  if (d.switch_point) {
+    canvas.Marker(l.ToPixel(*d.switch_point), MarkerShape::kDiamond, 12 * s, palette::kSwitch, true,
+                  0);
   }
 }
 

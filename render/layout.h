@@ -129,6 +129,7 @@ inline constexpr Color kBasis = Rgb(0, 114, 178);
 inline constexpr Color kReal = Rgb(213, 94, 0);
 inline constexpr Color kFault = Rgb(0, 0, 0);
 inline constexpr Color kDetection = Rgb(0, 158, 115);
+inline constexpr Color kSwitch = Rgb(204, 121, 167);  ///< The reconfigured controller's start.
 inline constexpr Color kGrid = Rgb(225, 225, 225);
 inline constexpr Color kFrame = Rgb(90, 90, 90);
 inline constexpr Color kText = Rgb(20, 20, 20);

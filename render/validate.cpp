@@ -87,6 +87,7 @@ void Validate(const TrajectoryFigureData& d) {
   }
   if (d.fault_point) Point("TrajectoryFigureData.fault_point", *d.fault_point);
   if (d.detection_point) Point("TrajectoryFigureData.detection_point", *d.detection_point);
+  if (d.switch_point) Point("TrajectoryFigureData.switch_point", *d.switch_point);
   Finite("TrajectoryFigureData.azimuth_deg", d.azimuth_deg);
   if (!(d.elevation_deg >= -90.0 && d.elevation_deg <= 90.0)) {
     Fail("TrajectoryFigureData.elevation_deg", Num(d.elevation_deg), "must be within [-90, 90]");
@@ -159,6 +160,7 @@ void Validate(const TimeSeriesFigureData& d) {
   vehicle("real", d.real, true);
   OptionalTime("TimeSeriesFigureData.fault_time_s", d.fault_time_s);
   OptionalTime("TimeSeriesFigureData.detection_time_s", d.detection_time_s);
+  OptionalTime("TimeSeriesFigureData.switch_time_s", d.switch_time_s);
 }
 
 }  // namespace subfdc::render

@@ -68,17 +68,33 @@ PlotResult RunPlot(RunJob& job, const std::string& figure, RendererPool& rendere
 
 PlotResult CampaignPlot(CampaignJob& job, const std::string& figure, RendererPool& renderers,
                         JobDatabase* files, int threads) {
-  const bool sweep = job.spec.kind.index() == 0 && figure == "sweep.png";
-  const bool study = job.spec.kind.index() == 1 && figure == "study.png";
-  if (!sweep && !study) return {PlotError::kUnknownFigure, nullptr};
+  const bool is_sweep = std::holds_alternative<experiment::FaultTimeSweep>(job.spec.kind);
+  const bool sweep = is_sweep && figure == "sweep.png";
+  const bool study =
+      std::holds_alternative<experiment::ParameterStudy>(job.spec.kind) && figure == "study.png";
+  const bool recovery = is_sweep && job.spec.base.scenario.recovery.enabled;
+  const bool recovery_depth = recovery && figure == "recovery_depth.png";
+  const bool recovery_heading = recovery && figure == "recovery_heading.png";
+  if (!sweep && !study && !recovery_depth && !recovery_heading) {
+    return {PlotError::kUnknownFigure, nullptr};
+  }
   if (!Succeeded(job)) return {PlotError::kNotFinished, nullptr};
   const render::RenderOptions options;
   return Cached(job, figure, files, [&] {
     const auto result = CampaignResultOf(job, threads);
     std::vector<std::uint8_t> png;
     renderers.With([&](render::Renderer& r) {
-      png = sweep ? r.RenderSweepPng(experiment::SweepFigure(*result), options)
-                  : r.RenderStudyPng(experiment::StudyFigure(*result), options);
+      if (sweep) {
+        png = r.RenderSweepPng(experiment::SweepFigure(*result), options);
+      } else if (study) {
+        png = r.RenderStudyPng(experiment::StudyFigure(*result), options);
+      } else {
+        png = r.RenderStudyPng(
+            experiment::RecoveryFigure(
+                {{"", result.get()}}, recovery_depth ? experiment::RecoveryQuantity::kDepthExcursion
+                                                     : experiment::RecoveryQuantity::kHeadingError),
+            options);
+      }
     });
     return png;
   });

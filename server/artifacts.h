@@ -28,7 +28,9 @@ struct PlotResult {
 PlotResult RunPlot(RunJob& job, const std::string& figure, RendererPool& renderers,
                    JobDatabase* files);
 
-/// sweep.png of a sweep, study.png of a parameter study (a noise study has none); a restored
+/// sweep.png of a sweep, study.png of a parameter study (a noise study has none), and of a sweep
+/// flown with recovery also recovery_depth.png and recovery_heading.png
+/// (experiment::RecoveryFigure); a restored
 /// campaign is regenerated on `threads` threads when its plot was not stored.
 PlotResult CampaignPlot(CampaignJob& job, const std::string& figure, RendererPool& renderers,
                         JobDatabase* files, int threads);

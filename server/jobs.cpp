@@ -7,6 +7,7 @@
 
 #include "api/results_json.h"
 #include "api/run_request_json.h"
+#include "experiment/campaign_table.h"
 #include "server/log.h"
 
 namespace subfdc::server {
@@ -219,8 +220,16 @@ std::size_t CampaignJob::MemoryBytes() const {
 json CampaignJob::StatusJson() const {
   const std::string self = "/v1/campaigns/" + id;
   json links = {{"self", self}, {"records", self + "/records"}, {"summary", self + "/summary"}};
-  if (spec.kind.index() == 0) links["plot"] = self + "/plots/sweep.png";
-  if (spec.kind.index() == 1) links["plot"] = self + "/plots/study.png";
+  if (std::holds_alternative<experiment::FaultTimeSweep>(spec.kind)) {
+    links["plot"] = self + "/plots/sweep.png";
+    if (spec.base.scenario.recovery.enabled) {
+      links["recovery_depth_plot"] = self + "/plots/recovery_depth.png";
+      links["recovery_heading_plot"] = self + "/plots/recovery_heading.png";
+    }
+  }
+  if (std::holds_alternative<experiment::ParameterStudy>(spec.kind)) {
+    links["plot"] = self + "/plots/study.png";
+  }
   return {{"id", id},
           {"kind", api::CampaignKindName(spec.kind)},
           {"state", ToString(state)},
@@ -243,7 +252,9 @@ void CampaignJob::SealResults() {
   if (result) {
     has_records = true;
     records_json = RecordsJson(result->runs);
-    records_csv = api::CampaignRunsToCsv(result->runs);
+    std::ostringstream csv;
+    experiment::WriteCampaignRecordsCsv(csv, result->runs);
+    records_csv = csv.str();
   }
 }
 

@@ -36,6 +36,11 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
     }
     if (!problems.empty()) throw api::RequestError(std::move(problems));
     spec = api::ParseCampaignSpec(doc, app.options.max_campaign_runs);
+    if (calibration_id && spec.base.scenario.recovery.enabled) {
+      // The calibrated methods judge the real vehicle as calibrated, without the switch.
+      throw api::RequestError({{"/base/scenario/recovery/enabled", true,
+                                "a campaign judged by a calibration does not apply recovery"}});
+    }
     CheckRunDuration(app, spec.base.scenario.maneuver.duration_s,
                      "/base/scenario/maneuver/duration_s");
     plan = api::PlanCampaign(spec, app.options.max_campaign_runs);

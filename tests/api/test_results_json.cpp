@@ -149,23 +149,9 @@ TEST(CampaignJson, BadCampaignsNameTheField) {
             "/sweep");  // beyond the 1000 s run: the domain's rule
 }
 
-TEST(CampaignJson, RecordsCsvHasOneLinePerRun) {
-  experiment::CampaignRun run;
-  run.index = 3;
-  run.fault_kind = sim::FaultKind::kRudderJam;
-  run.fault_time_s = 250;
-  run.n_var = 2;
-  run.n_obsv = 17;
-  run.alpha = 0.05;
-  run.record = detect::MakeRunRecord(250.0, "rudder_jam", 252.0, "rudder_jam", 1000.0);
-  experiment::CampaignRun failed = run;
-  failed.index = 4;
+TEST(CampaignJson, AFailedRunHasNoRecord) {
+  experiment::CampaignRun failed;
   failed.error = "integration failed, at t = 3";
-  const std::string csv = CampaignRunsToCsv({run, failed});
-  EXPECT_NE(csv.find("\n3,rudder_jam,250,2,17,0.05,,252,rudder_jam,252,2,correct,\n"),
-            std::string::npos)
-      << csv;
-  EXPECT_NE(csv.find("\"integration failed, at t = 3\""), std::string::npos);
   EXPECT_TRUE(CampaignRunToJson(failed)["record"].is_null());
 }
 

@@ -1,21 +1,15 @@
 # Regenerates a document and its figures with `subfdc COMMAND` into the build tree and fails,
 # showing the difference, when the document or any figure the command wrote differs from the
-# committed copy. Run with -DSUBFDC=... -DCOMMAND=robust-report (or reproduce, or recovery-report
-# with -DNO_FIGURES=ON)
+# committed copy. Run with -DSUBFDC=... -DCOMMAND=robust-report (or reproduce, or recovery-report)
 # -DCOMMITTED=path/of/committed.md -DGENERATED=path/of/generated.md; the figures go to a fresh
 # figures/ beside GENERATED, as the committed ones lie in figures/ beside COMMITTED.
 get_filename_component(generated_dir ${GENERATED} DIRECTORY)
 get_filename_component(committed_dir ${COMMITTED} DIRECTORY)
 # Emptied first, so that only what this command writes is compared.
 file(REMOVE_RECURSE ${generated_dir}/figures)
-# -DNO_FIGURES=ON: a document without figures (recovery-report takes no --figures-dir).
-if(NO_FIGURES)
-  execute_process(COMMAND ${SUBFDC} ${COMMAND} --quiet --out ${GENERATED} RESULT_VARIABLE status)
-else()
-  execute_process(COMMAND ${SUBFDC} ${COMMAND} --quiet --out ${GENERATED}
-                          --figures-dir ${generated_dir}/figures
-                  RESULT_VARIABLE status)
-endif()
+execute_process(COMMAND ${SUBFDC} ${COMMAND} --quiet --out ${GENERATED}
+                        --figures-dir ${generated_dir}/figures
+                RESULT_VARIABLE status)
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "subfdc ${COMMAND} failed with status ${status}")
 endif()
@@ -27,7 +21,7 @@ if(different)
   list(APPEND stale ${COMMITTED})
 endif()
 file(GLOB figures RELATIVE ${generated_dir}/figures ${generated_dir}/figures/*.png)
-if(NOT figures AND NOT NO_FIGURES)
+if(NOT figures)
   message(FATAL_ERROR "subfdc ${COMMAND} wrote no figure")
 endif()
 foreach(figure ${figures})

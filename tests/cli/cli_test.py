@@ -127,7 +127,7 @@ class Campaigns(unittest.TestCase):
         run("noise-study", "--seeds", "2", "--n-var", "1", "--records-out", records)
         rows = read_csv(records)
         self.assertEqual([r["fault_kind"] for r in rows],
-                         ["stern_plane_jam", "rudder_jam", "none"] * 2)
+                         ["stern_plane_jam", "rudder_jam", ""] * 2)  # no fault: empty cell
         self.assertEqual([r["noise_seed"] for r in rows], ["1"] * 3 + ["2"] * 3)
 
 
@@ -190,6 +190,26 @@ class Recovery(unittest.TestCase):
     def test_a_run_without_recovery_prints_no_section(self):
         proc = run("run", "--duration-s", "300", "--fault", "stern_plane_jam@250")
         self.assertNotIn("recovery", proc.stdout)
+
+    def test_a_sweep_with_recovery_writes_the_figures_per_run_and_their_summary(self):
+        folder = tempfile.mkdtemp(prefix="subfdc-recovery-")
+        records = os.path.join(folder, "sweep.csv")
+        proc = run("sweep", "--first-s", "100", "--last-s", "120", "--step-s", "10",
+                   "--duration-s", "400", "--recovery", "--recovery-speed-kn", "6", "--quiet",
+                   "--records-out", records)
+        self.assertIn("recovery: 3 runs, 3 switched", proc.stdout)
+        self.assertIn("peak depth excursion", proc.stdout)
+        rows = read_csv(records)
+        self.assertEqual(len(rows), 3)
+        for row in rows:
+            self.assertEqual(row["controller"], "stern_plane_jam")
+            self.assertGreaterEqual(float(row["peak_depth_excursion_ft"]),
+                                    float(row["depth_excursion_before_switch_ft"]))
+            self.assertGreater(float(row["switch_t_s"]), float(row["fault_time_s"]))
+
+    def test_recovery_with_a_calibration_is_refused(self):
+        proc = run("sweep", "--recovery", "--calibration", "none.json", expect=2)
+        self.assertIn("--recovery with --calibration", proc.stderr)
 
 
 class CalibrateAndEvaluate(unittest.TestCase):

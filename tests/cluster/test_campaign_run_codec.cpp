@@ -41,7 +41,42 @@ experiment::CampaignRun Unusual() {
   run.deciding_margins = {std::nullopt, std::numeric_limits<double>::quiet_NaN(), -1e-300,
                           std::numeric_limits<double>::infinity()};
   run.error = "a, b\nc";
+  experiment::RecoveryOutcome& r = run.recovery.emplace();
+  r.switch_t_s = 1.0 / 3.0;
+  r.controller = "rudder_jam";
+  r.frozen_angle_rad = -0.0;
+  r.speed_after_m_s = std::nextafter(3.0, 0.0);
+  r.from_t_s = 0.1 + 0.2;
+  r.peak_depth_error_m = 170.5;
+  r.depth_error_before_switch_m = 1e-300;
+  r.peak_pitch_rad = 0.07;
+  r.peak_roll_rad = 0.02;
+  r.peak_heading_error_rad = 3.14;
+  r.heading_error_before_switch_rad = 0.0;
+  r.final_heading_error_rad = -2.5;
+  r.final_depth_error_m = -0.1;
   return run;
+}
+
+void ExpectSameRecovery(const std::optional<experiment::RecoveryOutcome>& a,
+                        const std::optional<experiment::RecoveryOutcome>& b) {
+  ASSERT_EQ(a.has_value(), b.has_value());
+  if (!a) return;
+  ExpectSameBits(a->switch_t_s, b->switch_t_s);
+  EXPECT_EQ(a->controller, b->controller);
+  ExpectSameBits(a->frozen_angle_rad, b->frozen_angle_rad);
+  for (const auto field :
+       {&experiment::RecoveryOutcome::speed_after_m_s, &experiment::RecoveryOutcome::from_t_s,
+        &experiment::RecoveryOutcome::peak_depth_error_m,
+        &experiment::RecoveryOutcome::depth_error_before_switch_m,
+        &experiment::RecoveryOutcome::peak_pitch_rad, &experiment::RecoveryOutcome::peak_roll_rad,
+        &experiment::RecoveryOutcome::peak_heading_error_rad,
+        &experiment::RecoveryOutcome::heading_error_before_switch_rad,
+        &experiment::RecoveryOutcome::final_heading_error_rad,
+        &experiment::RecoveryOutcome::final_depth_error_m}) {
+    EXPECT_EQ(Bits((*a).*field), Bits((*b).*field));
+  }
+  ExpectSameBits(a->return_within_band_s, b->return_within_band_s);
 }
 
 TEST(CampaignRunCodec, UnusualValuesComeBackBitForBit) {
@@ -71,6 +106,7 @@ TEST(CampaignRunCodec, UnusualValuesComeBackBitForBit) {
       ExpectSameBits(a.deciding_margins[m], b.deciding_margins[m]);
     }
     EXPECT_EQ(a.error, b.error);
+    ExpectSameRecovery(a.recovery, b.recovery);
   }
   EXPECT_TRUE(DecodeCampaignRuns(EncodeCampaignRuns({})).empty());
 }
@@ -83,8 +119,8 @@ TEST(CampaignRunCodec, ANoiseStudysRunsGiveTheSameRecordsCsv) {
   experiment::CampaignResult back = result;
   back.runs = DecodeCampaignRuns(EncodeCampaignRuns(result.runs));
   std::ostringstream a, b;
-  experiment::WriteCampaignRecordsCsv(a, result);
-  experiment::WriteCampaignRecordsCsv(b, back);
+  experiment::WriteCampaignRecordsCsv(a, result.runs);
+  experiment::WriteCampaignRecordsCsv(b, back.runs);
   const std::string csv = a.str();
   EXPECT_EQ(csv, b.str());
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // The header and six runs.

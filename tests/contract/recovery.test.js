@@ -1,7 +1,8 @@
 // The recovery fields of a run (api/openapi.json, Recovery and RecoveryOutcome): a stern plane jam
 // flown with the reconfigured autopilot returns a recovery section that validates against the
-// contract and names the switch, a run without recovery has none, and bad recovery values (and
-// recovery in a campaign, whose runs stop at the detection) get a 422 problem at their pointer.
+// contract and names the switch, a run without recovery has none, a sweep flown with recovery
+// carries the figures per run, in its summary and in its plots, and bad recovery values (and
+// recovery in a calibrated campaign) get a 422 problem at their pointer.
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -63,8 +64,59 @@ describe('recovery', () => {
     assert.equal(done.summary.recovery, undefined);
   });
 
-  test('a campaign with recovery in its base run -> 422 at its pointer', async () => {
+  test('a sweep flown with recovery: every run to the end, recovery records, summary and plots', async () => {
     const body = { base: sternJam({ enabled: true }), sweep: { fault_kind: 'stern_plane_jam', first_fault_s: 100, last_fault_s: 140, step_s: 20 } };
+    const post = await call(contract, S.base, 'POST', '/v1/campaigns', { body, expect: 201 });
+    const id = post.json.id;
+    let done;
+    for (let i = 0; i < 1200 && !done; ++i) {
+      const r = await call(contract, S.base, 'GET', `/v1/campaigns/${id}`, { template: '/v1/campaigns/{id}', expect: 200 });
+      if (!['queued', 'running'].includes(r.json.state)) done = r.json;
+      else await sleep(50);
+    }
+    assert.equal(done.state, 'succeeded');
+    assert.equal(done.links.recovery_depth_plot, `/v1/campaigns/${id}/plots/recovery_depth.png`);
+    const rec = done.summary.recovery;
+    assert.equal(rec.runs, 3);
+    assert.ok(rec.switched >= 1 && rec.switched <= 3, `switched ${rec.switched}`);
+    assert.ok(rec.peak_depth_excursion_ft.max >= rec.depth_excursion_before_switch_ft.max);
+    const records = await call(contract, S.base, 'GET', `/v1/campaigns/${id}/records`, { template: '/v1/campaigns/{id}/records', expect: 200 });
+    const runs = records.json.runs;
+    assert.equal(runs.length, 3);
+    for (const run of runs) {
+      assert.ok(run.recovery, `run ${run.index} has a recovery section`);
+      assert.equal(run.recovery.from_t_s, run.fault_time_s);
+      // A recovery run flies the whole maneuver: its record ends at the run's end, not at the detection.
+      assert.equal(run.record.run_end_s, 400);
+    }
+    const csv = await call(contract, S.base, 'GET', `/v1/campaigns/${id}/records`, { template: '/v1/campaigns/{id}/records', headers: { Accept: 'text/csv' }, expect: 200 });
+    const header = csv.text.split('\n')[0].split(',');
+    for (const column of ['switch_t_s', 'controller', 'peak_depth_excursion_ft', 'depth_excursion_before_switch_ft', 'return_within_band_s']) {
+      assert.ok(header.includes(column), `CSV column ${column} in ${header}`);
+    }
+    for (const figure of ['recovery_depth.png', 'recovery_heading.png']) {
+      const png = await call(contract, S.base, 'GET', `/v1/campaigns/${id}/plots/${figure}`, { template: '/v1/campaigns/{id}/plots/{figure}', expect: 200 });
+      assert.equal(png.contentType, 'image/png');
+      assert.equal(png.buffer.subarray(1, 4).toString(), 'PNG');
+    }
+  });
+
+  test('a campaign without recovery has no recovery plots', async () => {
+    const body = { base: sternJam(), sweep: { fault_kind: 'stern_plane_jam', first_fault_s: 100, last_fault_s: 120, step_s: 20 } };
+    const post = await call(contract, S.base, 'POST', '/v1/campaigns', { body, expect: 201 });
+    const id = post.json.id;
+    for (let i = 0; i < 1200; ++i) {
+      const r = await call(contract, S.base, 'GET', `/v1/campaigns/${id}`, { template: '/v1/campaigns/{id}', expect: 200 });
+      if (!['queued', 'running'].includes(r.json.state)) break;
+      await sleep(50);
+    }
+    await call(contract, S.base, 'GET', `/v1/campaigns/${id}/plots/recovery_depth.png`, { template: '/v1/campaigns/{id}/plots/{figure}', expect: 404 });
+  });
+
+  test('a calibrated campaign with recovery -> 422 at its pointer', async () => {
+    const base = sternJam({ enabled: true });
+    base.detector = { calibration_id: 'cal-1' };
+    const body = { base, sweep: { fault_kind: 'stern_plane_jam', first_fault_s: 100, last_fault_s: 140, step_s: 20 } };
     const r = await call(contract, S.base, 'POST', '/v1/campaigns', { body, expect: 422 });
     assert.ok(r.json.errors.some((e) => e.pointer === '/base/scenario/recovery/enabled'), r.text);
   });

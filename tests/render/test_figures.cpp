@@ -194,6 +194,30 @@ TEST(Renderer, TimeSeriesFigure) {
   for (const Panel& p : layout.panels) EXPECT_DOUBLE_EQ(p.XToPixel(300.0), depth.XToPixel(300.0));
 }
 
+TEST(Renderer, TimeSeriesFigureMarksTheControllerSwitch) {
+  TimeSeriesFigureData d = demo::TimeSeries();
+  const std::size_t entries = LayoutTimeSeries(Shared().font(), d, kDefault).legend.size();
+  d.switch_time_s = *d.detection_time_s + 120.0;
+  const FigureLayout layout = LayoutTimeSeries(Shared().font(), d, kDefault);
+  ASSERT_EQ(layout.legend.size(), entries + 1);
+  EXPECT_EQ(layout.legend.back().entry.label.rfind("controller switched at", 0), 0u);
+  EXPECT_EQ(layout.legend.back().entry.color.r, palette::kSwitch.r);
+  EXPECT_EQ(layout.legend.back().entry.color.g, palette::kSwitch.g);
+  ExpectLabelsApartAndInside(layout);
+  // The dotted switch line runs through every panel at its time: some of its pixels carry its
+  // colour in the middle of the pitch panel.
+  const Image img = Shared().RenderTimeSeries(d, kDefault);
+  const Panel& pitch = layout.panels[1];
+  const double x = pitch.XToPixel(*d.switch_time_s);
+  int hits = 0;
+  for (double y = pitch.plot.y + 2; y < pitch.plot.bottom() - 2; y += 1.0) {
+    hits += Near(At(img, {x, y}), palette::kSwitch, 40);
+  }
+  EXPECT_GT(hits, 5);
+  d.switch_time_s = std::nan("");
+  EXPECT_THROW(Shared().RenderTimeSeries(d, kDefault), RenderError);
+}
+
 TEST(Renderer, TrajectoryFigure) {
   TrajectoryFigureData d = demo::Trajectory();
   const Image img = Shared().RenderTrajectory(d, kDefault);
