@@ -56,8 +56,8 @@ CalibrateOptions Parse(const std::vector<std::string>& args) {
 
 }  // namespace
 
-int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
-                        std::ostream& err) {
+int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                        const RobustExecution* execution) {
   CalibrateOptions o;
   api::CalibrationRequest request;
   try {
@@ -86,7 +86,14 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
       experiment::CalibrationOptions options;
       options.threads = o.control.threads;
       options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
-      calibration = experiment::Calibrate(request.scenario, request.settings, options);
+      if (!execution) {
+        calibration = experiment::Calibrate(request.scenario, request.settings, options);
+      } else if (auto mine =
+                     execution->calibrate(request.scenario, request.settings, options, false)) {
+        calibration = std::move(*mine);
+      } else {
+        return 0;  // Another process writes.
+      }
     }
     WriteCalibrationFile(calibration, o.out);
     out << api::CalibrationSummaryToJson(calibration).dump(2) << "\n";

@@ -70,7 +70,8 @@ EvaluateOptions Parse(const std::vector<std::string>& args) {
 
 }  // namespace
 
-int RunEvaluateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int RunEvaluateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+                       const RobustExecution* execution) {
   EvaluateOptions o;
   try {
     o = Parse(args);
@@ -94,9 +95,14 @@ int RunEvaluateCommand(const std::vector<std::string>& args, std::ostream& out, 
       experiment::CalibrationOptions options;
       options.threads = o.control.threads;
       options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
-      calibration = o.calibration_file.empty()
-                        ? experiment::Calibrate(o.request.scenario, o.calibration, options)
-                        : ReadCalibrationFile(o.calibration_file);
+      if (!o.calibration_file.empty()) {
+        calibration = ReadCalibrationFile(o.calibration_file);
+      } else if (!execution) {
+        calibration = experiment::Calibrate(o.request.scenario, o.calibration, options);
+      } else {
+        // Every process evaluates, so every process needs the calibration.
+        calibration = *execution->calibrate(o.request.scenario, o.calibration, options, true);
+      }
     }
     const double calibration_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -106,13 +112,23 @@ int RunEvaluateCommand(const std::vector<std::string>& args, std::ostream& out, 
       experiment::EvaluationOptions options;
       options.threads = o.control.threads;
       options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
-      evaluation = experiment::Evaluate(calibration, o.evaluation, options);
+      if (!execution) {
+        evaluation = experiment::Evaluate(calibration, o.evaluation, options);
+      } else if (auto mine = execution->evaluate(calibration, o.evaluation, options)) {
+        evaluation = std::move(*mine);
+      } else {
+        return 0;  // Another process writes.
+      }
     }
     const double total_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const RobustReportInput input{&calibration, &evaluation};
     out << RobustTables(input) << "\ncalibration " << calibration_s << " s, total " << total_s
-        << " s wall on " << o.control.threads << " threads\n";
+        << " s wall on ";
+    if (execution && execution->processes > 1) out << execution->processes << " processes of ";
+    out << o.control.threads << " threads";
+    if (execution && execution->detail) out << execution->detail();
+    out << "\n";
     if (!o.report.empty()) {
       std::ofstream file(o.report);
       file << RobustTables(input);

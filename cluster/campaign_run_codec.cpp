@@ -1,11 +1,9 @@
 #include "cluster/campaign_run_codec.h"
 
 #include <cstdint>
-#include <cstring>
-#include <limits>
-#include <optional>
 #include <stdexcept>
-#include <type_traits>
+
+#include "cluster/byte_codec.h"
 
 namespace subfdc::cluster {
 
@@ -13,160 +11,10 @@ namespace {
 
 constexpr std::uint8_t kNoFaultKind = 255;
 
-class Writer {
- public:
-  template <typename T>
-  void Put(T value) {
-    static_assert(std::is_trivially_copyable_v<T>);
-    char raw[sizeof(T)];
-    std::memcpy(raw, &value, sizeof(T));
-    bytes_.append(raw, sizeof(T));
-  }
-  template <typename T>
-  void PutOptional(const std::optional<T>& value) {
-    Put<std::uint8_t>(value ? 1 : 0);
-    if (value) Put<T>(*value);
-  }
-  void PutString(const std::string& s) {
-    if (s.size() > std::numeric_limits<std::uint32_t>::max()) {
-      throw std::invalid_argument("a campaign run's text is longer than 4 GiB");
-    }
-    Put<std::uint32_t>(static_cast<std::uint32_t>(s.size()));
-    bytes_ += s;
-  }
-  std::string Take() { return std::move(bytes_); }
-
- private:
-  std::string bytes_;
-};
-
-class Reader {
- public:
-  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
-  template <typename T>
-  T Get() {
-    Need(sizeof(T));
-    T value;
-    std::memcpy(&value, bytes_.data() + at_, sizeof(T));
-    at_ += sizeof(T);
-    return value;
-  }
-  bool Flag() {
-    const auto flag = Get<std::uint8_t>();
-    if (flag > 1) Fail("flag " + std::to_string(flag) + ", not 0 or 1");
-    return flag == 1;
-  }
-  template <typename T>
-  std::optional<T> GetOptional() {
-    if (!Flag()) return std::nullopt;
-    return Get<T>();
-  }
-  std::string GetString() {
-    const auto size = Get<std::uint32_t>();
-    Need(size);
-    std::string s(bytes_.substr(at_, size));
-    at_ += size;
-    return s;
-  }
-  std::size_t offset() const { return at_; }
-  bool AtEnd() const { return at_ == bytes_.size(); }
-  std::size_t size() const { return bytes_.size(); }
-  [[noreturn]] void Fail(const std::string& what) const {
-    throw std::invalid_argument("campaign runs at byte " + std::to_string(at_) + " of " +
-                                std::to_string(bytes_.size()) + ": " + what);
-  }
-
- private:
-  void Need(std::size_t n) const {
-    if (bytes_.size() - at_ < n) Fail("truncated (" + std::to_string(n) + " bytes needed)");
-  }
-  std::string_view bytes_;
-  std::size_t at_ = 0;
-};
-
-void PutRecord(Writer& w, const detect::RunRecord& r) {
-  w.PutOptional(r.fault_time_s);
-  w.PutString(r.expected_class);
-  w.PutOptional(r.detection_time_s);
-  w.PutString(r.detected_class);
-  w.Put<double>(r.run_end_s);
-  w.Put<std::uint8_t>(static_cast<std::uint8_t>(r.outcome));
-}
-
-sim::FaultKind ToFaultKind(const Reader& r, std::uint8_t kind) {
-  if (kind > static_cast<std::uint8_t>(sim::FaultKind::kBowPlaneJam)) {
-    r.Fail("fault kind " + std::to_string(kind));
-  }
-  return static_cast<sim::FaultKind>(kind);
-}
-
-detect::RunRecord GetRecord(Reader& r) {
-  detect::RunRecord record;
-  record.fault_time_s = r.GetOptional<double>();
-  record.expected_class = r.GetString();
-  record.detection_time_s = r.GetOptional<double>();
-  record.detected_class = r.GetString();
-  record.run_end_s = r.Get<double>();
-  const auto outcome = r.Get<std::uint8_t>();
-  if (outcome > static_cast<std::uint8_t>(detect::RunOutcome::kTrueNegative)) {
-    r.Fail("outcome " + std::to_string(outcome));
-  }
-  record.outcome = static_cast<detect::RunOutcome>(outcome);
-  return record;
-}
-
-void PutVerdict(Writer& w, const experiment::MethodVerdict& v) {
-  PutRecord(w, v.record);
-  w.PutOptional(v.alarm_time_s);
-  w.Put<std::uint8_t>(v.diagnosis ? 1 : 0);
-  if (!v.diagnosis) return;
-  const experiment::SignatureDiagnosis& d = *v.diagnosis;
-  w.Put<std::uint8_t>(static_cast<std::uint8_t>(d.kind));
-  w.Put<double>(d.decision_time_s);
-  w.Put<std::uint8_t>(d.by_margin ? 1 : 0);
-  w.Put<double>(d.jam_time_s);
-  w.Put<double>(d.jam_angle_rad);
-  w.Put<double>(d.log_likelihood);
-  w.Put<double>(d.no_fault_log_likelihood);
-  w.Put<std::uint32_t>(static_cast<std::uint32_t>(d.classes.size()));
-  for (const auto& c : d.classes) {
-    w.Put<std::uint8_t>(static_cast<std::uint8_t>(c.kind));
-    w.Put<double>(c.log_likelihood);
-    w.Put<double>(c.jam_time_s);
-    w.Put<double>(c.jam_angle_rad);
-  }
-}
-
-experiment::MethodVerdict GetVerdict(Reader& r) {
-  experiment::MethodVerdict v;
-  v.record = GetRecord(r);
-  v.alarm_time_s = r.GetOptional<double>();
-  if (!r.Flag()) return v;
-  experiment::SignatureDiagnosis& d = v.diagnosis.emplace();
-  d.kind = ToFaultKind(r, r.Get<std::uint8_t>());
-  d.decision_time_s = r.Get<double>();
-  d.by_margin = r.Flag();
-  d.jam_time_s = r.Get<double>();
-  d.jam_angle_rad = r.Get<double>();
-  d.log_likelihood = r.Get<double>();
-  d.no_fault_log_likelihood = r.Get<double>();
-  const auto classes = r.Get<std::uint32_t>();
-  if (classes > r.size()) r.Fail("class count " + std::to_string(classes));
-  for (std::uint32_t i = 0; i < classes; ++i) {
-    experiment::ClassLikelihood c;
-    c.kind = ToFaultKind(r, r.Get<std::uint8_t>());
-    c.log_likelihood = r.Get<double>();
-    c.jam_time_s = r.Get<double>();
-    c.jam_angle_rad = r.Get<double>();
-    d.classes.push_back(c);
-  }
-  return v;
-}
-
 }  // namespace
 
 std::string EncodeCampaignRuns(const std::vector<experiment::CampaignRun>& runs) {
-  Writer w;
+  ByteWriter w;
   w.Put<std::uint64_t>(runs.size());
   for (const auto& run : runs) {
     w.Put<std::uint64_t>(run.index);
@@ -187,7 +35,7 @@ std::string EncodeCampaignRuns(const std::vector<experiment::CampaignRun>& runs)
 }
 
 std::vector<experiment::CampaignRun> DecodeCampaignRuns(std::string_view bytes) {
-  Reader r(bytes);
+  ByteReader r(bytes, "campaign runs");
   const auto count = r.Get<std::uint64_t>();
   // A run takes at least 54 bytes: a count beyond the buffer is corrupt, not a huge campaign.
   if (count > bytes.size()) r.Fail("run count " + std::to_string(count) + " exceeds the bytes");
@@ -195,7 +43,7 @@ std::vector<experiment::CampaignRun> DecodeCampaignRuns(std::string_view bytes) 
   for (auto& run : runs) {
     run.index = static_cast<std::size_t>(r.Get<std::uint64_t>());
     const auto kind = r.Get<std::uint8_t>();
-    if (kind != kNoFaultKind) run.fault_kind = ToFaultKind(r, kind);
+    if (kind != kNoFaultKind) run.fault_kind = GetFaultKind(r, kind);
     run.fault_time_s = r.GetOptional<double>();
     run.n_var = r.Get<std::int32_t>();
     run.n_obsv = r.Get<std::int32_t>();

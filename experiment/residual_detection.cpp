@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <mutex>
+#include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -205,154 +206,225 @@ Eigen::MatrixXd CorrectRunEffects(const detect::RunEffectModel& model, const Eig
 
 }  // namespace
 
-Calibration Calibrate(const sim::Scenario& scenario, const CalibrationSettings& settings,
-                      const CalibrationOptions& options) {
+CalibrationPasses::CalibrationPasses(const sim::Scenario& scenario,
+                                     const CalibrationSettings& settings) {
   settings.Validate();
-  Calibration out;
-  out.scenario = WithoutFaults(scenario);
-  out.settings = settings;
-  const sim::TwinSimulation twin(out.scenario);
-  const BasisTrajectory basis = SimulateBasis(twin);
-  const auto n_samples = static_cast<int>(basis.t_s.size());
+  calibration_.scenario = WithoutFaults(scenario);
+  calibration_.settings = settings;
+  for (const auto& method : settings.methods) calibration_.methods.push_back({method, {}, {}, 0.0});
+  twin_ = std::make_unique<sim::TwinSimulation>(calibration_.scenario);
+  basis_ = SimulateBasis(*twin_);
+  const auto n_samples = static_cast<int>(basis_.t_s.size());
   const auto m = static_cast<int>(settings.channels.size());
-  const auto model_runs = static_cast<std::size_t>(settings.model_runs);
-
-  std::array<bool, kResidualSourceCount> corrects{};
   for (int r = 0; r < kResidualSourceCount; ++r) {
-    corrects[r] = settings.RemovesRunEffects(static_cast<ResidualSource>(r));
+    corrects_[r] = settings.RemovesRunEffects(static_cast<ResidualSource>(r));
+    if (corrects_[r]) segment_means_[r].resize(static_cast<std::size_t>(settings.model_runs));
   }
-  const bool any_correction = corrects[0] || corrects[1];
-  const std::size_t correction_runs = any_correction ? model_runs : 0;
-  const std::size_t total = settings.SimulatedRuns();
-  std::array<std::vector<Eigen::MatrixXd>, kResidualSourceCount> segment_means;
-  for (int r = 0; r < kResidualSourceCount; ++r) {
-    if (corrects[r]) segment_means[r].resize(model_runs);
-  }
+  moments_.assign(kResidualSourceCount,
+                  detect::ResidualMomentAccumulator(m, n_samples, settings.segment_samples));
+  corrected_moments_ = moments_;
+  maxima_.assign(settings.methods.size(),
+                 std::vector<double>(static_cast<std::size_t>(settings.threshold_runs), 0.0));
+}
 
-  // Pass 1, the model seeds: moments of the residual and of the surface jitter.
-  std::vector<detect::ResidualMomentAccumulator> moments(
-      kResidualSourceCount,
-      detect::ResidualMomentAccumulator(m, n_samples, settings.segment_samples));
-  std::array<double, sim::kSurfaceCount> jitter_sum_sq{};
-  double jitter_count = 0.0;
-  // Runs finish in any order; their moments are added in seed order, so that the sums (and so
-  // the calibration) do not depend on the thread count.
-  struct Finished {
-    RunResiduals residuals;
-    std::array<double, sim::kSurfaceCount> jitter_sum_sq{};
-    double samples = 0.0;
-  };
-  std::vector<std::optional<Finished>> waiting(model_runs);
-  std::size_t next_to_add = 0;
+std::vector<CalibrationPass> CalibrationPasses::Passes() const {
+  if (corrects_[0] || corrects_[1]) {
+    return {CalibrationPass::kModel, CalibrationPass::kCorrectedModel, CalibrationPass::kThreshold};
+  }
+  return {CalibrationPass::kModel, CalibrationPass::kThreshold};
+}
+
+std::size_t CalibrationPasses::Runs(CalibrationPass pass) const {
+  const auto& s = calibration_.settings;
+  switch (pass) {
+    case CalibrationPass::kModel:
+      return static_cast<std::size_t>(s.model_runs);
+    case CalibrationPass::kCorrectedModel:
+      return corrects_[0] || corrects_[1] ? static_cast<std::size_t>(s.model_runs) : 0;
+    default:
+      return static_cast<std::size_t>(s.threshold_runs);
+  }
+}
+
+std::size_t CalibrationPasses::RunsBefore(CalibrationPass pass) const {
+  std::size_t before = 0;
+  for (CalibrationPass p : Passes()) {
+    if (p == pass) break;
+    before += Runs(p);
+  }
+  return before;
+}
+
+void CalibrationPasses::Adopt(const Calibration& fitted) {
+  if (fitted.methods.size() != calibration_.methods.size()) {
+    throw std::invalid_argument(
+        "CalibrationPasses::Adopt: " + std::to_string(fitted.methods.size()) +
+        " methods, expected " + std::to_string(calibration_.methods.size()));
+  }
+  calibration_.whitening = fitted.whitening;
+  calibration_.run_effects = fitted.run_effects;
+  calibration_.corrected_whitening = fitted.corrected_whitening;
+  calibration_.noise_equivalent_angle_rad = fitted.noise_equivalent_angle_rad;
+  for (std::size_t j = 0; j < fitted.methods.size(); ++j) {
+    calibration_.methods[j].maxima = fitted.methods[j].maxima;
+    calibration_.methods[j].fit = fitted.methods[j].fit;
+    calibration_.methods[j].threshold = fitted.methods[j].threshold;
+  }
+}
+
+void CalibrationPasses::RunShare(
+    CalibrationPass pass, const std::vector<std::size_t>& runs, const CalibrationOptions& options,
+    const std::function<void(std::size_t, CalibrationRunData&&)>& on_run) const {
+  const std::size_t total = Runs(pass);
+  for (std::size_t t = 0; t < runs.size(); ++t) {
+    if (runs[t] >= total || (t > 0 && runs[t] <= runs[t - 1])) {
+      throw std::invalid_argument("CalibrationPasses::RunShare: run " + std::to_string(runs[t]) +
+                                  " of " + std::to_string(total) +
+                                  ": runs must ascend and be below the pass's count");
+    }
+  }
+  const CalibrationSettings& settings = calibration_.settings;
+  const sim::Scenario& scenario = calibration_.scenario;
+  const auto model_runs = static_cast<std::uint64_t>(settings.model_runs);
+  // Runs finish in any order; they are handed on in index order.
+  std::vector<std::optional<CalibrationRunData>> waiting(runs.size());
+  std::size_t next = 0;
   std::mutex merge;
   auto progress = [&](std::size_t done) {
-    if (options.on_progress) options.on_progress(done, total);
+    if (options.on_progress) options.on_progress(done, runs.size());
   };
-  ParallelFor(model_runs, options.threads, options.cancel, progress, [&](std::size_t i) {
-    const std::uint64_t seed = settings.first_seed + i;
-    const RealTrajectory real = SimulateReal(twin, out.scenario, seed, basis, 0, {}, {});
-    Finished f;
-    f.residuals = ComputeResiduals(twin.vehicle(), out.scenario, basis, real, settings.channels);
-    for (int r = 0; r < kResidualSourceCount; ++r) {
-      if (corrects[r]) {
-        segment_means[r][i] = detect::SegmentMeans(f.residuals.rows[r], settings.segment_samples);
+  ParallelFor(runs.size(), options.threads, options.cancel, progress, [&](std::size_t t) {
+    const std::size_t i = runs[t];
+    const std::uint64_t seed =
+        settings.first_seed + (pass == CalibrationPass::kThreshold ? model_runs : 0) + i;
+    const RealTrajectory real = SimulateReal(*twin_, scenario, seed, basis_, 0, {}, {});
+    RunResiduals e = ComputeResiduals(twin_->vehicle(), scenario, basis_, real, settings.channels);
+    CalibrationRunData d;
+    if (pass == CalibrationPass::kModel) {
+      for (std::size_t k = 0; k < real.commanded_rad.size(); ++k) {
+        for (int s = 0; s < sim::kSurfaceCount; ++s) {
+          const double diff = real.commanded_rad[k][s] - basis_.commanded_rad[k][s];
+          d.jitter_sum_sq[s] += diff * diff;
+        }
+      }
+      d.jitter_samples = static_cast<double>(real.commanded_rad.size());
+      d.residual = std::move(e.rows);
+    } else if (pass == CalibrationPass::kCorrectedModel) {
+      for (int r = 0; r < kResidualSourceCount; ++r) {
+        if (corrects_[r])
+          d.residual[r] = CorrectRunEffects(*calibration_.run_effects[r], e.rows[r]);
+      }
+    } else {
+      ResidualMonitor monitor(calibration_);
+      std::vector<double> statistics;
+      d.maxima.assign(settings.methods.size(), 0.0);
+      std::array<Eigen::VectorXd, kResidualSourceCount> row;
+      for (Eigen::Index k = 0; k < e.rows[0].rows(); ++k) {
+        for (int r = 0; r < kResidualSourceCount; ++r) row[r] = e.rows[r].row(k).transpose();
+        monitor.Push(row, statistics);
+        for (std::size_t j = 0; j < d.maxima.size(); ++j) {
+          d.maxima[j] = std::max(d.maxima[j], statistics[j]);
+        }
       }
     }
-    for (std::size_t k = 0; k < real.commanded_rad.size(); ++k) {
-      for (int s = 0; s < sim::kSurfaceCount; ++s) {
-        const double d = real.commanded_rad[k][s] - basis.commanded_rad[k][s];
-        f.jitter_sum_sq[s] += d * d;
-      }
-    }
-    f.samples = static_cast<double>(real.commanded_rad.size());
     const std::lock_guard lock(merge);
-    waiting[i] = std::move(f);
-    for (; next_to_add < model_runs && waiting[next_to_add]; ++next_to_add) {
-      const Finished& ready = *waiting[next_to_add];
-      for (int r = 0; r < kResidualSourceCount; ++r) moments[r].AddRun(ready.residuals.rows[r]);
-      for (int s = 0; s < sim::kSurfaceCount; ++s) jitter_sum_sq[s] += ready.jitter_sum_sq[s];
-      jitter_count += ready.samples;
-      waiting[next_to_add].reset();
+    waiting[t] = std::move(d);
+    for (; next < runs.size() && waiting[next]; ++next) {
+      on_run(runs[next], std::move(*waiting[next]));
+      waiting[next].reset();
     }
   });
-  for (int r = 0; r < kResidualSourceCount; ++r) {
-    out.whitening[r] = detect::ResidualWhitening(moments[r]);
-  }
-  for (int s = 0; s < sim::kSurfaceCount; ++s) {
-    out.noise_equivalent_angle_rad[s] = 2.0 * std::sqrt(jitter_sum_sq[s] / jitter_count);
-  }
+}
 
-  // Pass 1b, the model seeds again (runs are deterministic from their seed): the run effects are
-  // fitted on pass 1's segment means, then the whitening of the corrected residuals.
-  if (any_correction) {
+void CalibrationPasses::Add(CalibrationPass pass, std::size_t index, CalibrationRunData data) {
+  const auto p = static_cast<std::size_t>(pass);
+  if (index != added_[p] || index >= Runs(pass)) {
+    throw std::invalid_argument("CalibrationPasses::Add: run " + std::to_string(index) +
+                                " of pass " + std::to_string(p) + ", expected run " +
+                                std::to_string(added_[p]) + " of " + std::to_string(Runs(pass)));
+  }
+  const CalibrationSettings& settings = calibration_.settings;
+  if (pass == CalibrationPass::kModel) {
+    // AddRun checks the residuals' sizes.
     for (int r = 0; r < kResidualSourceCount; ++r) {
-      if (!corrects[r]) continue;
-      out.run_effects[r] = detect::FitRunEffects(segment_means[r], settings.segment_samples,
+      moments_[r].AddRun(data.residual[r]);
+      if (corrects_[r]) {
+        segment_means_[r][index] = detect::SegmentMeans(data.residual[r], settings.segment_samples);
+      }
+    }
+    for (int s = 0; s < sim::kSurfaceCount; ++s) jitter_sum_sq_[s] += data.jitter_sum_sq[s];
+    jitter_count_ += data.jitter_samples;
+  } else if (pass == CalibrationPass::kCorrectedModel) {
+    for (int r = 0; r < kResidualSourceCount; ++r) {
+      if (corrects_[r]) corrected_moments_[r].AddRun(data.residual[r]);
+    }
+  } else {
+    if (data.maxima.size() != maxima_.size()) {
+      throw std::invalid_argument("CalibrationPasses::Add: " + std::to_string(data.maxima.size()) +
+                                  " maxima, expected one per method (" +
+                                  std::to_string(maxima_.size()) + ")");
+    }
+    for (std::size_t j = 0; j < maxima_.size(); ++j) maxima_[j][index] = data.maxima[j];
+  }
+  ++added_[p];
+}
+
+void CalibrationPasses::Finish(CalibrationPass pass) {
+  const auto p = static_cast<std::size_t>(pass);
+  if (added_[p] != Runs(pass)) {
+    throw std::invalid_argument("CalibrationPasses::Finish: " + std::to_string(added_[p]) +
+                                " of the pass's " + std::to_string(Runs(pass)) + " runs added");
+  }
+  const CalibrationSettings& settings = calibration_.settings;
+  Calibration& out = calibration_;
+  if (pass == CalibrationPass::kModel) {
+    for (int r = 0; r < kResidualSourceCount; ++r) {
+      out.whitening[r] = detect::ResidualWhitening(moments_[r]);
+    }
+    for (int s = 0; s < sim::kSurfaceCount; ++s) {
+      out.noise_equivalent_angle_rad[s] = 2.0 * std::sqrt(jitter_sum_sq_[s] / jitter_count_);
+    }
+    // The run effects are fitted on the model runs' segment means; the corrected pass simulates
+    // the same seeds again (runs are deterministic from their seed) rather than keep them.
+    for (int r = 0; r < kResidualSourceCount; ++r) {
+      if (!corrects_[r]) continue;
+      out.run_effects[r] = detect::FitRunEffects(segment_means_[r], settings.segment_samples,
                                                  settings.run_effect_modes);
-      segment_means[r].clear();
+      segment_means_[r].clear();
     }
-    std::vector<detect::ResidualMomentAccumulator> corrected(
-        kResidualSourceCount,
-        detect::ResidualMomentAccumulator(m, n_samples, settings.segment_samples));
-    std::vector<std::optional<RunResiduals>> ready(model_runs);
-    next_to_add = 0;
-    ParallelFor(
-        model_runs, options.threads, options.cancel,
-        [&](std::size_t done) { progress(model_runs + done); },
-        [&](std::size_t i) {
-          const std::uint64_t seed = settings.first_seed + i;
-          const RealTrajectory real = SimulateReal(twin, out.scenario, seed, basis, 0, {}, {});
-          RunResiduals e =
-              ComputeResiduals(twin.vehicle(), out.scenario, basis, real, settings.channels);
-          for (int r = 0; r < kResidualSourceCount; ++r) {
-            if (corrects[r]) e.rows[r] = CorrectRunEffects(*out.run_effects[r], e.rows[r]);
-          }
-          const std::lock_guard lock(merge);
-          ready[i] = std::move(e);
-          for (; next_to_add < model_runs && ready[next_to_add]; ++next_to_add) {
-            for (int r = 0; r < kResidualSourceCount; ++r) {
-              if (corrects[r]) corrected[r].AddRun(ready[next_to_add]->rows[r]);
-            }
-            ready[next_to_add].reset();
-          }
-        });
+  } else if (pass == CalibrationPass::kCorrectedModel) {
     for (int r = 0; r < kResidualSourceCount; ++r) {
-      if (corrects[r]) out.corrected_whitening[r] = detect::ResidualWhitening(corrected[r]);
+      if (corrects_[r])
+        out.corrected_whitening[r] = detect::ResidualWhitening(corrected_moments_[r]);
+    }
+  } else {
+    for (std::size_t j = 0; j < out.methods.size(); ++j) {
+      out.methods[j].maxima = maxima_[j];
+      out.methods[j].fit = detect::FitGumbel(out.methods[j].maxima);
+      out.methods[j].threshold =
+          detect::GumbelThreshold(out.methods[j].fit, settings.false_alarm_per_run);
     }
   }
+}
 
-  // Pass 2, the threshold seeds: the largest statistic of each run, per method.
-  for (const auto& method : settings.methods) out.methods.push_back({method, {}, {}, 0.0});
-  std::vector<std::vector<double>> maxima(settings.methods.size(),
-                                          std::vector<double>(settings.threshold_runs, 0.0));
-  ParallelFor(
-      static_cast<std::size_t>(settings.threshold_runs), options.threads, options.cancel,
-      [&](std::size_t done) { progress(model_runs + correction_runs + done); },
-      [&](std::size_t i) {
-        const std::uint64_t seed = settings.first_seed + model_runs + i;
-        const RealTrajectory real = SimulateReal(twin, out.scenario, seed, basis, 0, {}, {});
-        const RunResiduals e =
-            ComputeResiduals(twin.vehicle(), out.scenario, basis, real, settings.channels);
-        ResidualMonitor monitor(out);
-        std::vector<double> statistics;
-        std::vector<double> largest(settings.methods.size(), 0.0);
-        std::array<Eigen::VectorXd, kResidualSourceCount> row;
-        for (Eigen::Index k = 0; k < e.rows[0].rows(); ++k) {
-          for (int r = 0; r < kResidualSourceCount; ++r) row[r] = e.rows[r].row(k).transpose();
-          monitor.Push(row, statistics);
-          for (std::size_t j = 0; j < largest.size(); ++j) {
-            largest[j] = std::max(largest[j], statistics[j]);
-          }
-        }
-        for (std::size_t j = 0; j < largest.size(); ++j) maxima[j][i] = largest[j];
-      });
-  for (std::size_t j = 0; j < out.methods.size(); ++j) {
-    out.methods[j].maxima = std::move(maxima[j]);
-    out.methods[j].fit = detect::FitGumbel(out.methods[j].maxima);
-    out.methods[j].threshold =
-        detect::GumbelThreshold(out.methods[j].fit, settings.false_alarm_per_run);
+Calibration Calibrate(const sim::Scenario& scenario, const CalibrationSettings& settings,
+                      const CalibrationOptions& options) {
+  CalibrationPasses passes(scenario, settings);
+  const std::size_t total = settings.SimulatedRuns();
+  for (CalibrationPass pass : passes.Passes()) {
+    std::vector<std::size_t> runs(passes.Runs(pass));
+    std::iota(runs.begin(), runs.end(), std::size_t{0});
+    CalibrationOptions share = options;
+    const std::size_t before = passes.RunsBefore(pass);
+    share.on_progress = [&](std::size_t done, std::size_t) {
+      if (options.on_progress) options.on_progress(before + done, total);
+    };
+    passes.RunShare(pass, runs, share, [&](std::size_t i, CalibrationRunData&& d) {
+      passes.Add(pass, i, std::move(d));
+    });
+    passes.Finish(pass);
   }
-  return out;
+  return passes.calibration();
 }
 
 ResidualMonitor::ResidualMonitor(const Calibration& calibration) : calibration_(calibration) {

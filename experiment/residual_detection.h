@@ -17,6 +17,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -177,6 +178,76 @@ struct CalibrationOptions {
   /// Called after each calibration run with (finished, total), serialized.
   std::function<void(std::size_t, std::size_t)> on_progress;
   const std::atomic<bool>* cancel = nullptr;
+};
+
+/// Calibrate's Monte Carlo passes, in the order they run: the model seeds (the whitening, the
+/// noise-equivalent angles and the run-effect models), the model seeds again with their run
+/// effects removed (only when a method removes them: the corrected whitening), and the threshold
+/// seeds (each method's threshold).
+enum class CalibrationPass { kModel, kCorrectedModel, kThreshold };
+
+/// What one calibration run gives its pass's fit.
+struct CalibrationRunData {
+  /// kModel: each source's residual (samples x channels); kCorrectedModel: the corrected
+  /// residual of each source whose run effects a method removes (the others empty).
+  std::array<Eigen::MatrixXd, kResidualSourceCount> residual;
+  /// kModel: per surface, the sum over the run's samples of (real command - basis command)^2,
+  /// and the number of samples.
+  std::array<double, sim::kSurfaceCount> jitter_sum_sq{};
+  double jitter_samples = 0.0;
+  /// kThreshold: each method's largest statistic over the run.
+  std::vector<double> maxima;
+};
+
+/// Calibrate in pieces, for running a pass's seeds in shares (subfdc-mpi spreads them over
+/// processes). A run depends only on its seed and on what the earlier passes fitted, and a pass's
+/// fit takes the runs of the pass one by one in index order -- the sums it accumulates are then
+/// those of one process on any thread count -- so shares run anywhere and added in order give
+/// Calibrate's calibration bit for bit. Calibrate itself is: for each pass, RunShare of every
+/// run, Add in order, Finish.
+class CalibrationPasses {
+ public:
+  /// Validates (std::invalid_argument) and simulates the basis vehicle once.
+  CalibrationPasses(const sim::Scenario& scenario, const CalibrationSettings& settings);
+
+  /// The passes to run, in order.
+  std::vector<CalibrationPass> Passes() const;
+  /// The runs of a pass (0 for kCorrectedModel when no method removes run effects).
+  std::size_t Runs(CalibrationPass pass) const;
+  /// The runs of the passes before it: with Runs, the progress over every pass.
+  std::size_t RunsBefore(CalibrationPass pass) const;
+
+  /// The calibration so far: scenario, settings and methods (no thresholds yet), and what the
+  /// finished passes fitted. A pass's runs use the fits of the passes before it.
+  const Calibration& calibration() const { return calibration_; }
+  /// Takes what another fit of the same scenario and settings has fitted so far (its whitening,
+  /// run-effect models, noise-equivalent angles and methods): for a process that runs shares of
+  /// the next pass without adding the runs of this one itself.
+  void Adopt(const Calibration& fitted);
+
+  /// Simulates the runs `runs` (ascending indices below Runs(pass)) on options.threads threads
+  /// and hands each run's data to on_run(index, data) in index order, serialized;
+  /// options.on_progress(done, runs.size()) after each run. Throws as Calibrate does.
+  void RunShare(CalibrationPass pass, const std::vector<std::size_t>& runs,
+                const CalibrationOptions& options,
+                const std::function<void(std::size_t, CalibrationRunData&&)>& on_run) const;
+  /// Adds run `index` of `pass` to the pass's fit. Throws std::invalid_argument unless the runs
+  /// of a pass come in index order, each once, or when the data's sizes are not the pass's.
+  void Add(CalibrationPass pass, std::size_t index, CalibrationRunData data);
+  /// Fits the pass from its runs. Throws std::invalid_argument unless every run was added.
+  void Finish(CalibrationPass pass);
+
+ private:
+  Calibration calibration_;
+  std::unique_ptr<sim::TwinSimulation> twin_;
+  BasisTrajectory basis_;
+  std::array<bool, kResidualSourceCount> corrects_{};
+  std::array<std::size_t, 3> added_{};  ///< Per pass: runs added so far.
+  std::vector<detect::ResidualMomentAccumulator> moments_, corrected_moments_;
+  std::array<std::vector<Eigen::MatrixXd>, kResidualSourceCount> segment_means_;
+  std::array<double, sim::kSurfaceCount> jitter_sum_sq_{};
+  double jitter_count_ = 0.0;
+  std::vector<std::vector<double>> maxima_;  ///< Per method, per threshold run.
 };
 
 /// Runs the calibration runs of `scenario` (its faults removed) and estimates the whitening, the

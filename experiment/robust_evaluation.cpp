@@ -4,6 +4,7 @@
 #include <boost/math/statistics/univariate_statistics.hpp>
 #include <cmath>
 #include <mutex>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -264,13 +265,26 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
   const double dt = calibration.scenario.sample_time_s;
   const auto window = static_cast<std::size_t>(std::lround(settings.undetectable_window_s / dt));
 
+  std::vector<std::size_t> seeds(static_cast<std::size_t>(settings.seeds));
+  std::iota(seeds.begin(), seeds.end(), std::size_t{0});
+  if (options.only_seeds) {
+    for (std::size_t t = 0; t < options.only_seeds->size(); ++t) {
+      const std::size_t i = (*options.only_seeds)[t];
+      if (i >= seeds.size() || (t > 0 && i <= (*options.only_seeds)[t - 1])) {
+        throw std::invalid_argument("EvaluationOptions.only_seeds: seed index " +
+                                    std::to_string(i) + " of " + std::to_string(seeds.size()) +
+                                    ": indices must ascend and be below settings.seeds");
+      }
+    }
+    seeds = *options.only_seeds;
+  }
   ParallelFor(
-      static_cast<std::size_t>(settings.seeds), options.threads, options.cancel,
+      seeds.size(), options.threads, options.cancel,
       [&](std::size_t done) {
-        if (options.on_progress)
-          options.on_progress(done, static_cast<std::size_t>(settings.seeds));
+        if (options.on_progress) options.on_progress(done, seeds.size());
       },
-      [&](std::size_t i) {
+      [&](std::size_t t) {
+        const std::size_t i = seeds[t];
         const std::uint64_t seed = settings.first_seed + i;
         const std::size_t n = basis.t_s.size();
         SignatureClassifier classifier(twin, basis.t_s, calibration);
@@ -400,6 +414,34 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
                                 [](const EvaluationRun& r) { return r.verdicts.empty(); }),
                  out.runs.end());
   out.summaries = SummarizeEvaluation(out.method_names, settings.kinds, out.runs);
+  return out;
+}
+
+Evaluation MergeEvaluationShares(std::vector<Evaluation> shares) {
+  if (shares.empty()) throw std::invalid_argument("MergeEvaluationShares: no shares");
+  Evaluation out = std::move(shares[0]);
+  for (std::size_t p = 1; p < shares.size(); ++p) {
+    Evaluation& share = shares[p];
+    if (share.paper_blocks.exceeded.size() != out.paper_blocks.exceeded.size()) {
+      throw std::invalid_argument("MergeEvaluationShares: share " + std::to_string(p) + " has " +
+                                  std::to_string(share.paper_blocks.exceeded.size()) +
+                                  " block groups, the first " +
+                                  std::to_string(out.paper_blocks.exceeded.size()));
+    }
+    out.paper_blocks.blocks += share.paper_blocks.blocks;
+    for (std::size_t g = 0; g < share.paper_blocks.exceeded.size(); ++g) {
+      out.paper_blocks.exceeded[g] += share.paper_blocks.exceeded[g];
+    }
+    for (auto& run : share.runs) out.runs.push_back(std::move(run));
+  }
+  for (std::size_t r = 1; r < out.runs.size(); ++r) {
+    if (out.runs[r].seed < out.runs[r - 1].seed) {
+      throw std::invalid_argument(
+          "MergeEvaluationShares: seed " + std::to_string(out.runs[r].seed) + " after seed " +
+          std::to_string(out.runs[r - 1].seed) + ": shares must come in seed order");
+    }
+  }
+  out.summaries = SummarizeEvaluation(out.method_names, out.settings.kinds, out.runs);
   return out;
 }
 

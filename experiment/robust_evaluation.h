@@ -134,12 +134,25 @@ struct EvaluationOptions {
   int threads = 2;
   std::function<void(std::size_t, std::size_t)> on_progress;  ///< (seeds done, seeds).
   const std::atomic<bool>* cancel = nullptr;
+  /// When set, only these seed indices (ascending, below settings.seeds: seed first_seed + i)
+  /// run: one process's share of an evaluation spread over several. The result holds only their
+  /// runs, summaries and block counts, and on_progress counts against their number;
+  /// MergeEvaluationShares makes the whole. A seed's runs do not depend on the other seeds, so
+  /// a share's runs equal those of the same seeds in the whole evaluation.
+  std::optional<std::vector<std::size_t>> only_seeds = std::nullopt;
 };
 
 /// Runs the evaluation. Throws std::invalid_argument for bad settings or seeds that overlap the
 /// calibration's, Cancelled when cancelled; a run that fails to simulate fails the evaluation.
 Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& settings,
                     const EvaluationOptions& options = {});
+
+/// The whole evaluation from the results of its shares (EvaluationOptions::only_seeds) in seed
+/// order: their runs concatenated, the paper's block counts summed, and the whole summarized as
+/// Evaluate summarizes it; settings, method names and block groups from the first share. Throws
+/// std::invalid_argument when there is no share, the shares' runs are not in ascending seed order,
+/// or a share's block groups differ from the first's.
+Evaluation MergeEvaluationShares(std::vector<Evaluation> shares);
 
 /// One run judged by every method without branching: the real vehicle of the calibrated
 /// scenario with noise seed `seed` and `faults`, from t = 0. `statistics` (optional) receives

@@ -1,5 +1,5 @@
-"""subfdc-mpi under mpirun against subfdc: the same files byte for byte (with a calibration too),
-and a failing rank fails the job.
+"""subfdc-mpi under mpirun against subfdc: the same files byte for byte (campaigns, with a
+calibration too, calibrate and evaluate), and a failing rank fails the job.
 
 Usage: mpi_test.py MPIRUN SUBFDC_MPI SUBFDC   (CTest passes them where MPI was found)
 
@@ -129,6 +129,81 @@ class CalibratedVerdictsAsOneProcess(unittest.TestCase):
             self.assertGreater(f.read().count('"index"'), 8)
 
 
+# A short scenario and the smallest calibration the flags allow (model and threshold runs >= 10):
+# every default method, so the run effects and their second pass over the model seeds are
+# calibrated too (10 x 2 + 10 runs of 150 s).
+SMALL_CALIBRATION = ["--duration-s", "150", "--depth-noise-ft", "0.224", "--model-runs", "10",
+                     "--threshold-runs", "10", "--calibration-seed", "7"]
+# Three evaluation seeds, the first with its three jams: 6 runs.
+SMALL_EVALUATION = ["--seeds", "3", "--fault-seeds", "1", "--first-seed", "5001"]
+
+
+def without_evaluation_wall_time(text):
+    return [line for line in text.splitlines() if not line.startswith("calibration ")]
+
+
+class CalibrationAndEvaluationAsOneProcess(unittest.TestCase):
+    """subfdc-mpi calibrate and evaluate write subfdc's model, summary and report byte for byte
+    with 1, 2 and 3 processes: 3 processes give ranks of 3 and 4 runs of each pass, and more
+    processes than seeds would leave a rank without evaluation seeds."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="subfdc-mpi-robust-")
+        cls.model_one, cls.summary_one = cls.calibrate("one", [SUBFDC, "calibrate"], 2)
+        cls.report_one, cls.stdout_one = cls.evaluate("one", [SUBFDC, "evaluate"], 2)
+
+    @classmethod
+    def calibrate(cls, tag, cmd, threads):
+        model = os.path.join(cls.dir, f"model-{tag}.json")
+        proc = run([*cmd, *SMALL_CALIBRATION, "--out", model, "--threads", str(threads),
+                    "--quiet"])
+        return model, proc.stdout
+
+    @classmethod
+    def evaluate(cls, tag, cmd, threads):
+        report = os.path.join(cls.dir, f"report-{tag}.md")
+        proc = run([*cmd, *SMALL_CALIBRATION, *SMALL_EVALUATION, "--report", report,
+                    "--threads", str(threads), "--quiet"])
+        return report, proc.stdout
+
+    def test_calibrate(self):
+        for n in (1, 2, 3):
+            with self.subTest(processes=n):
+                model, summary = self.calibrate(f"n{n}", mpirun(n, "calibrate"), 1)
+                self.assertTrue(filecmp.cmp(model, self.model_one, shallow=False),
+                                f"calibration model with {n} processes differs")
+                self.assertEqual(summary, self.summary_one)
+        with open(self.model_one) as f:
+            self.assertIn('"run_effects"', f.read())
+        self.assertIn('"threshold"', self.summary_one)
+
+    def test_evaluate(self):
+        for n in (1, 2, 3):
+            with self.subTest(processes=n):
+                report, stdout = self.evaluate(f"n{n}", mpirun(n, "evaluate"), 1)
+                self.assertTrue(filecmp.cmp(report, self.report_one, shallow=False),
+                                f"evaluation report with {n} processes differs")
+                self.assertEqual(without_evaluation_wall_time(stdout),
+                                 without_evaluation_wall_time(self.stdout_one))
+                self.assertIn(f"on {n} processes of 1 threads" if n > 1 else "on 1 threads",
+                              stdout)
+                if n > 1:
+                    self.assertRegex(stdout, r"; gathered [1-9][0-9]* bytes from [1-9][0-9]* "
+                                     r"runs of other processes, broadcast [1-9][0-9]* bytes "
+                                     r"to each")
+        with open(self.report_one) as f:
+            self.assertIn("paper", f.read())
+
+    def test_evaluate_with_a_stored_calibration(self):
+        args = ["evaluate", "--calibration", self.model_one, *SMALL_EVALUATION, "--quiet"]
+        one = run([SUBFDC, *args, "--threads", "2"])
+        three = run(mpirun(3, *args, "--threads", "1"))
+        self.assertEqual(without_evaluation_wall_time(three.stdout),
+                         without_evaluation_wall_time(one.stdout))
+        self.assertIn("jam", one.stdout)
+
+
 class FailuresFailTheJob(unittest.TestCase):
     def setUp(self):
         self.dir = tempfile.mkdtemp(prefix="subfdc-mpi-fail-")
@@ -154,7 +229,31 @@ class FailuresFailTheJob(unittest.TestCase):
     def test_bad_flags_are_reported_once_with_status_2(self):
         proc = run(mpirun(2, "sweep", "--step-s", "-1"), expect=2)
         self.assertEqual(proc.stderr.count("sweep.step_s = -1"), 1, proc.stderr)
-        run(mpirun(1, "evaluate"), expect=2)
+        proc = run(mpirun(2, "evaluate", "--seeds", "0"), expect=2)
+        self.assertEqual(proc.stderr.count("EvaluationSettings.seeds = 0"), 1, proc.stderr)
+        proc = run(mpirun(2, "calibrate", "--model-runs", "5", "--out", "x.json"), expect=2)
+        self.assertEqual(proc.stderr.count("model_runs"), 1, proc.stderr)
+        run(mpirun(1, "unknown"), expect=2)
+
+    def test_a_rank_that_throws_fails_a_calibration(self):
+        model = os.path.join(self.dir, "model.json")
+        env = dict(ENV, SUBFDC_MPI_TEST_FAIL="2:throw")
+        proc = run(mpirun(3, "calibrate", *SMALL_CALIBRATION, "--out", model, "--threads", "1"),
+                   expect=None, env=env)
+        self.assertNotEqual(proc.returncode, 0, proc.stdout + proc.stderr)
+        self.assertIn("subfdc-mpi: rank 2 of 3: failed: SUBFDC_MPI_TEST_FAIL", proc.stderr)
+        self.assertFalse(os.path.exists(model))
+
+    def test_a_rank_that_dies_fails_an_evaluation(self):
+        model = os.path.join(self.dir, "model.json")
+        report = os.path.join(self.dir, "report.md")
+        run([SUBFDC, "calibrate", *SMALL_CALIBRATION, "--out", model, "--quiet"])
+        env = dict(ENV, SUBFDC_MPI_TEST_FAIL="1:abort")
+        proc = run(mpirun(2, "evaluate", "--calibration", model, *SMALL_EVALUATION, "--report",
+                          report, "--threads", "1"), expect=None, env=env)
+        self.assertNotEqual(proc.returncode, 0, proc.stdout + proc.stderr)
+        self.assertFalse(os.path.exists(report))
+        self.assertNotIn("paper", proc.stdout)
 
 
 if __name__ == "__main__":

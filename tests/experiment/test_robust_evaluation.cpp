@@ -8,17 +8,12 @@
 #include "experiment/campaign.h"
 #include "experiment/real_vehicle.h"
 #include "experiment/robust_evaluation.h"
+#include "short_noisy_scenario.h"
 
 namespace subfdc::experiment {
 namespace {
 
-/// The paper's maneuver cut to 200 s, with the paper's depth noise.
-sim::Scenario ShortNoisyScenario() {
-  sim::Scenario s = sim::PaperScenario();
-  s.maneuver.duration_s = 200.0;
-  s.noise = {{sim::MeasuredVariable::kDepth, sim::NoiseDistribution::kUniform, 0.224 * 0.3048}};
-  return s;
-}
+using testing_scenarios::ShortNoisyScenario;  // 200 s.
 
 CalibrationSettings SmallCalibration() {
   CalibrationSettings c;
