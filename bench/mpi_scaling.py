@@ -13,9 +13,10 @@ CPU time is the steadier figure: it is what a dedicated core would take. The fir
 also checks that every configuration wrote the same output byte for byte (the records CSV, or
 the calibration model).
 
-A calibration of M model and T threshold runs simulates 2 M + T runs (the default methods remove
-run effects, which takes a second pass over the model seeds); rank 0 gathers each model run's
-residuals (samples x 8 channels x 2 residuals, as doubles) from the other processes.
+A calibration (with the paper's depth noise, 0.224 ft) of M model and T threshold runs simulates
+2 M + T runs (the default methods remove run effects, which takes a second pass over the model
+seeds); rank 0 gathers each model run's residuals (samples x 8 channels x 2 residuals, as
+doubles) from the other processes, twice.
 
 usage: bench/mpi_scaling.py [--command noise-study] [--seeds 3000] [--repetitions 5]
                             [--build build] [--mpirun-args "--bind-to none"]
@@ -59,8 +60,10 @@ def main():
         runs = 3 * args.seeds
         what = f"noise study of {args.seeds} seeds ({runs} runs)"
     else:
-        study = ["calibrate", "--model-runs", str(args.model_runs), "--threshold-runs",
-                 str(args.threshold_runs), "--duration-s", f"{args.duration_s:g}", "--quiet"]
+        # The paper's depth noise: without noise the no-fault runs do not vary.
+        study = ["calibrate", "--depth-noise-ft", "0.224", "--model-runs", str(args.model_runs),
+                 "--threshold-runs", str(args.threshold_runs), "--duration-s",
+                 f"{args.duration_s:g}", "--quiet"]
         runs = 2 * args.model_runs + args.threshold_runs
         what = (f"calibration of {args.model_runs} + {args.threshold_runs} runs of "
                 f"{args.duration_s:g} s ({runs} simulated)")
