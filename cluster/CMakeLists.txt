@@ -1,7 +1,8 @@
-# cluster: subfdc's campaign commands over the processes of an MPI job (subfdc-mpi).
-# subfdc_cluster -- the split of a plan's runs over processes and the runs as bytes -- knows
-# nothing of MPI. subfdc_mpi.cpp is the only code that calls MPI; it is built where CMake finds
-# MPI (FindMPI), so a build without MPI still has every other target.
+# cluster: subfdc's campaign, calibrate and evaluate commands over the processes of an MPI job
+# (subfdc-mpi). subfdc_cluster -- the split of runs over processes, and campaign runs,
+# calibration runs and fits and evaluation shares as bytes -- knows nothing of MPI.
+# subfdc_mpi.cpp is the only code that calls MPI; it is built where CMake finds MPI (FindMPI), so
+# a build without MPI still has every other target.
 add_library(subfdc_cluster STATIC run_partition.cpp byte_codec.cpp campaign_run_codec.cpp
                                   calibration_codec.cpp)
 target_include_directories(subfdc_cluster PUBLIC ${PROJECT_SOURCE_DIR})
