@@ -16,14 +16,19 @@ void ByteWriter::PutString(const std::string& s) {
 void ByteWriter::PutMatrix(const Eigen::MatrixXd& m) {
   Put<std::uint64_t>(static_cast<std::uint64_t>(m.rows()));
   Put<std::uint64_t>(static_cast<std::uint64_t>(m.cols()));
-  bytes_.append(reinterpret_cast<const char*>(m.data()),
-                static_cast<std::size_t>(m.size()) * sizeof(double));
+  // An empty matrix's data() may be null, which memcpy must not be given even for 0 bytes.
+  if (m.size() > 0) {
+    bytes_.append(reinterpret_cast<const char*>(m.data()),
+                  static_cast<std::size_t>(m.size()) * sizeof(double));
+  }
 }
 
 void ByteWriter::PutVector(const Eigen::VectorXd& v) {
   Put<std::uint64_t>(static_cast<std::uint64_t>(v.size()));
-  bytes_.append(reinterpret_cast<const char*>(v.data()),
-                static_cast<std::size_t>(v.size()) * sizeof(double));
+  if (v.size() > 0) {
+    bytes_.append(reinterpret_cast<const char*>(v.data()),
+                  static_cast<std::size_t>(v.size()) * sizeof(double));
+  }
 }
 
 bool ByteReader::Flag() {
@@ -48,16 +53,18 @@ Eigen::MatrixXd ByteReader::GetMatrix() {
     Fail("matrix of " + std::to_string(rows) + " x " + std::to_string(cols) + " exceeds the bytes");
   }
   Eigen::MatrixXd m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
-  std::memcpy(m.data(), bytes_.data() + at_, static_cast<std::size_t>(m.size()) * sizeof(double));
-  at_ += static_cast<std::size_t>(m.size()) * sizeof(double);
+  const std::size_t n = static_cast<std::size_t>(m.size()) * sizeof(double);
+  if (n > 0) std::memcpy(m.data(), bytes_.data() + at_, n);  // data() may be null when empty.
+  at_ += n;
   return m;
 }
 
 Eigen::VectorXd ByteReader::GetVector() {
   const auto size = GetCount(sizeof(double));
   Eigen::VectorXd v(static_cast<Eigen::Index>(size));
-  std::memcpy(v.data(), bytes_.data() + at_, static_cast<std::size_t>(size) * sizeof(double));
-  at_ += static_cast<std::size_t>(size) * sizeof(double);
+  const std::size_t n = static_cast<std::size_t>(size) * sizeof(double);
+  if (n > 0) std::memcpy(v.data(), bytes_.data() + at_, n);  // data() may be null when empty.
+  at_ += n;
   return v;
 }
 

@@ -28,7 +28,10 @@ if [[ "${SUBFDC_SANITIZE:-1}" != 0 ]]; then
   # under mpirun (label "mpi"): Open MPI 4.1's own MPI_Init/MPI_Finalize leave allocations that
   # LeakSanitizer reports from components already unloaded ("<unknown module>", so no library
   # suppression names them: an empty MPI program compiled with -fsanitize=address leaked 116 KB
-  # in 3,339 allocations here). Its MPI-free parts (cluster_tests) run in this pass.
+  # in 3,339 allocations here). Its MPI-free parts (cluster_tests) run in this pass. With
+  # ASAN_OPTIONS=detect_leaks=0 the mpi test does run here and still checks memory errors and UB
+  # (`ctest --test-dir build-asan -L mpi` passed, and found a null memcpy that is fixed), but it
+  # took 181 s at load 5-7 (95 CPU-s): too long for this pass, so it is left out.
   san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DSUBFDC_WERROR=ON -DCMAKE_UNITY_BUILD=ON \
     -DSUBFDC_BUILD_BENCHMARKS=OFF -DCMAKE_CXX_FLAGS="-O1 -g1 -Wno-maybe-uninitialized $san" \
