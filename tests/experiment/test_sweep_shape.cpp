@@ -48,7 +48,7 @@ TEST(SweepShape, EveryOtherFieldCounts) {
       differs([](RunRequest& r) { r.scenario.surface_limits.max_deflection_rad[1] = 0.3; }));
   EXPECT_TRUE(differs([](RunRequest& r) { r.detector.components = detect::ParallelAnalysis{}; }));
   EXPECT_TRUE(differs([](RunRequest& r) { r.detector.resolution(0) = 1e-3; }));
-  EXPECT_TRUE(differs([](RunRequest& r) { r.detector.groups[1].fault_class = "x"; }));
+  EXPECT_TRUE(differs([](RunRequest& r) { r.detector.groups[1].fault_class += "_other"; }));
 }
 
 TEST(SweepShape, APlanOfJamsAtSeveralTimesIsASweep) {
