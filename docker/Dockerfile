@@ -24,13 +24,16 @@ RUN apt-get update \
 WORKDIR /src
 COPY . .
 # Build as scripts/test.sh (CI) builds, with the same build type and flags, so the image gets
-# no warning CI has not seen; run the tests (the contract tests on Debian's Node.js 18, starting
-# the built server), then install the binaries stripped into a prefix the runtime stage copies.
-# SUBFDC_CTEST_ARGS narrows the tests (e.g. "-R contract_tests" where CI has run the rest).
-ARG SUBFDC_CTEST_ARGS=""
+# no warning CI has not seen; run a smoke test of the build, then install the binaries stripped
+# into a prefix the runtime stage copies. CI builds and runs the whole suite on the same sources;
+# the smoke test here is the API contract tests, which start the built server and are the one
+# run of the tests on Debian's own Node.js 18 (CI's machine has another). So by default only the
+# installed binaries are built. Every test: SUBFDC_BUILD_TARGETS=all SUBFDC_CTEST_ARGS="-R .".
+ARG SUBFDC_BUILD_TARGETS="subfdc-server subfdc subfdc-mpi"
+ARG SUBFDC_CTEST_ARGS="-R ^contract_tests$"
 RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSUBFDC_WERROR=ON -DCMAKE_UNITY_BUILD=ON \
       -DSUBFDC_BUILD_BENCHMARKS=OFF \
- && cmake --build build -j"$(nproc)" \
+ && cmake --build build -j"$(nproc)" --target $SUBFDC_BUILD_TARGETS \
  && (cd tests/contract && npm ci --no-audit --no-fund) \
  && ctest --test-dir build --output-on-failure -j"$(nproc)" $SUBFDC_CTEST_ARGS \
  && cmake --install build --prefix /opt/subfdc --strip
@@ -50,7 +53,7 @@ RUN apt-get update \
 COPY --from=build /opt/subfdc/bin/subfdc-server /opt/subfdc/bin/subfdc /usr/local/bin/
 # A library missing here would only show when the container starts (exit 127): fail the build.
 RUN ! ldd /usr/local/bin/subfdc-server /usr/local/bin/subfdc | grep 'not found' \
- && subfdc-server --help >/dev/null
+ && subfdc-server --help >/dev/null && subfdc --help >/dev/null
 USER subfdc
 WORKDIR /var/lib/subfdc
 # Inside the container the server listens on every interface; publish the port to loopback

@@ -5,7 +5,8 @@
 # the same volume that finds the finished run again, byte for byte. One "ok:" line per check;
 # the first failed check ends the script with status 1. docs/container.md has a measured run.
 # Usage: tests/container/test-image.sh [--no-build]   (root; scripts/install-deps.sh --container)
-#   SUBFDC_CTEST_ARGS   passed to the build stage's ctest (empty: every test)
+#   SUBFDC_CTEST_ARGS   the build stage's ctest arguments (unset: the Dockerfile's smoke test,
+#                       the contract tests; "-R ." every test); when set, every target is built
 #   SUBFDC_TEST_PORT    loopback port the container is published on (18080)
 #   SUBFDC_BUILD_LOG    where the build's output goes (a temporary file, shown on failure)
 set -euo pipefail
@@ -24,9 +25,13 @@ trap 'podman rm -f -t 0 "$name" >/dev/null 2>&1 || true; podman volume rm -f "$v
 
 if [ "${1:-}" != --no-build ]; then
   bash tests/container/make-base-images.sh
+  build_args=()
+  if [ -n "${SUBFDC_CTEST_ARGS+set}" ]; then
+    build_args=(--build-arg SUBFDC_BUILD_TARGETS=all --build-arg "SUBFDC_CTEST_ARGS=$SUBFDC_CTEST_ARGS")
+  fi
   start=$(now_us)
-  nice -n 10 podman build --format docker -f docker/Dockerfile -t "$image" \
-    --build-arg SUBFDC_CTEST_ARGS="${SUBFDC_CTEST_ARGS:-}" . >"$log" 2>&1 ||
+  nice -n 10 podman build --format docker -f docker/Dockerfile -t "$image" "${build_args[@]}" . \
+    >"$log" 2>&1 ||
     { tail -n 40 "$log"; fail "image build"; }
   ok "image built in $(seconds_between "$start" "$(now_us)") s"
 fi

@@ -24,7 +24,21 @@ test('multi-stage on bookworm, non-root, HEALTHCHECK through the binary, STOPSIG
   assert.match(runtime, /^HEALTHCHECK[\s\S]*CMD \["subfdc-server", "--healthcheck"\]/m);
   assert.match(runtime, /^STOPSIGNAL\s+SIGTERM$/m);
   assert.doesNotMatch(runtime, /-dev\b/, 'no -dev packages in the runtime stage');
-  assert.match(dockerfile.slice(0, dockerfile.indexOf('AS runtime')), /ctest --test-dir build/);
+  const build = dockerfile.slice(0, dockerfile.indexOf('AS runtime'));
+  assert.match(build, /ctest --test-dir build[^&]*\$SUBFDC_CTEST_ARGS/);
+  // By default the image build runs a smoke test, not CI's whole suite a second time: the
+  // contract tests, the one run of them on Debian's Node.js 18.
+  assert.match(build, /^ARG SUBFDC_CTEST_ARGS="-R \^contract_tests\$"$/m);
+  // and builds only the binaries `cmake --install` installs, each of them (a missing one fails
+  // the install step).
+  const targets = build.match(/^ARG SUBFDC_BUILD_TARGETS="([^"]*)"$/m)[1].split(' ');
+  const installed = fs.readdirSync(repoRoot)
+    .map((dir) => path.join(repoRoot, dir, 'CMakeLists.txt'))
+    .filter((file) => fs.existsSync(file))
+    .flatMap((file) => [...fs.readFileSync(file, 'utf8').matchAll(/install\(TARGETS (\S+)/g)])
+    .map((m) => m[1]);
+  assert.deepEqual(targets.sort(), installed.sort());
+  assert.match(build, /cmake --build build[^&]*--target \$SUBFDC_BUILD_TARGETS/);
   const compose = fs.readFileSync(path.join(repoRoot, 'docker', 'compose.yaml'), 'utf8');
   assert.match(compose, /dockerfile: docker\/Dockerfile/);
   assert.ok(fs.existsSync(path.join(repoRoot, '.dockerignore')));
