@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Builds docker/Dockerfile with podman (docker format, so HEALTHCHECK is kept) and checks the
 # image running: /readyz, the paper's scenario run, a plot, the server's user, the healthcheck,
-# SIGTERM while a campaign runs (stopped within the grace time, exit 0), and a new container on
-# the same volume that finds the finished run again, byte for byte. One "ok:" line per check;
-# the first failed check ends the script with status 1. docs/container.md has a measured run.
+# SIGTERM while a campaign runs (stopped after the grace time, exit 0), and a new container on
+# the same volume that finds the finished run again, byte for byte, and the campaign cancelled.
+# One "ok:" line per check; the first failed check ends the script with status 1.
+# docs/container.md has a measured run.
 # Usage: tests/container/test-image.sh [--no-build]   (root; scripts/install-deps.sh --container)
 #   SUBFDC_CTEST_ARGS   the build stage's ctest arguments (unset: the Dockerfile's smoke test,
 #                       the contract tests; "-R ." every test); when set, every target is built
@@ -55,7 +56,10 @@ ok "the server runs as uid $uid ($(podman exec "$name" id -un))"
 paper=$(curl -s "$base/v1/scenarios/paper")
 run=$(post_job "$base/v1/runs" "$paper") || fail "POST /v1/runs with the paper's scenario"
 status=$(wait_state "$base$run" succeeded 60) || fail "the paper's run did not succeed"
-ok "paper scenario $run: $(json_field '["record"]' <<<"$status")"
+# The paper's scenario has no fault: its record must say the detector got that right.
+[ "$(json_field '["summary"]["record"]["correct"]' <<<"$status")" = True ] ||
+  fail "the paper's run is misclassified: $(json_field '["summary"]["record"]' <<<"$status")"
+ok "paper scenario $run: $(json_field '["summary"]["record"]["outcome"]' <<<"$status")"
 
 answer=$(curl -s -o "$tmp/plot.png" -w '%{http_code} %{content_type}' "$base$run/plots/trajectory.png")
 [ "$answer" = "200 image/png" ] || fail "trajectory.png: $answer"
@@ -66,19 +70,25 @@ ok "trajectory.png: 200 image/png, PNG signature, $(stat -c %s "$tmp/plot.png") 
 podman healthcheck run "$name" >/dev/null || fail "podman healthcheck run"
 ok "podman healthcheck run: healthy"
 
-# A noise study of 2 x 1000 full runs takes far longer than the grace time on 2 cores.
-campaign=$(post_job "$base/v1/campaigns" '{"base": {"scenario": {"noise": {"seed": 1, "variables":
-  [{"variable": "depth", "amplitude_ft": 0.224}]}}}, "noise_study": {"seeds": 1000,
-  "fault_time_s": 250, "cases": ["stern_plane_jam", "none"]}}') || fail "POST /v1/campaigns"
+# A campaign that outlasts the grace time. At the default step a campaign's run takes well under
+# a millisecond here (the paper's 2,201-run sweep ran in 0.23 s), so this one, the same sweep,
+# integrates each run in 625 steps per 0.125 s sample (max_step_s 0.2 ms): 551 such runs at
+# 0.5 ms took 10 s here.
+campaign=$(post_job "$base/v1/campaigns" \
+  '{"base": {"scenario": {"integrator": {"max_step_s": 0.0002}}}, "sweep": {}}') ||
+  fail "POST /v1/campaigns"
 wait_state "$base$campaign" running 30 >/dev/null || fail "the campaign did not start"
 sleep 1
 stored=$(curl -s "$base$run")
 start=$(now_us)
 podman stop -t $((grace_s + 20)) "$name" >/dev/null
-stop_s=$(seconds_between "$start" "$(now_us)")
+elapsed_us=$(($(now_us) - start))
+stop_s=$(seconds_between "$start" "$((start + elapsed_us))")
 code=$(podman inspect --format '{{.State.ExitCode}}' "$name")
 [ "$code" = 0 ] || fail "exit code $code after SIGTERM"
-(($(now_us) - start < (grace_s + 5) * 1000000)) || fail "SIGTERM took $stop_s s (grace ${grace_s} s)"
+# The running jobs get the whole grace time, then are cancelled: not sooner, not much later.
+((elapsed_us >= grace_s * 1000000)) || fail "SIGTERM stopped in $stop_s s, before the grace ${grace_s} s"
+((elapsed_us < (grace_s + 5) * 1000000)) || fail "SIGTERM took $stop_s s (grace ${grace_s} s)"
 ok "SIGTERM during the campaign: stopped in $stop_s s, exit code 0"
 
 podman rm "$name" >/dev/null
@@ -86,5 +96,5 @@ run_container
 wait_ready "$base" 30 >/dev/null || fail "the new container on the same volume is not ready"
 [ "$(curl -s "$base$run")" = "$stored" ] || fail "the run differs after the restart"
 state=$(curl -s "$base$campaign" | json_field '["state"]')
-[[ $state =~ ^(succeeded|cancelled)$ ]] || fail "the campaign is $state after the restart"
+[ "$state" = cancelled ] || fail "the campaign is $state after the restart, not cancelled"
 ok "new container on the same volume: $run byte for byte, $campaign $state"
