@@ -11,13 +11,28 @@ source tests/container/lib.sh
 
 export SUBFDC_PUBLISH_PORT=${SUBFDC_TEST_PORT:-18081}
 base=http://127.0.0.1:$SUBFDC_PUBLISH_PORT
-compose=(podman-compose -p "subfdc-test-$$" -f docker/compose.yaml)
-trap '"${compose[@]}" down -v >/dev/null 2>&1 || true' EXIT
+project=subfdc-test-$$
+compose=(podman-compose -p "$project" -f docker/compose.yaml)
+# podman-compose 1.0.3's down removes the containers and, with -v, the volume, not the network.
+trap '"${compose[@]}" down -v >/dev/null 2>&1 || true; podman network rm -f "${project}_default" >/dev/null 2>&1 || true' EXIT
 
 podman image exists localhost/subfdc:latest || fail "no image: run tests/container/test-image.sh first"
 "${compose[@]}" up -d --no-build >/dev/null 2>&1 || fail "podman-compose up"
 ready=$(wait_ready "$base" 30) || fail "/readyz not 200 within 30 s after up"
 ok "podman-compose up: /readyz 200 after ${ready} s"
+
+# What the compose file sets reaches the container: a read-only root with a writable /tmp and
+# data volume, and the environment (SUBFDC_WORKERS).
+container=$(podman ps -q --filter "label=io.podman.compose.project=$project")
+[ -n "$container" ] || fail "no running container of project $project"
+! podman exec "$container" touch /var/lib/subfdc/probe 2>/dev/null ||
+  fail "the root filesystem is writable (the server user's home, /var/lib/subfdc)"
+podman exec "$container" touch /tmp/probe /var/lib/subfdc/data/probe ||
+  fail "/tmp or the data volume is not writable"
+podman exec "$container" rm /tmp/probe /var/lib/subfdc/data/probe
+workers=$(podman logs "$container" 2>&1 | grep -m1 '"event":"listening"' | json_field '["workers"]')
+[ "$workers" = 2 ] || fail "the server has $workers workers, the compose file sets 2"
+ok "read-only root, writable /tmp and data volume, SUBFDC_WORKERS=2 applied"
 
 run=$(post_job "$base/v1/runs" "$(curl -s "$base/v1/scenarios/paper")") || fail "POST /v1/runs"
 stored=$(wait_state "$base$run" succeeded 60) || fail "the paper's run did not succeed"
