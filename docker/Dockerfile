@@ -40,12 +40,14 @@ RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSUBFDC_WERROR=ON -DC
 
 FROM debian:bookworm-slim AS runtime
 ARG DEBIAN_FRONTEND=noninteractive
-# The shared libraries the binaries link (see `ldd`), from the build packages above.
+# The shared libraries the binaries load (`ldd`), from the build packages above. Of SUNDIALS only
+# CVODE and ARKODE: the serial vector, dense matrix and dense solver sim/ links are not among
+# the binaries' needed libraries, and libsundials-sunlinsol3 would bring PETSc, Open MPI, hypre
+# and MUMPS.
 RUN apt-get update \
  && apt-get install -y -q --no-install-recommends \
       libcpp-httplib0.11 libprometheus-cpp-core1.0 \
-      libsundials-arkode5 libsundials-cvode6 libsundials-nvecserial6 libsundials-sunlinsol3 \
-      libsundials-sunmatrix4 libslicot0 \
+      libsundials-arkode5 libsundials-cvode6 libslicot0 \
       libosmesa6 libfreetype6 libpng16-16 fonts-dejavu-core libsqlite3-0 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --create-home --home-dir /var/lib/subfdc subfdc \

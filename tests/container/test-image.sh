@@ -1,20 +1,22 @@
 #!/usr/bin/env bash
 # Builds docker/Dockerfile with podman (docker format, so HEALTHCHECK is kept) and checks the
-# image running: /readyz, the paper's scenario run, a plot, the server's user, the healthcheck,
-# SIGTERM while a campaign runs (stopped after the grace time, exit 0), and a new container on
-# the same volume that finds the finished run again, byte for byte, and the campaign cancelled.
+# image running: /readyz, the paper's scenario run, runs with SUNDIALS's integrators, a plot,
+# the server's user, the healthcheck, SIGTERM while a campaign runs (stopped after the grace
+# time, exit 0), and a new container on the same volume that finds the finished run again, byte
+# for byte, and the campaign cancelled.
 # One "ok:" line per check; the first failed check ends the script with status 1.
 # docs/container.md has a measured run.
 # Usage: tests/container/test-image.sh [--no-build]   (root; scripts/install-deps.sh --container)
 #   SUBFDC_CTEST_ARGS   the build stage's ctest arguments (unset: the Dockerfile's smoke test,
 #                       the contract tests; "-R ." every test); when set, every target is built
 #   SUBFDC_TEST_PORT    loopback port the container is published on (18080)
+#   SUBFDC_TEST_IMAGE   the image checked (localhost/subfdc:latest; what the build tags)
 #   SUBFDC_BUILD_LOG    where the build's output goes (a temporary file, shown on failure)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source tests/container/lib.sh
 
-image=localhost/subfdc:latest
+image=${SUBFDC_TEST_IMAGE:-localhost/subfdc:latest}
 port=${SUBFDC_TEST_PORT:-18080}
 base=http://127.0.0.1:$port
 name=subfdc-test-$$
@@ -60,6 +62,15 @@ status=$(wait_state "$base$run" succeeded 60) || fail "the paper's run did not s
 [ "$(json_field '["summary"]["record"]["correct"]' <<<"$status")" = True ] ||
   fail "the paper's run is misclassified: $(json_field '["summary"]["record"]' <<<"$status")"
 ok "paper scenario $run: $(json_field '["summary"]["record"]["outcome"]' <<<"$status")"
+
+# The SUNDIALS integrators (CVODE: adams, bdf; ARKODE: rk23, rk45) with the runtime stage's
+# libraries.
+for method in adams bdf rk23 rk45; do
+  other=$(post_job "$base/v1/runs" "{\"scenario\": {\"integrator\": {\"method\": \"$method\"}}}") ||
+    fail "POST /v1/runs with the $method integrator"
+  wait_state "$base$other" succeeded 120 >/dev/null || fail "the run with the $method integrator did not succeed"
+done
+ok "runs with the adams, bdf, rk23 and rk45 integrators succeeded"
 
 answer=$(curl -s -o "$tmp/plot.png" -w '%{http_code} %{content_type}' "$base$run/plots/trajectory.png")
 [ "$answer" = "200 image/png" ] || fail "trajectory.png: $answer"
