@@ -104,6 +104,19 @@ class SameFilesAsOneProcess(unittest.TestCase):
         self.assertEqual(without_wall_time(stdout), without_wall_time(ref_stdout))
         self.assertIn("runs 2", stdout)
 
+    def test_a_sweep_with_recovery(self):
+        # Every run flown to the end with its recovery section: the records' recovery columns
+        # and the recovery summary travel from every rank unchanged.
+        args = ["sweep", "--first-s", "100", "--last-s", "160", "--step-s", "20", "--duration-s",
+                "400", "--recovery", "--recovery-speed-kn", "6"]
+        ref_records, _, ref_stdout = self.outputs("recovery", "one", [SUBFDC, *args])
+        records, _, stdout = self.outputs("recovery", "n2", mpirun(2, *args, "--threads", "1"))
+        self.assertTrue(filecmp.cmp(records, ref_records, shallow=False))
+        self.assertEqual(without_wall_time(stdout), without_wall_time(ref_stdout))
+        self.assertIn("recovery: 4 runs, 4 switched", stdout)
+        with open(records) as f:
+            self.assertIn(",peak_depth_excursion_ft,", f.readline())
+
 
 class CalibratedVerdictsAsOneProcess(unittest.TestCase):
     def test_noise_study_with_a_calibration(self):
