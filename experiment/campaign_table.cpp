@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string_view>
 
 #include "experiment/csv_text.h"
 
@@ -11,6 +12,20 @@ namespace {
 
 constexpr double kFeetPerMeter = 1.0 / sim::kFeetToMeters;
 constexpr double kDegreesPerRadian = 1.0 / sim::kDegToRad;
+// The recovery columns of the records, in order; a run without a recovery section leaves each
+// of them empty.
+constexpr const char* kRecoveryHeader =
+    ",switch_t_s,controller,frozen_angle_deg,speed_kn_after,peak_depth_excursion_ft,"
+    "depth_excursion_before_switch_ft,peak_pitch_deg,peak_roll_deg,peak_heading_error_deg,"
+    "heading_error_before_switch_deg,final_depth_error_ft,final_heading_error_deg,"
+    "return_within_band_s";
+constexpr std::size_t CountCommas(std::string_view text) {
+  std::size_t n = 0;
+  for (const char c : text) n += c == ',';
+  return n;
+}
+constexpr std::size_t kRecoveryColumns = CountCommas(kRecoveryHeader);
+static_assert(kRecoveryColumns == 13);
 
 std::string Number(const std::optional<double>& value, double scale = 1.0) {
   return value ? FormatNumber(*value * scale) : std::string();
@@ -34,7 +49,7 @@ void WriteSpread(std::ostream& out, const char* what, const Spread& s, double sc
 
 void WriteRecoveryColumns(std::ostream& out, const std::optional<RecoveryOutcome>& recovery) {
   if (!recovery) {
-    out << std::string(12, ',');
+    out << std::string(kRecoveryColumns, ',');
     return;
   }
   const RecoveryOutcome& r = *recovery;
@@ -60,10 +75,7 @@ void WriteCampaignRecordsCsv(std::ostream& out, const std::vector<CampaignRun>& 
   out << "index,fault_kind,fault_time_s,n_var,n_obsv,alpha,noise_seed,detection_time_s,"
          "detected_class,reported_detection_time_s,delay_s,outcome,error";
   if (recovery) {
-    out << ",switch_t_s,controller,frozen_angle_deg,speed_kn_after,peak_depth_excursion_ft,"
-           "depth_excursion_before_switch_ft,peak_pitch_deg,peak_roll_deg,"
-           "peak_heading_error_deg,heading_error_before_switch_deg,final_depth_error_ft,"
-           "final_heading_error_deg,return_within_band_s";
+    out << kRecoveryHeader;
   }
   out << '\n';
   for (const auto& run : runs) {

@@ -27,7 +27,10 @@ after(async () => {
 /// Probes /healthz every 20 ms until `stop()`; resolves to the latencies in ms.
 /// The tests require 90 % of the probes under 100 ms and print the worst: on a shared two-core CI
 /// machine a compiler next door can stall any process for longer (tests/load asserts the max).
-function probeHealth() {
+// Probes /healthz every 20 ms until stopped, and at least `minimum` times, so that the share of
+// slow probes assertFast judges is taken over enough of them (one slow probe of two is noise on
+// a busy 2-core machine; a held slot shows as many).
+function probeHealth(minimum = 20) {
   let running = true;
   const latencies = [];
   const done = (async () => {
@@ -41,7 +44,13 @@ function probeHealth() {
     }
     return latencies;
   })();
-  return { stop: () => { running = false; return done; } };
+  return {
+    stop: async () => {
+      while (latencies.length < minimum) await sleep(20);
+      running = false;
+      return done;
+    },
+  };
 }
 
 function assertFast(latencies) {

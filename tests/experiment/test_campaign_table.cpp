@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "experiment/campaign_table.h"
 
@@ -45,6 +47,32 @@ TEST(CampaignTable, RecordsCsvHasOneLinePerRun) {
             std::string::npos)
       << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
+}
+
+TEST(CampaignTable, EveryLineOfARecoveryCampaignHasEveryColumn) {
+  CampaignRun flown;
+  flown.fault_kind = sim::FaultKind::kSternPlaneJam;
+  flown.fault_time_s = 250;
+  flown.record = detect::MakeRunRecord(250.0, "stern_plane_jam", 251.0, "stern_plane_jam", 1000.0);
+  flown.recovery.emplace();
+  flown.recovery->switch_t_s = 251.0;
+  flown.recovery->controller = "stern_plane_jam";
+  CampaignRun failed = flown;
+  failed.index = 1;
+  failed.error = "integration failed";
+  CampaignRun without = flown;  // A run of the campaign that has no section.
+  without.index = 2;
+  without.recovery.reset();
+  std::ostringstream out;
+  WriteCampaignRecordsCsv(out, {flown, failed, without});
+  std::istringstream lines(out.str());
+  std::vector<long> commas;
+  for (std::string line; std::getline(lines, line);) {
+    commas.push_back(std::count(line.begin(), line.end(), ','));
+  }
+  ASSERT_EQ(commas.size(), 4u);
+  EXPECT_EQ(commas[0], 12 + 13);  // 13 columns of the record, 13 of the recovery section.
+  for (const long c : commas) EXPECT_EQ(c, commas[0]);
 }
 
 }  // namespace
