@@ -5,9 +5,13 @@ find_program(SUBFDC_NODE node)
 if(SUBFDC_NODE)
   add_test(NAME contract_tests COMMAND ${SUBFDC_NODE} --test
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  # Alone, as connections_slow_clients is: faults.test.js asks /healthz to answer within 100 ms
+  # while slow clients hold connections, which measures the server only when no neighbour (the
+  # browser test's Chromium, mpirun's ranks) takes both cores; beside them 3 of 27 probes of a
+  # CI run took over 100 ms.
   set_tests_properties(contract_tests PROPERTIES
     ENVIRONMENT "SUBFDC_SERVER_BIN=$<TARGET_FILE:subfdc-server>"
-    TIMEOUT 300)
+    TIMEOUT 300 RUN_SERIAL TRUE)
 else()
   message(WARNING "node not found: the API contract tests are not registered")
 endif()
