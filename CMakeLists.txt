@@ -51,6 +51,7 @@ if(NOT MPI_CXX_FOUND)
 endif()
 
 add_subdirectory(rng)
+add_subdirectory(validation)
 add_subdirectory(sim)
 add_subdirectory(detect)
 add_subdirectory(render)

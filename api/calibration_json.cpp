@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "api/field_reader.h"
+#include "api/field_routes.h"
 #include "api/results_json.h"
 #include "api/run_request_json.h"
 #include "api/units.h"
@@ -36,27 +37,6 @@ constexpr sim::FaultKind kKinds[] = {sim::FaultKind::kSternPlaneJam, sim::FaultK
 
 std::string_view WhiteningName(detect::WhiteningForm form) {
   return form == detect::WhiteningForm::kStatic ? "static" : "innovation";
-}
-
-// The pointer of the field a domain message names: "CalibrationSettings.methods[1].name is
-// empty" -> "/calibration/methods/1/name" (prefix "CalibrationSettings", base "/calibration").
-std::string DomainPointer(const std::string& message, const std::string& prefix,
-                          const std::string& base) {
-  if (message.rfind(prefix + ".", 0) != 0) return base;
-  std::string path = message.substr(prefix.size() + 1);
-  path = path.substr(0, path.find_first_of(" :="));
-  std::string out = base;
-  std::string token;
-  for (const char c : path) {
-    if (c == '.' || c == '[' || c == ']') {
-      if (!token.empty()) out = AppendPointer(out, token);
-      token.clear();
-    } else {
-      token += c;
-    }
-  }
-  if (!token.empty()) out = AppendPointer(out, token);
-  return out;
 }
 
 // A run request with only its scenario: the scenario reader and the domain's scenario rules,
@@ -174,14 +154,14 @@ void ReadSettings(FieldReader r, experiment::CalibrationSettings* s) {
   g.Number("max_wait_s", kOne, kWaitS, &s->signature.max_wait_s);
 }
 
-// Runs Validate (which throws std::invalid_argument naming the field) into a problem.
+// Runs Validate (which throws FieldError naming the field) into a problem under `base`.
 template <typename T>
-void ValidateInto(const T& settings, const std::string& prefix, const std::string& base,
+void ValidateInto(const T& settings, const std::vector<FieldRoute>& routes, const std::string& base,
                   std::vector<FieldProblem>* problems) {
   try {
     settings.Validate();
-  } catch (const std::invalid_argument& e) {
-    problems->push_back({DomainPointer(e.what(), prefix, base), nullptr, e.what()});
+  } catch (const FieldError& e) {
+    problems->push_back(ProblemOf(e, routes, base));
   }
 }
 
@@ -387,7 +367,7 @@ CalibrationRequest ParseCalibrationRequest(const json& doc, std::size_t max_runs
   }
   out.scenario = ReadScenarioOf(doc, "", &problems);
   if (problems.empty()) {
-    ValidateInto(out.settings, "CalibrationSettings", "/calibration", &problems);
+    ValidateInto(out.settings, CalibrationSettingsRoutes(), "/calibration", &problems);
   }
   const std::size_t runs = static_cast<std::size_t>(out.settings.model_runs) +
                            static_cast<std::size_t>(out.settings.threshold_runs);
@@ -514,7 +494,7 @@ experiment::Calibration ModelToCalibration(const json& model) {
   }
   if (!problems.empty()) throw RequestError(std::move(problems));
   c.scenario = ReadScenarioOf(model, "", &problems);
-  ValidateInto(c.settings, "CalibrationSettings", "/settings", &problems);
+  ValidateInto(c.settings, CalibrationSettingsRoutes(), "/settings", &problems);
   if (problems.empty() && ScenarioHash(c.scenario) != hash) {
     problems.push_back(
         {"/scenario_hash", hash,
@@ -643,7 +623,7 @@ EvaluationRequest ParseEvaluationRequest(const json& doc, bool need_id, std::siz
     r.Number("undetectable_window_s", kOne, kWindowS, &s.undetectable_window_s);
   }
   if (problems.empty()) {
-    ValidateInto(out.settings, "EvaluationSettings", "/evaluation", &problems);
+    ValidateInto(out.settings, EvaluationSettingsRoutes(), "/evaluation", &problems);
   }
   const std::size_t runs =
       static_cast<std::size_t>(out.settings.seeds) +

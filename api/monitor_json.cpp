@@ -5,6 +5,7 @@
 
 #include "api/calibration_json.h"
 #include "api/field_reader.h"
+#include "api/field_routes.h"
 #include "api/results_json.h"
 #include "api/run_request_json.h"
 #include "api/units.h"
@@ -161,13 +162,8 @@ MonitorRequest ParseMonitorRequest(const json& doc) {
   if (problems.empty()) {
     try {
       request.config.Validate(static_cast<int>(request.columns.size()));
-    } catch (const std::invalid_argument& e) {
-      const std::string message = e.what();
-      std::string at = DomainMessagePointer(message);
-      // The run-request mapping points into /detector already; groups use "columns" here.
-      const auto v = at.find("/variables");
-      if (v != std::string::npos) at.replace(v, 10, "/columns");
-      problems.push_back({at.empty() ? "/detector" : at, nullptr, message});
+    } catch (const FieldError& e) {
+      problems.push_back(ProblemOf(e.Within({"detector"}), RunRequestRoutes(), ""));
     }
   }
   if (problems.empty() && request.real.rows() < request.config.n_obsv) {

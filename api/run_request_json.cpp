@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "api/field_reader.h"
+#include "api/field_routes.h"
 #include "api/units.h"
 
 namespace subfdc::api {
@@ -282,62 +283,6 @@ void ReadDetector(FieldReader r, experiment::DetectorSettings* d) {
   ReadMeasurement(resolution, kStdFloorBounds, &d->resolution);
 }
 
-struct DomainField {
-  const char* message_prefix;
-  const char* pointer;
-};
-
-// Domain messages start with the field they are about (see sim::Scenario::Validate,
-// sim::ReferenceManeuver::Validate, detect::DetectorConfig::Validate).
-constexpr DomainField kDomainFields[] = {
-    {"vehicle.length_m", "/scenario/vehicle/length_m"},
-    {"vehicle.limits.rudder", "/scenario/vehicle/limits/rudder_deg"},
-    {"vehicle.limits.stern_plane", "/scenario/vehicle/limits/stern_plane_deg"},
-    {"vehicle.limits.bow_plane", "/scenario/vehicle/limits/bow_plane_deg"},
-    {"vehicle.actuator.time_constant_s", "/scenario/vehicle/actuator/time_constant_s"},
-    {"vehicle.actuator.rate_limit_rad_s", "/scenario/vehicle/actuator/rate_limit_deg_s"},
-    {"vehicle.buoyancy.k1_per_m", "/scenario/vehicle/buoyancy/k1_per_m"},
-    {"vehicle.buoyancy.k2_per_m2", "/scenario/vehicle/buoyancy/k2_per_m2"},
-    {"vehicle.buoyancy.k3_per_m3", "/scenario/vehicle/buoyancy/k3_per_m3"},
-    {"maneuver.duration_s", "/scenario/maneuver/duration_s"},
-    {"maneuver.depth.initial_m", "/scenario/maneuver/depth/initial_ft"},
-    {"maneuver.depth.final_m", "/scenario/maneuver/depth/final_ft"},
-    {"maneuver speed", "/scenario/maneuver/speed_kn"},
-    {"maneuver duration", "/scenario/maneuver/duration_s"},
-    {"depth reference", "/scenario/maneuver/depth"},
-    {"heading reference", "/scenario/maneuver/heading"},
-    {"autopilot max error", "/scenario/autopilot/max_error"},
-    {"autopilot max deflection", "/scenario/autopilot/max_deflection"},
-    {"sample_time_s", "/scenario/maneuver/sample_time_s"},
-    {"noise", "/scenario/noise/variables"},
-    {"model_mismatch.coefficient_fraction", "/scenario/model_mismatch/coefficient_fraction"},
-    {"model_mismatch.weight_offset_fraction", "/scenario/model_mismatch/weight_offset_fraction"},
-    {"recovery.delay_s", "/scenario/recovery/delay_s"},
-    {"recovery.speed_after_m_s", "/scenario/recovery/speed_kn_after"},
-    {"recovery.ramp_m_s2", "/scenario/recovery/ramp_kn_per_s"},
-    {"DetectorConfig.n_obsv", "/detector/n_obsv"},
-    {"DetectorConfig.alpha", "/detector/alpha"},
-    {"DetectorConfig.components.n_var", "/detector/n_var"},
-    {"DetectorConfig.components.num_matrices", "/detector/parallel_analysis/matrices"},
-    {"DetectorConfig.std_floor", "/detector/std_floor"},
-    {"DetectorConfig.resolution", "/detector/resolution"},
-};
-
-// "faults[3].time_s" -> ("3", "time_s"); "groups[1].columns" -> ("1", "columns").
-bool SplitIndexed(const std::string& message, const std::string& prefix, std::string* index,
-                  std::string* field) {
-  if (message.rfind(prefix + "[", 0) != 0) return false;
-  const auto close = message.find(']', prefix.size());
-  if (close == std::string::npos) return false;
-  *index = message.substr(prefix.size() + 1, close - prefix.size() - 1);
-  field->clear();
-  if (close + 1 < message.size() && message[close + 1] == '.') {
-    const auto end = message.find_first_of(" :", close + 2);
-    *field = message.substr(close + 2, end == std::string::npos ? end : end - close - 2);
-  }
-  return true;
-}
-
 }  // namespace
 
 const std::vector<std::string_view>& FaultKindNames() {
@@ -354,35 +299,17 @@ const std::vector<std::string_view>& MeasuredVariableKeys() {
   return keys;
 }
 
-std::string DomainMessagePointer(const std::string& message) {
-  std::string index, field;
-  if (SplitIndexed(message, "faults", &index, &field)) {
-    if (field == "angle_rad") field = "angle_deg";
-    return "/scenario/faults/" + index + (field.empty() ? "" : "/" + field);
-  }
-  if (SplitIndexed(message, "DetectorConfig.groups", &index, &field)) {
-    if (field == "columns") field = "variables";
-    return "/detector/groups/" + index + (field.empty() ? "" : "/" + field);
-  }
-  for (const auto& f : kDomainFields) {
-    if (message.rfind(f.message_prefix, 0) == 0) return f.pointer;
-  }
-  if (message.rfind("faults", 0) == 0) return "/scenario/faults";
-  if (message.rfind("DetectorConfig.groups", 0) == 0) return "/detector/groups";
-  if (message.rfind("DetectorConfig", 0) == 0) return "/detector";
-  return "";
-}
-
 bool ValidateDomain(const experiment::RunRequest& request, const std::string& pointer,
                     std::vector<FieldProblem>* problems) {
   try {
     request.Validate();
     return true;
+  } catch (const FieldError& e) {
+    problems->push_back(ProblemOf(e, RunRequestRoutes(), pointer));
+    return false;
   } catch (const std::invalid_argument& e) {
-    const std::string message = e.what();
-    std::string at = DomainMessagePointer(message);
-    if (at.empty()) at = message.rfind("DetectorConfig", 0) == 0 ? "/detector" : "/scenario";
-    problems->push_back({pointer + at, nullptr, message});
+    // Validate names its field by FieldError; anything else still reaches the client, at the root.
+    problems->push_back({pointer, nullptr, e.what()});
     return false;
   }
 }

@@ -32,15 +32,10 @@ experiment::RunRequest ParseRunRequest(const nlohmann::json& doc);
 experiment::RunRequest ParseRunRequest(const nlohmann::json& doc, const std::string& pointer,
                                        std::vector<FieldProblem>* problems);
 
-/// Runs RunRequest::Validate and, if it throws std::invalid_argument, appends one problem at the
-/// pointer (under `pointer`) of the field its message names. Returns whether it passed.
+/// Runs RunRequest::Validate and, if it throws FieldError, appends one problem at the pointer
+/// (under `pointer`) of the field it names (RunRequestRoutes). Returns whether it passed.
 bool ValidateDomain(const experiment::RunRequest& request, const std::string& pointer,
                     std::vector<FieldProblem>* problems);
-
-/// The pointer (relative to a run request document) of the field a domain message names, e.g.
-/// "vehicle.length_m = 0.5: must lie in ..." -> "/scenario/vehicle/length_m" and
-/// "DetectorConfig.groups[1].columns = ..." -> "/detector/groups/1/variables". "" when unknown.
-std::string DomainMessagePointer(const std::string& message);
 
 class FieldReader;
 /// The detector's retained components: "n_var" (`n_var` when absent, 1 to `max_n_var`) or

@@ -51,8 +51,10 @@ struct DetectorConfig {
   /// consecutive and do not overlap; a trailing partial block is never evaluated.
   int first_block_start = 0;
 
-  /// Checks every rule against a measurement matrix of `n_columns` columns; throws
-  /// std::invalid_argument naming the field, its value and the rule broken.
+  /// Checks every rule against a measurement matrix of `n_columns` columns; throws FieldError
+  /// (validation/field_error.h) naming the field, its value and the rule broken, with the path of
+  /// the field in this struct ({"groups", 1, "columns"}, {"components", "n_var"}; {} for
+  /// n_columns itself).
   void Validate(int n_columns) const;
 
   /// std_floor, or zeros of size n_columns when it is empty.

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "validation/field_error.h"
+
 namespace subfdc::detect {
 
 namespace {
@@ -20,14 +22,14 @@ void RunEffectModel::Validate() const {
   if (segment_samples < 1 || channels < 1 || j < 1 || mean.cols() != m || scale.rows() != j ||
       scale.cols() != m || directions.rows() != j * m || directions.cols() != r || r < 1 ||
       leftover.size() != j * m) {
-    throw std::invalid_argument("RunEffectModel: sizes disagree (segments " + std::to_string(j) +
-                                ", channels " + std::to_string(channels) + ", modes " +
-                                std::to_string(r) + ")");
+    throw FieldError({}, "RunEffectModel: sizes disagree (segments " + std::to_string(j) +
+                             ", channels " + std::to_string(channels) + ", modes " +
+                             std::to_string(r) + ")");
   }
   if (!(variances.array() > 0.0).all() || !(leftover.array() > 0.0).all() ||
       !(scale.array() > 0.0).all() || !directions.allFinite() || !mean.allFinite()) {
-    throw std::invalid_argument(
-        "RunEffectModel: every variance and scale must be > 0 and every value finite");
+    throw FieldError({},
+                     "RunEffectModel: every variance and scale must be > 0 and every value finite");
   }
 }
 

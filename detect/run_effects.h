@@ -47,7 +47,8 @@ struct RunEffectModel {
   int segments() const { return static_cast<int>(mean.rows()); }
   int modes() const { return static_cast<int>(variances.size()); }
 
-  /// Throws std::invalid_argument when the sizes disagree or a variance is not > 0.
+  /// Throws FieldError (path {}: the model as a whole) when the sizes disagree or a variance is
+  /// not > 0.
   void Validate() const;
 };
 

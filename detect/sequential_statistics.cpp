@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "validation/field_error.h"
+
 namespace subfdc::detect {
 
 std::string_view ChartKindName(ChartKind kind) {
@@ -22,24 +24,24 @@ void ChartSettings::Validate() const {
   switch (kind) {
     case ChartKind::kMewma:
       if (!(lambda > 0.0 && lambda <= 1.0)) {
-        throw std::invalid_argument("ChartSettings.lambda = " + std::to_string(lambda) +
-                                    ": must lie in (0, 1]");
+        throw FieldError({"lambda"}, "ChartSettings.lambda = " + std::to_string(lambda) +
+                                         ": must lie in (0, 1]");
       }
       return;
     case ChartKind::kMcusum:
       if (!(reference >= 0.0) || !std::isfinite(reference)) {
-        throw std::invalid_argument("ChartSettings.reference = " + std::to_string(reference) +
-                                    ": must be finite and >= 0");
+        throw FieldError({"reference"}, "ChartSettings.reference = " + std::to_string(reference) +
+                                            ": must be finite and >= 0");
       }
       return;
     case ChartKind::kWindowT2:
       if (window < 1) {
-        throw std::invalid_argument("ChartSettings.window = " + std::to_string(window) +
-                                    ": must be >= 1");
+        throw FieldError({"window"},
+                         "ChartSettings.window = " + std::to_string(window) + ": must be >= 1");
       }
       return;
   }
-  throw std::invalid_argument("ChartSettings.kind is not a chart kind");
+  throw FieldError({"kind"}, "ChartSettings.kind is not a chart kind");
 }
 
 SequentialChart::SequentialChart(ChartSettings settings, int channels) : settings_(settings) {

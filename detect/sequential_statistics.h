@@ -27,7 +27,8 @@ struct ChartSettings {
   /// Sliding-window T² length in samples, >= 1.
   int window = 16;
 
-  /// Throws std::invalid_argument naming the field, its value and the rule.
+  /// Throws FieldError (validation/field_error.h) naming the field ({"lambda"}, {"reference"},
+  /// {"window"} or {"kind"}), its value and the rule.
   void Validate() const;
 };
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "validation/field_error.h"
+
 namespace subfdc::experiment {
 
 detect::DetectorConfig DetectorSettings::ToDetectorConfig() const {
@@ -21,7 +23,17 @@ detect::DetectorConfig DetectorSettings::ToDetectorConfig() const {
 }
 
 void DetectorSettings::Validate() const {
-  ToDetectorConfig().Validate(sim::kMeasuredVariableCount);
+  try {
+    ToDetectorConfig().Validate(sim::kMeasuredVariableCount);
+  } catch (const FieldError& e) {
+    // The config's groups list column indices; these groups hold the variables they index.
+    const auto& steps = e.path().steps();
+    if (steps.size() == 3 && steps[0] == FieldPath::Step("groups") &&
+        steps[2] == FieldPath::Step("columns")) {
+      throw FieldError({"groups", std::get<std::size_t>(steps[1]), "variables"}, e.what());
+    }
+    throw;
+  }
 }
 
 DetectorSettings PaperDetectorSettings() {

@@ -32,7 +32,8 @@ struct DetectorSettings {
 
   /// The column-index form the detector takes; columns are Index(MeasuredVariable).
   detect::DetectorConfig ToDetectorConfig() const;
-  /// Throws std::invalid_argument naming the field and the rule (detect's rules included).
+  /// Throws FieldError naming the field and the rule (detect's rules included), with the field's
+  /// path in this struct (DetectorConfig's paths, a group's "columns" being its "variables").
   void Validate() const;
   bool operator==(const DetectorSettings&) const = default;
 };

@@ -10,6 +10,7 @@
 #include "experiment/command_following_twin.h"
 #include "experiment/parallel_for.h"
 #include "experiment/real_vehicle.h"
+#include "validation/field_error.h"
 
 namespace subfdc::experiment {
 
@@ -44,88 +45,98 @@ std::vector<ResidualMethod> DefaultResidualMethods() {
 
 void SignatureSettings::Validate() const {
   if (!(step_s > 0.0) || !std::isfinite(step_s)) {
-    throw std::invalid_argument("SignatureSettings.step_s = " + std::to_string(step_s) +
-                                ": must be finite and > 0");
+    throw FieldError({"step_s"}, "SignatureSettings.step_s = " + std::to_string(step_s) +
+                                     ": must be finite and > 0");
   }
   if (!(search_s >= 0.0 && search_s <= 600.0)) {
-    throw std::invalid_argument("SignatureSettings.search_s = " + std::to_string(search_s) +
-                                ": must lie in [0, 600]");
+    throw FieldError({"search_s"}, "SignatureSettings.search_s = " + std::to_string(search_s) +
+                                       ": must lie in [0, 600]");
   }
   if (search_s / step_s > 1000.0) {
-    throw std::invalid_argument("SignatureSettings: search_s / step_s = " +
-                                std::to_string(search_s / step_s) + ": at most 1000 jam times");
+    throw FieldError({"search_s"},
+                     "SignatureSettings: search_s / step_s = " + std::to_string(search_s / step_s) +
+                         ": at most 1000 jam times");
   }
   if (!(decision_margin >= 0.0 && decision_margin <= 1000.0)) {
-    throw std::invalid_argument("SignatureSettings.decision_margin = " +
-                                std::to_string(decision_margin) + ": must lie in [0, 1000]");
+    throw FieldError({"decision_margin"},
+                     "SignatureSettings.decision_margin = " + std::to_string(decision_margin) +
+                         ": must lie in [0, 1000]");
   }
   if (!(max_wait_s >= 0.0 && max_wait_s <= 600.0)) {
-    throw std::invalid_argument("SignatureSettings.max_wait_s = " + std::to_string(max_wait_s) +
-                                ": must lie in [0, 600]");
+    throw FieldError({"max_wait_s"}, "SignatureSettings.max_wait_s = " +
+                                         std::to_string(max_wait_s) + ": must lie in [0, 600]");
   }
   if (!(angle_step_rad > 0.0 && angle_step_rad < 0.1)) {
-    throw std::invalid_argument("SignatureSettings.angle_step_rad = " +
-                                std::to_string(angle_step_rad) + ": must lie in (0, 0.1)");
+    throw FieldError({"angle_step_rad"},
+                     "SignatureSettings.angle_step_rad = " + std::to_string(angle_step_rad) +
+                         ": must lie in (0, 0.1)");
   }
 }
 
 void CalibrationSettings::Validate() const {
   if (channels.empty() || channels.size() > static_cast<std::size_t>(sim::kMeasuredVariableCount)) {
-    throw std::invalid_argument("CalibrationSettings.channels has " +
-                                std::to_string(channels.size()) + " entries: must be 1 to 8");
+    throw FieldError({"channels"}, "CalibrationSettings.channels has " +
+                                       std::to_string(channels.size()) +
+                                       " entries: must be 1 to 8");
   }
   for (std::size_t i = 0; i < channels.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (channels[i] == channels[j]) {
-        throw std::invalid_argument("CalibrationSettings.channels[" + std::to_string(i) +
-                                    "] repeats a channel: each may appear once");
+        throw FieldError({"channels", i}, "CalibrationSettings.channels[" + std::to_string(i) +
+                                              "] repeats a channel: each may appear once");
       }
     }
   }
   if (segment_samples < 1 || segment_samples > 10000) {
-    throw std::invalid_argument("CalibrationSettings.segment_samples = " +
-                                std::to_string(segment_samples) + ": must lie in [1, 10000]");
+    throw FieldError({"segment_samples"},
+                     "CalibrationSettings.segment_samples = " + std::to_string(segment_samples) +
+                         ": must lie in [1, 10000]");
   }
   if (model_runs < 10 || threshold_runs < 10 ||
       static_cast<std::size_t>(model_runs) + static_cast<std::size_t>(threshold_runs) >
           kMaxCalibrationRuns) {
-    throw std::invalid_argument("CalibrationSettings.model_runs = " + std::to_string(model_runs) +
-                                ", threshold_runs = " + std::to_string(threshold_runs) +
-                                ": each must be >= 10 and together at most " +
-                                std::to_string(kMaxCalibrationRuns));
+    throw FieldError({threshold_runs < 10 && model_runs >= 10 ? "threshold_runs" : "model_runs"},
+                     "CalibrationSettings.model_runs = " + std::to_string(model_runs) +
+                         ", threshold_runs = " + std::to_string(threshold_runs) +
+                         ": each must be >= 10 and together at most " +
+                         std::to_string(kMaxCalibrationRuns));
   }
   if (!(false_alarm_per_run > 0.0 && false_alarm_per_run < 1.0)) {
-    throw std::invalid_argument("CalibrationSettings.false_alarm_per_run = " +
-                                std::to_string(false_alarm_per_run) + ": must lie in (0, 1)");
+    throw FieldError({"false_alarm_per_run"}, "CalibrationSettings.false_alarm_per_run = " +
+                                                  std::to_string(false_alarm_per_run) +
+                                                  ": must lie in (0, 1)");
   }
   if (methods.empty() || methods.size() > kMaxMethods) {
-    throw std::invalid_argument("CalibrationSettings.methods has " +
-                                std::to_string(methods.size()) + " entries: must be 1 to " +
-                                std::to_string(kMaxMethods));
+    throw FieldError({"methods"}, "CalibrationSettings.methods has " +
+                                      std::to_string(methods.size()) + " entries: must be 1 to " +
+                                      std::to_string(kMaxMethods));
   }
   for (std::size_t i = 0; i < methods.size(); ++i) {
     if (methods[i].name.empty()) {
-      throw std::invalid_argument("CalibrationSettings.methods[" + std::to_string(i) +
-                                  "].name is empty");
+      throw FieldError({"methods", i, "name"},
+                       "CalibrationSettings.methods[" + std::to_string(i) + "].name is empty");
     }
     for (std::size_t j = 0; j < i; ++j) {
       if (methods[i].name == methods[j].name) {
-        throw std::invalid_argument("CalibrationSettings.methods[" + std::to_string(i) +
-                                    "].name = " + methods[i].name + ": names must be unique");
+        throw FieldError({"methods", i, "name"},
+                         "CalibrationSettings.methods[" + std::to_string(i) +
+                             "].name = " + methods[i].name + ": names must be unique");
       }
     }
-    methods[i].chart.Validate();
+    ValidateWithin({"methods", i, "chart"}, [&] { methods[i].chart.Validate(); });
     if (methods[i].remove_run_effects &&
         methods[i].whitening != detect::WhiteningForm::kInnovation) {
-      throw std::invalid_argument("CalibrationSettings.methods[" + std::to_string(i) +
-                                  "].remove_run_effects = true: needs the innovation whitening");
+      throw FieldError({"methods", i, "remove_run_effects"},
+                       "CalibrationSettings.methods[" + std::to_string(i) +
+                           "].remove_run_effects = true: needs the innovation whitening");
     }
   }
   if (run_effect_modes < 1 || run_effect_modes > 64) {
-    throw std::invalid_argument("CalibrationSettings.run_effect_modes = " +
-                                std::to_string(run_effect_modes) + ": must lie in [1, 64]");
+    throw FieldError({"run_effect_modes"},
+                     "CalibrationSettings.run_effect_modes = " + std::to_string(run_effect_modes) +
+                         ": must lie in [1, 64]");
   }
-  signature.Validate();
+  ValidateWithin({"signature"}, [&] { signature.Validate(); });
 }
 
 bool CalibrationSettings::RemovesRunEffects(ResidualSource source) const {

@@ -85,6 +85,7 @@ struct SignatureSettings {
   double angle_step_rad = 0.25 * 3.14159265358979323846 / 180.0;  ///< Finite-difference step.
   double decision_margin = 9.21;                                  ///< ln(1e4).
   double max_wait_s = 30.0;
+  /// Throws FieldError naming the field (path {"step_s"}, ...), its value and the rule.
   void Validate() const;
 };
 
@@ -105,7 +106,8 @@ struct CalibrationSettings {
   std::vector<ResidualMethod> methods = DefaultResidualMethods();
   SignatureSettings signature;
 
-  /// Throws std::invalid_argument naming the field, its value and the rule.
+  /// Throws FieldError naming the field, its value and the rule; the path is the field's in this
+  /// struct ({"methods", 1, "chart", "lambda"}, {"signature", "step_s"}).
   void Validate() const;
   /// Whether a method removes the run effects of `source`.
   bool RemovesRunEffects(ResidualSource source) const;

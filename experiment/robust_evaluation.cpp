@@ -13,37 +13,41 @@
 #include "experiment/parallel_for.h"
 #include "experiment/real_vehicle.h"
 #include "experiment/spread.h"
+#include "validation/field_error.h"
 
 namespace subfdc::experiment {
 
 void EvaluationSettings::Validate() const {
   if (seeds < 1 || static_cast<std::size_t>(seeds) * (kinds.size() + 1) > kMaxCalibrationRuns) {
-    throw std::invalid_argument("EvaluationSettings.seeds = " + std::to_string(seeds) +
-                                ": must be >= 1 with seeds x (kinds + 1) at most " +
-                                std::to_string(kMaxCalibrationRuns) + " runs");
+    throw FieldError({"seeds"}, "EvaluationSettings.seeds = " + std::to_string(seeds) +
+                                    ": must be >= 1 with seeds x (kinds + 1) at most " +
+                                    std::to_string(kMaxCalibrationRuns) + " runs");
   }
   if (FaultSeeds() < 0 || FaultSeeds() > seeds) {
-    throw std::invalid_argument("EvaluationSettings.fault_seeds = " + std::to_string(FaultSeeds()) +
-                                ": must lie in [0, seeds = " + std::to_string(seeds) + "]");
+    throw FieldError({"fault_seeds"},
+                     "EvaluationSettings.fault_seeds = " + std::to_string(FaultSeeds()) +
+                         ": must lie in [0, seeds = " + std::to_string(seeds) + "]");
   }
   for (std::size_t i = 0; i < kinds.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (kinds[i] == kinds[j]) {
-        throw std::invalid_argument("EvaluationSettings.kinds[" + std::to_string(i) +
-                                    "] repeats a kind: each may appear once");
+        throw FieldError({"kinds", i}, "EvaluationSettings.kinds[" + std::to_string(i) +
+                                           "] repeats a kind: each may appear once");
       }
     }
   }
   if (!(first_fault_s >= 0.0 && first_fault_s <= last_fault_s && std::isfinite(last_fault_s))) {
-    throw std::invalid_argument(
+    throw FieldError(
+        {first_fault_s >= 0.0 && std::isfinite(first_fault_s) ? "last_fault_s" : "first_fault_s"},
         "EvaluationSettings: first_fault_s = " + std::to_string(first_fault_s) +
-        ", last_fault_s = " + std::to_string(last_fault_s) + ": need 0 <= first <= last");
+            ", last_fault_s = " + std::to_string(last_fault_s) + ": need 0 <= first <= last");
   }
   if (!(undetectable_window_s >= 0.0 && undetectable_window_s <= 1000.0)) {
-    throw std::invalid_argument("EvaluationSettings.undetectable_window_s = " +
-                                std::to_string(undetectable_window_s) + ": must lie in [0, 1000]");
+    throw FieldError({"undetectable_window_s"}, "EvaluationSettings.undetectable_window_s = " +
+                                                    std::to_string(undetectable_window_s) +
+                                                    ": must lie in [0, 1000]");
   }
-  paper.Validate();
+  ValidateWithin({"paper"}, [&] { paper.Validate(); });
 }
 
 DelaySummary SummarizeDelays(std::vector<double> delays_s) {

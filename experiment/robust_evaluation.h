@@ -46,7 +46,8 @@ struct EvaluationSettings {
   /// The paper's block detector, judged beside the residual methods (name "paper").
   DetectorSettings paper = PaperDetectorSettings();
 
-  /// Throws std::invalid_argument naming the field, its value and the rule.
+  /// Throws FieldError naming the field, its value and the rule; the path is the field's in this
+  /// struct ({"kinds", 2}, {"paper", "n_obsv"}).
   void Validate() const;
 };
 

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 
+#include "validation/field_error.h"
+
 namespace subfdc::experiment {
 
 void RunRequest::Validate() const {
-  scenario.Validate();
-  detector.Validate();
+  ValidateWithin({"scenario"}, [&] { scenario.Validate(); });
+  ValidateWithin({"detector"}, [&] { detector.Validate(); });
 }
 
 RunRequest PaperRunRequest() {

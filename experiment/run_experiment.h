@@ -20,7 +20,8 @@ struct RunRequest {
   sim::Scenario scenario;
   DetectorSettings detector;
 
-  /// Scenario rules, then detector rules; std::invalid_argument names the field.
+  /// Scenario rules, then detector rules: FieldError with the path under {"scenario"} or
+  /// {"detector"}.
   void Validate() const;
   bool operator==(const RunRequest&) const = default;
 };

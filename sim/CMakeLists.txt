@@ -11,7 +11,7 @@ configure_file(npsauv2_vehicle_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/npsauv2_v
 add_library(subfdc_sim STATIC ${SIM_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/npsauv2_vehicle_text.cpp)
 target_include_directories(subfdc_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(subfdc_sim
-  PUBLIC Eigen3::Eigen subfdc_rng
+  PUBLIC Eigen3::Eigen subfdc_rng subfdc_validation
   PRIVATE Boost::headers SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared ${SLICOT_LIBRARY} subfdc_warnings)
 # Its CVODE handles are members of Impl typed in an anonymous namespace; GCC's -Wsubobject-linkage

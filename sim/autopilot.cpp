@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sim/linearization.h"
+#include "validation/field_error.h"
 
 namespace subfdc::sim {
 
@@ -20,16 +21,17 @@ double WrapAngle(double a) {
 void AutopilotWeights::Validate() const {
   for (int i = 0; i < kMeasuredVariableCount; ++i) {
     if (!(max_error(i) > 0.0) || !std::isfinite(max_error(i))) {
-      throw std::invalid_argument(
-          "autopilot max error of " + std::string(kMeasuredVariableKeys[i]) + " is " +
-          std::to_string(max_error(i)) + ": it must be finite and positive");
+      throw FieldError({"max_error", static_cast<std::size_t>(i)},
+                       "autopilot max error of " + std::string(kMeasuredVariableKeys[i]) + " is " +
+                           std::to_string(max_error(i)) + ": it must be finite and positive");
     }
   }
   for (int s = 0; s < kSurfaceCount; ++s) {
     if (!(max_deflection_rad[s] > 0.0) || !std::isfinite(max_deflection_rad[s])) {
-      throw std::invalid_argument("autopilot max deflection " + std::to_string(s) + " is " +
-                                  std::to_string(max_deflection_rad[s]) +
-                                  ": it must be finite and positive");
+      throw FieldError({"max_deflection_rad", static_cast<std::size_t>(s)},
+                       "autopilot max deflection " + std::to_string(s) + " is " +
+                           std::to_string(max_deflection_rad[s]) +
+                           ": it must be finite and positive");
     }
   }
 }

@@ -25,7 +25,8 @@ struct AutopilotWeights {
   Measurement max_error;             ///< Per measured variable, SI (m, rad, m/s, rad/s).
   SurfaceAngles max_deflection_rad;  ///< Per surface.
 
-  /// Throws std::invalid_argument naming the entry that is not finite and positive.
+  /// Throws FieldError naming the entry that is not finite and positive: path {"max_error", i}
+  /// (i a MeasuredVariable index) or {"max_deflection_rad", s} (s a Surface index).
   void Validate() const;
   bool operator==(const AutopilotWeights&) const = default;
 };

@@ -5,15 +5,19 @@
 #include <stdexcept>
 #include <string>
 
+#include "validation/field_error.h"
+
 namespace subfdc::sim {
 
 namespace {
 
-void RequireNonNegative(double value, const char* what, int variable) {
+// `spec` is the index of the NoiseSpec in the list given, `field` its member.
+void RequireNonNegative(double value, const char* what, const char* field, std::size_t spec,
+                        int variable) {
   if (!(value >= 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument("noise " + std::string(what) + " on " +
-                                std::string(kMeasuredVariableKeys[variable]) + " is " +
-                                std::to_string(value) + ": it must be finite and >= 0");
+    throw FieldError({spec, field}, "noise " + std::string(what) + " on " +
+                                        std::string(kMeasuredVariableKeys[variable]) + " is " +
+                                        std::to_string(value) + ": it must be finite and >= 0");
   }
 }
 
@@ -22,17 +26,19 @@ void RequireNonNegative(double value, const char* what, int variable) {
 MeasurementNoise::MeasurementNoise(std::vector<NoiseSpec> specs, std::uint64_t seed)
     : specs_(std::move(specs)), stream_(seed) {
   std::array<bool, kMeasuredVariableCount> seen{};
-  for (const auto& spec : specs_) {
+  for (std::size_t k = 0; k < specs_.size(); ++k) {
+    const NoiseSpec& spec = specs_[k];
     const int i = Index(spec.variable);
     if (i < 0 || i >= kMeasuredVariableCount) {
-      throw std::invalid_argument("noise variable index " + std::to_string(i) + " is out of range");
+      throw FieldError({k, "variable"},
+                       "noise variable index " + std::to_string(i) + " is out of range");
     }
-    RequireNonNegative(spec.amplitude, "amplitude", i);
-    RequireNonNegative(spec.quantization, "quantization", i);
-    RequireNonNegative(spec.bias_bound, "bias", i);
+    RequireNonNegative(spec.amplitude, "amplitude", "amplitude", k, i);
+    RequireNonNegative(spec.quantization, "quantization", "quantization", k, i);
+    RequireNonNegative(spec.bias_bound, "bias", "bias_bound", k, i);
     if (seen[i]) {
-      throw std::invalid_argument("noise on " + std::string(kMeasuredVariableKeys[i]) +
-                                  " is given more than once");
+      throw FieldError({k, "variable"}, "noise on " + std::string(kMeasuredVariableKeys[i]) +
+                                            " is given more than once");
     }
     seen[i] = true;
   }

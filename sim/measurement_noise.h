@@ -44,8 +44,8 @@ class MeasurementNoise {
  public:
   /// Draws the run's biases from DeriveSeed(seed, kSensorBiasStreamTag): the k-th uniform of that
   /// stream gives variable k's bias, whether or not the other variables have specs. Throws
-  /// std::invalid_argument for a negative or non-finite amplitude, quantization or bias bound, or
-  /// a repeated variable.
+  /// FieldError (path {k, member}, k the spec's index in `specs`) for a negative or non-finite
+  /// amplitude, quantization or bias bound, or a repeated variable.
   MeasurementNoise(std::vector<NoiseSpec> specs, std::uint64_t seed);
 
   bool empty() const { return specs_.empty(); }

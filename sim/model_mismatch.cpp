@@ -5,26 +5,26 @@
 #include <string>
 
 #include "rng/xoshiro256.h"
+#include "validation/field_error.h"
 
 namespace subfdc::sim {
 
 namespace {
 
-void RequireWithin(const char* field, double value, double lo, double hi) {
+void RequireWithin(const char* member, double value, double lo, double hi) {
   if (!std::isfinite(value) || value < lo || value > hi) {
-    throw std::invalid_argument(std::string(field) + " = " + std::to_string(value) +
-                                ": must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                "]");
+    throw FieldError({member}, "model_mismatch." + std::string(member) + " = " +
+                                   std::to_string(value) + ": must lie in [" + std::to_string(lo) +
+                                   ", " + std::to_string(hi) + "]");
   }
 }
 
 }  // namespace
 
 void ModelMismatch::Validate() const {
-  RequireWithin("model_mismatch.coefficient_fraction", coefficient_fraction, 0.0,
-                kMaxCoefficientFraction);
-  RequireWithin("model_mismatch.weight_offset_fraction", weight_offset_fraction,
-                -kMaxWeightOffsetFraction, kMaxWeightOffsetFraction);
+  RequireWithin("coefficient_fraction", coefficient_fraction, 0.0, kMaxCoefficientFraction);
+  RequireWithin("weight_offset_fraction", weight_offset_fraction, -kMaxWeightOffsetFraction,
+                kMaxWeightOffsetFraction);
 }
 
 std::uint64_t ModelMismatchSeed(const ModelMismatch& mismatch, std::uint64_t noise_seed) {

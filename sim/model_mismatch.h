@@ -28,8 +28,8 @@ struct ModelMismatch {
   std::optional<std::uint64_t> seed;
 
   bool active() const { return coefficient_fraction != 0.0 || weight_offset_fraction != 0.0; }
-  /// Throws std::invalid_argument naming the field (model_mismatch.coefficient_fraction, ...),
-  /// its value and the rule.
+  /// Throws FieldError naming the field (model_mismatch.coefficient_fraction, ...), its value and
+  /// the rule; the path is {"coefficient_fraction"} or {"weight_offset_fraction"}.
   void Validate() const;
   bool operator==(const ModelMismatch&) const = default;
 };

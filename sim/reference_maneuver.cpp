@@ -5,24 +5,24 @@
 #include <string>
 
 #include "sim/environment.h"
+#include "validation/field_error.h"
 
 namespace subfdc::sim {
 
 namespace {
 
-void RequireWindow(const RateTransition& b, const char* name) {
+void RequireWindow(const RateTransition& b, const char* name, const char* field) {
   if (!std::isfinite(b.initial) || !std::isfinite(b.change) || !std::isfinite(b.start_s) ||
       !std::isfinite(b.end_s)) {
-    throw std::invalid_argument(std::string(name) + ": every value must be finite");
+    throw FieldError({field}, std::string(name) + ": every value must be finite");
   }
   if (!(b.start_s >= 0.0) || !(b.end_s > b.start_s)) {
-    throw std::invalid_argument(std::string(name) + ": window [" + std::to_string(b.start_s) +
-                                ", " + std::to_string(b.end_s) +
-                                "] s must have 0 <= start_s < end_s");
+    throw FieldError({field}, std::string(name) + ": window [" + std::to_string(b.start_s) + ", " +
+                                  std::to_string(b.end_s) + "] s must have 0 <= start_s < end_s");
   }
   if (b.shape == RateShape::kTrapezoid && !(b.ramp_fraction > 0.0 && b.ramp_fraction <= 0.5)) {
-    throw std::invalid_argument(std::string(name) + ": ramp_fraction " +
-                                std::to_string(b.ramp_fraction) + " must lie in (0, 0.5]");
+    throw FieldError({field}, std::string(name) + ": ramp_fraction " +
+                                  std::to_string(b.ramp_fraction) + " must lie in (0, 0.5]");
   }
 }
 
@@ -85,21 +85,21 @@ double RateTransition::PeakRate() const {
 
 void ReferenceManeuver::Validate() const {
   if (!(speed_m_s > 0.0) || !std::isfinite(speed_m_s)) {
-    throw std::invalid_argument("maneuver speed is " + std::to_string(speed_m_s) +
-                                " m/s: it must be finite and positive");
+    throw FieldError({"speed_m_s"}, "maneuver speed is " + std::to_string(speed_m_s) +
+                                        " m/s: it must be finite and positive");
   }
   if (!(duration_s > 0.0) || !std::isfinite(duration_s)) {
-    throw std::invalid_argument("maneuver duration is " + std::to_string(duration_s) +
-                                " s: it must be finite and positive");
+    throw FieldError({"duration_s"}, "maneuver duration is " + std::to_string(duration_s) +
+                                         " s: it must be finite and positive");
   }
-  RequireWindow(depth_m, "depth reference");
-  RequireWindow(heading_rad, "heading reference");
+  RequireWindow(depth_m, "depth reference", "depth_m");
+  RequireWindow(heading_rad, "heading reference", "heading_rad");
   const double peak_dive_rate = depth_m.PeakRate();
   if (!(peak_dive_rate < 0.5 * speed_m_s)) {
-    throw std::invalid_argument("depth reference: peak dive rate " +
-                                std::to_string(peak_dive_rate) +
-                                " m/s must stay below half the speed (" +
-                                std::to_string(0.5 * speed_m_s) + " m/s, a 30 deg pitch)");
+    throw FieldError({"depth_m"}, "depth reference: peak dive rate " +
+                                      std::to_string(peak_dive_rate) +
+                                      " m/s must stay below half the speed (" +
+                                      std::to_string(0.5 * speed_m_s) + " m/s, a 30 deg pitch)");
   }
 }
 

@@ -51,7 +51,8 @@ struct ReferenceManeuver {
   RateTransition heading_rad;  ///< Yaw; positive change turns to starboard.
   double duration_s = 0.0;
 
-  /// Throws std::invalid_argument naming the field and the rule it breaks.
+  /// Throws FieldError naming the field and the rule it breaks; its path is {"speed_m_s"},
+  /// {"duration_s"}, {"depth_m"} or {"heading_rad"}.
   void Validate() const;
   /// Reference values of the eight measured variables at t_s.
   Measurement At(double t_s) const;

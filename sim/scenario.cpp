@@ -4,19 +4,21 @@
 #include <stdexcept>
 #include <string>
 
+#include "validation/field_error.h"
+
 namespace subfdc::sim {
 
 namespace {
 
-[[noreturn]] void Reject(const std::string& field, double value, const std::string& rule) {
-  throw std::invalid_argument(field + " = " + std::to_string(value) + ": " + rule);
+[[noreturn]] void Reject(const FieldPath& field, double value, const std::string& rule) {
+  throw FieldError(field, field.Text() + " = " + std::to_string(value) + ": " + rule);
 }
 
-void RequireFinite(const std::string& field, double value) {
+void RequireFinite(const FieldPath& field, double value) {
   if (!std::isfinite(value)) Reject(field, value, "must be a finite number");
 }
 
-void RequireRange(const std::string& field, double value, double lo, double hi) {
+void RequireRange(const FieldPath& field, double value, double lo, double hi) {
   RequireFinite(field, value);
   if (value < lo || value > hi) {
     Reject(field, value, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
@@ -34,53 +36,55 @@ BuoyancyErrorModel Scenario::BuoyancyError() const {
 }
 
 void Scenario::Validate() const {
-  RequireRange("vehicle.length_m", vehicle_length_m, kMinLengthM, kMaxLengthM);
+  RequireRange({"vehicle", "length_m"}, vehicle_length_m, kMinLengthM, kMaxLengthM);
   static const char* kSurfaceNames[] = {"rudder", "stern_plane", "bow_plane"};
   for (int s = 0; s < kSurfaceCount; ++s) {
-    RequireRange(std::string("vehicle.limits.") + kSurfaceNames[s],
-                 surface_limits.max_deflection_rad[s], 1e-3, kPi / 2.0);
+    RequireRange({"vehicle", "limits", kSurfaceNames[s]}, surface_limits.max_deflection_rad[s],
+                 1e-3, kPi / 2.0);
   }
-  RequireRange("vehicle.actuator.time_constant_s", actuator_dynamics.time_constant_s, 0.0, 10.0);
-  RequireRange("vehicle.actuator.rate_limit_rad_s", actuator_dynamics.rate_limit_rad_s, 0.0, 100.0);
-  RequireRange("vehicle.buoyancy.k1_per_m", buoyancy_k1_per_m, -1e-2, 1e-2);
-  RequireRange("vehicle.buoyancy.k2_per_m2", buoyancy_k2_per_m2, -1e-4, 1e-4);
-  RequireRange("vehicle.buoyancy.k3_per_m3", buoyancy_k3_per_m3, -1e-6, 1e-6);
-  RequireRange("maneuver.duration_s", maneuver.duration_s, sample_time_s, kMaxDurationS);
-  RequireRange("maneuver.depth.initial_m", maneuver.depth_m.initial, 0.0, 1000.0);
-  RequireRange("maneuver.depth.final_m", maneuver.depth_m.initial + maneuver.depth_m.change, 0.0,
-               1000.0);
-  maneuver.Validate();
-  autopilot.Validate();
-  RequireRange("sample_time_s", sample_time_s, kMinSampleTimeS, kMaxSampleTimeS);
+  RequireRange({"vehicle", "actuator", "time_constant_s"}, actuator_dynamics.time_constant_s, 0.0,
+               10.0);
+  RequireRange({"vehicle", "actuator", "rate_limit_rad_s"}, actuator_dynamics.rate_limit_rad_s, 0.0,
+               100.0);
+  RequireRange({"vehicle", "buoyancy", "k1_per_m"}, buoyancy_k1_per_m, -1e-2, 1e-2);
+  RequireRange({"vehicle", "buoyancy", "k2_per_m2"}, buoyancy_k2_per_m2, -1e-4, 1e-4);
+  RequireRange({"vehicle", "buoyancy", "k3_per_m3"}, buoyancy_k3_per_m3, -1e-6, 1e-6);
+  RequireRange({"maneuver", "duration_s"}, maneuver.duration_s, sample_time_s, kMaxDurationS);
+  RequireRange({"maneuver", "depth", "initial_m"}, maneuver.depth_m.initial, 0.0, 1000.0);
+  RequireRange({"maneuver", "depth", "final_m"}, maneuver.depth_m.initial + maneuver.depth_m.change,
+               0.0, 1000.0);
+  ValidateWithin({"maneuver"}, [&] { maneuver.Validate(); });
+  ValidateWithin({"autopilot"}, [&] { autopilot.Validate(); });
+  RequireRange({"sample_time_s"}, sample_time_s, kMinSampleTimeS, kMaxSampleTimeS);
   if (faults.size() > kMaxFaults) {
-    Reject("faults", static_cast<double>(faults.size()),
+    Reject({"faults"}, static_cast<double>(faults.size()),
            "at most " + std::to_string(kMaxFaults) + " faults");
   }
   for (std::size_t i = 0; i < faults.size(); ++i) {
     const auto& f = faults[i];
-    const std::string at = "faults[" + std::to_string(i) + "]";
-    RequireRange(at + ".time_s", f.time_s, 0.0, maneuver.duration_s);
+    const FieldPath at{"faults", i};
+    RequireRange(at / FieldPath{"time_s"}, f.time_s, 0.0, maneuver.duration_s);
     if (f.angle_rad) {
       const double limit = surface_limits.max_deflection_rad[Index(JammedSurface(f.kind))];
-      RequireRange(at + ".angle_rad", *f.angle_rad, -limit, limit);
+      RequireRange(at / FieldPath{"angle_rad"}, *f.angle_rad, -limit, limit);
     }
     for (std::size_t j = 0; j < i; ++j) {
       if (JammedSurface(faults[j].kind) == JammedSurface(f.kind)) {
-        Reject(at + ".kind", static_cast<double>(i), "the same surface is jammed twice");
+        Reject(at / FieldPath{"kind"}, static_cast<double>(i), "the same surface is jammed twice");
       }
     }
   }
   // MeasurementNoise checks amplitudes and repeats; construct one to apply those rules here.
-  MeasurementNoise(noise, noise_seed);
-  model_mismatch.Validate();
-  RequireRange("recovery.delay_s", recovery.delay_s, 0.0, kMaxDurationS);
+  ValidateWithin({"noise"}, [&] { MeasurementNoise(noise, noise_seed); });
+  ValidateWithin({"model_mismatch"}, [&] { model_mismatch.Validate(); });
+  RequireRange({"recovery", "delay_s"}, recovery.delay_s, 0.0, kMaxDurationS);
   if (recovery.speed_after_m_s) {
-    RequireRange("recovery.speed_after_m_s", *recovery.speed_after_m_s, kMinRecoverySpeedMS,
+    RequireRange({"recovery", "speed_after_m_s"}, *recovery.speed_after_m_s, kMinRecoverySpeedMS,
                  kMaxRecoverySpeedMS);
   }
-  RequireFinite("recovery.ramp_m_s2", recovery.ramp_m_s2);
+  RequireFinite({"recovery", "ramp_m_s2"}, recovery.ramp_m_s2);
   if (!(recovery.ramp_m_s2 > 0.0) || recovery.ramp_m_s2 > kMaxRecoveryRampMS2) {
-    Reject("recovery.ramp_m_s2", recovery.ramp_m_s2,
+    Reject({"recovery", "ramp_m_s2"}, recovery.ramp_m_s2,
            "must lie in (0, " + std::to_string(kMaxRecoveryRampMS2) + "]");
   }
 }

@@ -70,7 +70,8 @@ struct Scenario {
   /// Number of samples, t = 0, dt, ..., duration (the last one included).
   std::size_t SampleCount() const;
   BuoyancyErrorModel BuoyancyError() const;
-  /// Throws std::invalid_argument with a message naming the field, its value and the rule.
+  /// Throws FieldError (validation/field_error.h) naming the field, its value and the rule, with
+  /// the field's path in this struct ({"faults", 3, "time_s"}, {"maneuver", "speed_m_s"}).
   void Validate() const;
   /// Every field equal (doubles exactly, so one ulp differs): what changes a run is compared.
   bool operator==(const Scenario&) const = default;

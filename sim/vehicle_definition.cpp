@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "validation/field_error.h"
+
 namespace subfdc::sim {
 
 // The text of sim/data/npsauv2.vehicle, compiled in by CMake (npsauv2_vehicle_text.cpp.in).
@@ -103,8 +105,8 @@ double ParseFiniteNumber(std::string_view text, std::string_view source, int lin
 
 void RequirePositive(double value, const char* field) {
   if (!(value > 0.0) || !std::isfinite(value)) {
-    throw std::invalid_argument(std::string("vehicle field '") + field + "' is " +
-                                std::to_string(value) + ": it must be finite and positive");
+    throw FieldError({field}, std::string("vehicle field '") + field + "' is " +
+                                  std::to_string(value) + ": it must be finite and positive");
   }
 }
 
@@ -117,12 +119,13 @@ std::span<const HydrodynamicDerivativeField> HydrodynamicDerivativeFields() {
 void VehicleDefinition::Validate() const {
   for (const auto& f : kBodyFields) {
     if (!std::isfinite(this->*f.field)) {
-      throw std::invalid_argument(std::string("vehicle field '") + f.key + "' is not finite");
+      throw FieldError({f.key}, std::string("vehicle field '") + f.key + "' is not finite");
     }
   }
   for (const auto& f : kHydroFields) {
     if (!std::isfinite(hydro.*f.field)) {
-      throw std::invalid_argument(std::string("vehicle derivative '") + f.key + "' is not finite");
+      throw FieldError({"hydro", f.key},
+                       std::string("vehicle derivative '") + f.key + "' is not finite");
     }
   }
   RequirePositive(length_m, "length_m");
@@ -132,8 +135,9 @@ void VehicleDefinition::Validate() const {
   RequirePositive(i_y_kgm2, "i_y_kgm2");
   RequirePositive(i_z_kgm2, "i_z_kgm2");
   if (strip_count < 1 || strip_count > 1000) {
-    throw std::invalid_argument("vehicle field 'strip_count' is " + std::to_string(strip_count) +
-                                ": it must be between 1 and 1000");
+    throw FieldError({"strip_count"}, "vehicle field 'strip_count' is " +
+                                          std::to_string(strip_count) +
+                                          ": it must be between 1 and 1000");
   }
 }
 

@@ -60,7 +60,8 @@ struct VehicleDefinition {
   double prop_thrust_coefficient;        ///< Ct = coefficient * L^2 * |eta| eta / 2.
   HydrodynamicDerivatives hydro;
 
-  /// Throws std::invalid_argument naming the first field that breaks an invariant.
+  /// Throws FieldError naming the first field that breaks an invariant (path {"length_m"},
+  /// {"hydro", "x_uu"}: the key of the vehicle file).
   void Validate() const;
 };
 

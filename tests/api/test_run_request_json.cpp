@@ -349,17 +349,6 @@ TEST(RunRequestJson, ProblemKeepsTheValueAndTheRule) {
   EXPECT_NE(problems[0].rule.find("[1, 200]"), std::string::npos) << problems[0].rule;
 }
 
-TEST(RunRequestJson, DomainMessagesMapToPointers) {
-  EXPECT_EQ(DomainMessagePointer("vehicle.length_m = 0.5: must lie in [1, 200]"),
-            "/scenario/vehicle/length_m");
-  EXPECT_EQ(DomainMessagePointer("faults[3].angle_rad = 1: ..."), "/scenario/faults/3/angle_deg");
-  EXPECT_EQ(DomainMessagePointer("DetectorConfig.groups[1].columns = 9: ..."),
-            "/detector/groups/1/variables");
-  EXPECT_EQ(DomainMessagePointer("DetectorConfig.components.num_matrices = 0: must be >= 1"),
-            "/detector/parallel_analysis/matrices");
-  EXPECT_EQ(DomainMessagePointer("something else"), "");
-}
-
 TEST(ProblemJson, IsAnRfc9457Document) {
   const json p =
       ProblemJson(422, "Unprocessable", "bad", {{"/a~1b", 3, "must be < 2"}}, "/v1/runs");
