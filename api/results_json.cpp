@@ -1,8 +1,10 @@
 #include "api/results_json.h"
 
 #include <cmath>
+#include <sstream>
 
 #include "api/units.h"
+#include "experiment/sample_table.h"
 
 namespace subfdc::api {
 
@@ -22,42 +24,11 @@ json StringOrNull(const std::string& s) {
   return s.empty() ? json(nullptr) : json(s);
 }
 
-constexpr const char* kSurfaceNames[] = {"rudder", "stern_plane", "bow_plane"};
-
 json DelayToJson(const detect::DelayStatistics& d) {
   return {{"count", d.count},
           {"mean_s", Finite(d.mean_s)},
           {"median_s", Finite(d.median_s)},
           {"max_s", Finite(d.max_s)}};
-}
-
-void AppendMeasurementColumns(const std::string& prefix, std::vector<std::string>* columns) {
-  for (int v = 0; v < sim::kMeasuredVariableCount; ++v) {
-    columns->push_back(prefix + std::string(sim::kMeasuredVariableKeys[v]) + "_" +
-                       MeasuredVariableUnit(v).suffix);
-  }
-}
-
-void AppendMeasurement(const sim::Measurement& m, std::vector<double>* row) {
-  for (int v = 0; v < sim::kMeasuredVariableCount; ++v) {
-    row->push_back(m(v) / MeasuredVariableUnit(v).factor);
-  }
-}
-
-void AppendVehicleColumns(const std::string& who, std::vector<std::string>* columns) {
-  AppendMeasurementColumns(who + "_", columns);
-  for (const char* s : kSurfaceNames) columns->push_back(who + "_" + s + "_deg");
-  for (const char* s : kSurfaceNames) columns->push_back(who + "_" + s + "_command_deg");
-  columns->push_back(who + "_x_ft");
-  columns->push_back(who + "_y_ft");
-}
-
-void AppendVehicle(const sim::VehicleSample& v, std::vector<double>* row) {
-  AppendMeasurement(v.measured, row);
-  for (const double a : v.applied_rad) row->push_back(a / kDeg);
-  for (const double a : v.commanded_rad) row->push_back(a / kDeg);
-  row->push_back(v.eta(0) / kFt);
-  row->push_back(v.eta(1) / kFt);
 }
 
 }  // namespace
@@ -206,51 +177,20 @@ json CampaignSummaryToJson(const detect::CampaignSummary& s) {
             {"detected", DelayToJson(s.detected_delay)}}}};
 }
 
-const std::vector<std::string>& SampleColumns() {
-  static const std::vector<std::string> columns = [] {
-    std::vector<std::string> c = {"t_s"};
-    AppendMeasurementColumns("reference_", &c);
-    AppendVehicleColumns("basis", &c);
-    AppendVehicleColumns("real", &c);
-    return c;
-  }();
-  return columns;
-}
-
-std::vector<double> SampleRow(const sim::Sample& sample) {
-  std::vector<double> row;
-  row.reserve(SampleColumns().size());
-  row.push_back(sample.t_s);
-  AppendMeasurement(sample.reference, &row);
-  AppendVehicle(sample.basis, &row);
-  AppendVehicle(sample.real, &row);
-  return row;
-}
-
 json SamplesToJson(const std::vector<sim::Sample>& samples) {
   json rows = json::array();
   for (const auto& s : samples) {
     json row = json::array();
-    for (const double v : SampleRow(s)) row.push_back(Finite(v));
+    for (const double v : experiment::SampleRow(s)) row.push_back(Finite(v));
     rows.push_back(std::move(row));
   }
-  return {{"columns", SampleColumns()}, {"rows", std::move(rows)}};
+  return {{"columns", experiment::SampleColumns()}, {"rows", std::move(rows)}};
 }
 
 std::string SamplesToCsv(const std::vector<sim::Sample>& samples) {
-  std::string out;
-  const auto& columns = SampleColumns();
-  for (std::size_t i = 0; i < columns.size(); ++i) out += (i ? "," : "") + columns[i];
-  out += "\n";
-  for (const auto& s : samples) {
-    const auto row = SampleRow(s);
-    for (std::size_t i = 0; i < row.size(); ++i) {
-      if (i) out += ',';
-      out += FormatNumber(row[i]);
-    }
-    out += '\n';
-  }
-  return out;
+  std::ostringstream out;
+  experiment::WriteSamplesCsv(out, samples);
+  return out.str();
 }
 
 }  // namespace subfdc::api

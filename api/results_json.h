@@ -55,14 +55,10 @@ nlohmann::json RunSummaryToJson(const experiment::RunResult& result,
 /// {count, mean_s, median_s, max_s}}}.
 nlohmann::json CampaignSummaryToJson(const detect::CampaignSummary& summary);
 
-/// Names of the sample columns, each with its unit: t_s, reference_depth_ft, ...,
-/// basis_depth_ft, ..., basis_rudder_deg, ..., basis_x_ft, ..., real_...
-const std::vector<std::string>& SampleColumns();
-/// One row of SampleColumns() for a sample, in wire units.
-std::vector<double> SampleRow(const sim::Sample& sample);
-/// {columns: [...], rows: [[...], ...]}.
+/// {columns: [...], rows: [[...], ...]}: experiment::SampleColumns() and a SampleRow per sample,
+/// non-finite numbers as null.
 nlohmann::json SamplesToJson(const std::vector<sim::Sample>& samples);
-/// A header line and one line per sample; numbers in shortest round-trip form.
+/// experiment::WriteSamplesCsv's table, as the command-line tool writes it to a file.
 std::string SamplesToCsv(const std::vector<sim::Sample>& samples);
 
 /// The project's one CSV number and field format (experiment/csv_text.h).

@@ -10,9 +10,13 @@
 #include <optional>
 #include <stdexcept>
 
+#include "api/monitor_json.h"
+#include "api/results_json.h"
 #include "cli/arguments.h"
 #include "cli/csv_table.h"
 #include "detect/block_detector.h"
+#include "experiment/csv_text.h"
+#include "experiment/sample_table.h"
 
 namespace subfdc::cli {
 namespace {
@@ -131,16 +135,6 @@ Options ParseOptions(const std::vector<std::string>& args) {
   return o;
 }
 
-std::string Num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
-}
-
-std::string Opt(const std::optional<double>& x) {
-  return x ? Num(*x) : "";
-}
-
 // Per-column values given by name, zero for the columns not named.
 Eigen::VectorXd PerColumn(const std::string& flag,
                           const std::vector<std::pair<std::string, double>>& given,
@@ -149,21 +143,15 @@ Eigen::VectorXd PerColumn(const std::string& flag,
   for (const auto& [column, value] : given) {
     const auto it = index.find(column);
     if (it == index.end()) {
-      throw UsageError(flag + " " + column + "=" + Num(value) + ": column is not in any --group");
+      throw UsageError(flag + " " + column + "=" + experiment::FormatNumber(value) +
+                       ": column is not in any --group");
     }
     v(it->second) = value;
   }
   return v;
 }
 
-struct Prepared {
-  Eigen::MatrixXd basis, data;
-  Eigen::VectorXd t_s;
-  std::vector<std::string> columns;  // Names of the matrix columns.
-  detect::DetectorConfig config;
-};
-
-Prepared Prepare(const Options& o) {
+api::MonitorRequest Prepare(const Options& o) {
   const CsvTable basis = ReadCsvFile(o.basis_path);
   const CsvTable data = ReadCsvFile(o.data_path);
   if (basis.rows.size() != data.rows.size()) {
@@ -171,7 +159,7 @@ Prepared Prepare(const Options& o) {
                      std::to_string(data.rows.size()) +
                      "; rows are paired by position and must match in number");
   }
-  Prepared p;
+  api::MonitorRequest p;
   std::map<std::string, int> index;
   for (const GroupSpec& g : o.groups) {
     detect::VariableGroup group{g.name, g.fault_class, {}};
@@ -185,12 +173,12 @@ Prepared Prepare(const Options& o) {
   const auto n = static_cast<Eigen::Index>(basis.rows.size());
   const auto k = static_cast<Eigen::Index>(p.columns.size());
   p.basis.resize(n, k);
-  p.data.resize(n, k);
+  p.real.resize(n, k);
   for (Eigen::Index j = 0; j < k; ++j) {
     const int bj = basis.ColumnIndex(p.columns[j]), dj = data.ColumnIndex(p.columns[j]);
     for (Eigen::Index i = 0; i < n; ++i) {
       p.basis(i, j) = basis.rows[i][bj];
-      p.data(i, j) = data.rows[i][dj];
+      p.real(i, j) = data.rows[i][dj];
     }
   }
   p.t_s.resize(n);
@@ -216,110 +204,21 @@ Prepared Prepare(const Options& o) {
   return p;
 }
 
-void WriteBlocksCsv(const detect::DetectionRun& run, const detect::DetectorConfig& c,
-                    std::ostream& out) {
-  out << "block,first_row,last_row,t_start_s,t_end_s";
-  for (const auto& g : c.groups) {
-    out << ',' << g.name << "_status," << g.name << "_n_var," << g.name << "_t2_sum," << g.name
-        << "_threshold," << g.name << "_exceeded";
-  }
-  out << ",decision,fault_class\n";
-  for (const auto& b : run.blocks) {
-    out << b.index << ',' << b.first_sample << ',' << b.last_sample << ',' << Num(b.t_start_s)
-        << ',' << Num(b.t_end_s);
-    for (const auto& g : b.groups) {
-      out << ',' << detect::ToString(g.status) << ',' << g.n_var << ',' << Opt(g.t2_sum) << ','
-          << Opt(g.threshold) << ',' << (g.exceeded ? 1 : 0);
-    }
-    out << ',' << detect::ToString(b.decision.kind) << ',' << b.decision.fault_class << '\n';
-  }
-}
-
-void WriteRowsCsv(const detect::DetectionRun& run, const Prepared& p, std::ostream& out) {
+void WriteRowsCsv(const detect::DetectionRun& run, const api::MonitorRequest& p,
+                  std::ostream& out) {
   out << "row,t_s,block";
   for (const auto& g : p.config.groups) out << ',' << g.name << "_t2";
   out << '\n';
   for (const auto& b : run.blocks) {
     for (long r = b.first_sample; r <= b.last_sample; ++r) {
-      out << r << ',' << Num(p.t_s(r)) << ',' << b.index;
+      out << r << ',' << experiment::FormatNumber(p.t_s(r)) << ',' << b.index;
       for (const auto& g : b.groups) {
         out << ',';
-        if (g.row_t2.size()) out << Num(g.row_t2(r - b.first_sample));
+        if (g.row_t2.size()) out << experiment::FormatNumber(g.row_t2(r - b.first_sample));
       }
       out << '\n';
     }
   }
-}
-
-nlohmann::ordered_json ToJson(const detect::DetectionRun& run, const Prepared& p) {
-  using json = nlohmann::ordered_json;
-  const auto& c = p.config;
-  json groups = json::array();
-  for (const auto& g : c.groups) {
-    json cols = json::array();
-    for (int j : g.columns) cols.push_back(p.columns[j]);
-    groups.push_back({{"name", g.name}, {"fault_class", g.fault_class}, {"columns", cols}});
-  }
-  json components;
-  if (const auto* f = std::get_if<detect::FixedComponents>(&c.components)) {
-    components = {{"mode", "fixed"}, {"n_var", f->n_var}};
-  } else {
-    const auto& pa = std::get<detect::ParallelAnalysis>(c.components);
-    components = {
-        {"mode", "parallel_analysis"}, {"num_matrices", pa.num_matrices}, {"seed", pa.seed}};
-  }
-  json floors = json::object();
-  json resolution = json::object();
-  for (std::size_t j = 0; j < p.columns.size(); ++j) {
-    floors[p.columns[j]] = c.std_floor(j);
-    resolution[p.columns[j]] = c.resolution(j);
-  }
-  json blocks = json::array();
-  for (const auto& b : run.blocks) {
-    json gs = json::array();
-    for (std::size_t g = 0; g < b.groups.size(); ++g) {
-      const auto& r = b.groups[g];
-      json row_t2 = json::array();
-      for (Eigen::Index i = 0; i < r.row_t2.size(); ++i) row_t2.push_back(r.row_t2(i));
-      gs.push_back({{"name", c.groups[g].name},
-                    {"status", detect::ToString(r.status)},
-                    {"n_var", r.n_var},
-                    {"t2_sum", r.t2_sum ? json(*r.t2_sum) : json(nullptr)},
-                    {"threshold", r.threshold ? json(*r.threshold) : json(nullptr)},
-                    {"exceeded", r.exceeded},
-                    {"row_t2", row_t2}});
-    }
-    const bool fault = b.decision.kind == detect::DecisionKind::kFault;
-    blocks.push_back(
-        {{"index", b.index},
-         {"first_row", b.first_sample},
-         {"last_row", b.last_sample},
-         {"t_start_s", b.t_start_s},
-         {"t_end_s", b.t_end_s},
-         {"groups", gs},
-         {"decision",
-          {{"kind", detect::ToString(b.decision.kind)},
-           {"fault_class", fault ? json(b.decision.fault_class) : json(nullptr)},
-           {"group", fault ? json(c.groups[b.decision.group].name) : json(nullptr)}}}});
-  }
-  json detection = nullptr;
-  if (run.detection) {
-    detection = {{"block", run.detection->block_index},
-                 {"t_s", run.detection->t_s},
-                 {"fault_class", run.detection->fault_class},
-                 {"group", c.groups[run.detection->group].name}};
-  }
-  return {{"config",
-           {{"n_obsv", c.n_obsv},
-            {"alpha", c.alpha},
-            {"components", components},
-            {"first_block_start", c.first_block_start},
-            {"groups", groups},
-            {"std_floor", floors},
-            {"resolution", resolution}}},
-          {"n_rows", p.basis.rows()},
-          {"blocks", blocks},
-          {"detection", detection}};
 }
 
 }  // namespace
@@ -357,13 +256,15 @@ position; both files must have the same number of rows and every column named in
   --first-block-start ROW first row (0-based) of the first block; default 0. Blocks are
                           consecutive; a trailing partial block is not evaluated.
   --format csv|json       csv (default): the blocks table on stdout, the detection on stderr;
-                          json: one document on stdout with configuration, every block, per-row
-                          T^2 and the detection
+                          json: the document POST /v1/monitor answers (samples, every block,
+                          the detection) on stdout
   --rows-out FILE         also write the per-row T^2 table (row,t_s,block,<group>_t2...) as CSV
 
-Blocks table columns: block, first_row, last_row, t_start_s, t_end_s, then per group
-<g>_status (ok|zero_variance|rank_deficient|non_finite), <g>_n_var, <g>_t2_sum (Eq. 5; empty unless
-ok), <g>_threshold (Eq. 6), <g>_exceeded, then decision (none|fault|undecidable) and fault_class.
+Blocks table columns (those of `subfdc run --blocks-out`, which `subfdc plot statistics` reads):
+index, first_sample, last_sample (0-based rows), t_start_s, t_end_s, then per group <g>_t2_sum
+(Eq. 5; empty unless ok), <g>_threshold (Eq. 6), <g>_n_var, <g>_status
+(ok|zero_variance|rank_deficient|non_finite), <g>_exceeded, then decision (none|fault|undecidable)
+and decided_class.
 A decision picks the group with the largest margin T2_sum - threshold among those over threshold.
 Exit status: 0 on success (fault or not), 2 on bad flags or input, 1 on an internal error.
 )";
@@ -376,8 +277,8 @@ int RunMonitorCommand(const std::vector<std::string>& args, std::ostream& out, s
       out << MonitorUsage();
       return 0;
     }
-    const Prepared p = Prepare(o);
-    const detect::DetectionRun run = detect::DetectAll(p.basis, p.data, p.t_s, p.config);
+    const api::MonitorRequest p = Prepare(o);
+    const detect::DetectionRun run = detect::DetectAll(p.basis, p.real, p.t_s, p.config);
     if (!o.rows_out.empty()) {
       std::ofstream rows(o.rows_out);
       if (!rows) throw UsageError("--rows-out " + o.rows_out + ": cannot open for writing");
@@ -385,12 +286,13 @@ int RunMonitorCommand(const std::vector<std::string>& args, std::ostream& out, s
       if (!rows.flush()) throw UsageError("--rows-out " + o.rows_out + ": write failed");
     }
     if (o.format == "json") {
-      out << ToJson(run, p).dump(2) << '\n';
+      out << api::MonitorResultToJson(p, run).dump(2) << '\n';
     } else {
-      WriteBlocksCsv(run, p.config, out);
+      experiment::WriteBlocksCsv(out, run.blocks, api::GroupNames(p.config));
       if (run.detection) {
-        err << "subfdc monitor: detection at t_s = " << Num(run.detection->t_s) << " (block "
-            << run.detection->block_index << "): " << run.detection->fault_class << '\n';
+        err << "subfdc monitor: detection at t_s = " << experiment::FormatNumber(run.detection->t_s)
+            << " (block " << run.detection->block_index << "): " << run.detection->fault_class
+            << '\n';
       } else {
         err << "subfdc monitor: no detection in " << run.blocks.size() << " blocks\n";
       }

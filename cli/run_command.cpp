@@ -126,7 +126,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out, std::
     }
     if (!o.blocks_out.empty()) {
       auto file = OpenOutput(o.blocks_out);
-      experiment::WriteBlocksCsv(file, result.blocks, o.request.detector);
+      experiment::WriteBlocksCsv(file, result.blocks, api::GroupNames(o.request.detector));
     }
     if (!o.plot_dir.empty()) {
       std::filesystem::create_directories(o.plot_dir);

@@ -1,7 +1,6 @@
 #include "experiment/sample_table.h"
 
-#include <cstdio>
-
+#include "experiment/csv_text.h"
 #include "sim/environment.h"
 
 namespace subfdc::experiment {
@@ -11,19 +10,30 @@ namespace {
 constexpr double kFt = sim::kFeetToMeters;
 constexpr double kDeg = sim::kDegToRad;
 
-// The measured variables in API units: name suffix and SI-to-unit factor.
+// The measured variables in wire units: name and the SI value of one unit, in
+// sim::MeasuredVariable order. Values are divided by it (not multiplied by its inverse), so that
+// 60.96 m is 200 ft exactly, as everywhere on the wire (api/units.h).
 struct MeasuredColumn {
   const char* name;
-  double per_si;
+  double si_per_unit;
 };
 constexpr MeasuredColumn kMeasuredColumns[sim::kMeasuredVariableCount] = {
-    {"depth_ft", 1 / kFt},          {"pitch_deg", 1 / kDeg},     {"depth_rate_ft_s", 1 / kFt},
-    {"pitch_rate_deg_s", 1 / kDeg}, {"roll_deg", 1 / kDeg},      {"yaw_deg", 1 / kDeg},
-    {"roll_rate_deg_s", 1 / kDeg},  {"yaw_rate_deg_s", 1 / kDeg}};
+    {"depth_ft", kFt},  {"pitch_deg", kDeg}, {"depth_rate_ft_s", kFt},  {"pitch_rate_deg_s", kDeg},
+    {"roll_deg", kDeg}, {"yaw_deg", kDeg},   {"roll_rate_deg_s", kDeg}, {"yaw_rate_deg_s", kDeg}};
 constexpr const char* kSurfaceNames[sim::kSurfaceCount] = {"rudder", "stern_plane", "bow_plane"};
 
-void AppendVehicleColumns(std::vector<std::string>& columns, const std::string& prefix) {
+void AppendMeasuredColumns(std::vector<std::string>& columns, const std::string& prefix) {
   for (const auto& m : kMeasuredColumns) columns.push_back(prefix + m.name);
+}
+
+void AppendMeasured(std::vector<double>& row, const sim::Measurement& m) {
+  for (int i = 0; i < sim::kMeasuredVariableCount; ++i) {
+    row.push_back(m(i) / kMeasuredColumns[i].si_per_unit);
+  }
+}
+
+void AppendVehicleColumns(std::vector<std::string>& columns, const std::string& prefix) {
+  AppendMeasuredColumns(columns, prefix);
   columns.push_back(prefix + "true_depth_ft");
   columns.push_back(prefix + "x_ft");
   columns.push_back(prefix + "y_ft");
@@ -33,9 +43,7 @@ void AppendVehicleColumns(std::vector<std::string>& columns, const std::string& 
 }
 
 void AppendVehicleRow(std::vector<double>& row, const sim::VehicleSample& v) {
-  for (int i = 0; i < sim::kMeasuredVariableCount; ++i) {
-    row.push_back(v.measured(i) * kMeasuredColumns[i].per_si);
-  }
+  AppendMeasured(row, v.measured);
   row.push_back(v.true_measured(sim::Index(sim::MeasuredVariable::kDepth)) / kFt);
   row.push_back(v.eta(0) / kFt);
   row.push_back(v.eta(1) / kFt);
@@ -44,39 +52,33 @@ void AppendVehicleRow(std::vector<double>& row, const sim::VehicleSample& v) {
   for (int s = 0; s < sim::kSurfaceCount; ++s) row.push_back(v.applied_rad[s] / kDeg);
 }
 
-void WriteCell(std::ostream& out, double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  out << buffer;
+void WriteLine(std::ostream& out, const std::vector<std::string>& cells) {
+  for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << CsvField(cells[i]);
+  out << '\n';
 }
 
-template <typename T>
-void WriteLine(std::ostream& out, const std::vector<T>& cells) {
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    if (i) out << ',';
-    if constexpr (std::is_same_v<T, double>) {
-      WriteCell(out, cells[i]);
-    } else {
-      out << cells[i];
-    }
-  }
-  out << '\n';
+std::string Optional(const std::optional<double>& value) {
+  return value ? FormatNumber(*value) : "";
 }
 
 }  // namespace
 
-std::vector<std::string> SampleColumns() {
-  std::vector<std::string> columns = {"t_s", "reference_depth_ft", "reference_pitch_deg",
-                                      "reference_yaw_deg"};
-  AppendVehicleColumns(columns, "basis_");
-  AppendVehicleColumns(columns, "real_");
+const std::vector<std::string>& SampleColumns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c = {"t_s"};
+    AppendMeasuredColumns(c, "reference_");
+    AppendVehicleColumns(c, "basis_");
+    AppendVehicleColumns(c, "real_");
+    return c;
+  }();
   return columns;
 }
 
 std::vector<double> SampleRow(const sim::Sample& s) {
-  std::vector<double> row = {s.t_s, s.reference(sim::Index(sim::MeasuredVariable::kDepth)) / kFt,
-                             s.reference(sim::Index(sim::MeasuredVariable::kPitch)) / kDeg,
-                             s.reference(sim::Index(sim::MeasuredVariable::kYaw)) / kDeg};
+  std::vector<double> row;
+  row.reserve(SampleColumns().size());
+  row.push_back(s.t_s);
+  AppendMeasured(row, s.reference);
   AppendVehicleRow(row, s.basis);
   AppendVehicleRow(row, s.real);
   return row;
@@ -84,14 +86,20 @@ std::vector<double> SampleRow(const sim::Sample& s) {
 
 void WriteSamplesCsv(std::ostream& out, const std::vector<sim::Sample>& samples) {
   WriteLine(out, SampleColumns());
-  for (const auto& s : samples) WriteLine(out, SampleRow(s));
+  for (const auto& s : samples) {
+    const std::vector<double> row = SampleRow(s);
+    for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << FormatNumber(row[i]);
+    out << '\n';
+  }
 }
 
-std::vector<std::string> BlockColumns(const DetectorSettings& detector) {
-  std::vector<std::string> columns = {"index", "t_start_s", "t_end_s"};
-  for (const auto& g : detector.groups) {
-    for (const char* c : {"_t2_sum", "_threshold", "_n_var", "_status"})
-      columns.push_back(g.name + c);
+std::vector<std::string> BlockColumns(const std::vector<std::string>& group_names) {
+  std::vector<std::string> columns = {"index", "first_sample", "last_sample", "t_start_s",
+                                      "t_end_s"};
+  for (const auto& name : group_names) {
+    for (const char* c : {"_t2_sum", "_threshold", "_n_var", "_status", "_exceeded"}) {
+      columns.push_back(name + c);
+    }
   }
   columns.push_back("decision");
   columns.push_back("decided_class");
@@ -99,21 +107,22 @@ std::vector<std::string> BlockColumns(const DetectorSettings& detector) {
 }
 
 void WriteBlocksCsv(std::ostream& out, const std::vector<detect::BlockResult>& blocks,
-                    const DetectorSettings& detector) {
-  WriteLine(out, BlockColumns(detector));
+                    const std::vector<std::string>& group_names) {
+  WriteLine(out, BlockColumns(group_names));
   for (const auto& b : blocks) {
-    out << b.index << ',';
-    WriteCell(out, b.t_start_s);
-    out << ',';
-    WriteCell(out, b.t_end_s);
+    std::vector<std::string> cells = {std::to_string(b.index), std::to_string(b.first_sample),
+                                      std::to_string(b.last_sample), FormatNumber(b.t_start_s),
+                                      FormatNumber(b.t_end_s)};
     for (const auto& g : b.groups) {
-      out << ',';
-      if (g.t2_sum) WriteCell(out, *g.t2_sum);
-      out << ',';
-      if (g.threshold) WriteCell(out, *g.threshold);
-      out << ',' << g.n_var << ',' << detect::ToString(g.status);
+      cells.push_back(Optional(g.t2_sum));
+      cells.push_back(Optional(g.threshold));
+      cells.push_back(std::to_string(g.n_var));
+      cells.push_back(std::string(detect::ToString(g.status)));
+      cells.push_back(g.exceeded ? "1" : "0");
     }
-    out << ',' << detect::ToString(b.decision.kind) << ',' << b.decision.fault_class << '\n';
+    cells.push_back(std::string(detect::ToString(b.decision.kind)));
+    cells.push_back(b.decision.fault_class);
+    WriteLine(out, cells);
   }
 }
 

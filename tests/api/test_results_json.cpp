@@ -9,6 +9,7 @@
 #include "api/openapi.h"
 #include "api/results_json.h"
 #include "api/run_request_json.h"
+#include "experiment/sample_table.h"
 
 namespace subfdc::api {
 namespace {
@@ -77,8 +78,8 @@ TEST(ResultsJson, SamplesInWireUnits) {
   s.basis.eta.setZero();
   s.basis.eta(0) = 304.8;  // 1000 ft north
   s.real = s.basis;
-  const auto& columns = SampleColumns();
-  const auto row = SampleRow(s);
+  const auto& columns = experiment::SampleColumns();
+  const auto row = experiment::SampleRow(s);
   ASSERT_EQ(columns.size(), row.size());
   const auto at = [&](const std::string& name) {
     for (std::size_t i = 0; i < columns.size(); ++i) {

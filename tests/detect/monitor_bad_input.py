@@ -76,7 +76,7 @@ def main(argv):
                   f"expected exit 2 and {expected!r}")
     ok = subprocess.run([subfdc, "monitor", *files(good, good), *base], capture_output=True,
                         text=True)
-    if ok.returncode != 0 or not ok.stdout.startswith("block,"):
+    if ok.returncode != 0 or not ok.stdout.startswith("index,first_sample,last_sample,"):
         failures += 1
         print("FAIL: the good invocation did not succeed:", ok.returncode, ok.stderr)
     helped = subprocess.run([subfdc, "monitor", "--help"], capture_output=True, text=True)

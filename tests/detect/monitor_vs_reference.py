@@ -3,8 +3,9 @@
 
 Generates basis and real-vehicle data (seeded numpy), runs both on several configurations, and
 requires every per-row T^2, every T2_sum and every threshold to agree to a relative 1e-9, with the
-same status and n_var in every block and group, and the --rows-out CSV to hold the same numbers as
-the JSON. Exits non-zero on the first disagreement.
+same status and n_var in every block and group; the per-row T^2 are read from the --rows-out CSV
+(the JSON document, the one POST /v1/monitor answers, carries the block sums). Exits non-zero on
+the first disagreement.
 
 Usage: monitor_vs_reference.py SUBFDC_BINARY WORK_DIR
 """
@@ -64,8 +65,8 @@ def compare(name, ours, ref, rows_csv):
         fail(f"{name}: {len(ours['blocks'])} blocks vs reference {len(ref['blocks'])}")
     checked = 0
     for b, (ob, rb) in enumerate(zip(ours["blocks"], ref["blocks"])):
-        if (ob["first_row"], ob["last_row"]) != (rb["first_row"], rb["last_row"]):
-            fail(f"{name} block {b}: rows {ob['first_row']}-{ob['last_row']} vs reference")
+        if (ob["first_sample"], ob["last_sample"]) != (rb["first_sample"], rb["last_sample"]):
+            fail(f"{name} block {b}: rows {ob['first_sample']}-{ob['last_sample']} vs reference")
         for og, rg in zip(ob["groups"], rb["groups"]):
             where = f"{name} block {b} group {og['name']}"
             for key in ("status", "n_var"):
@@ -74,18 +75,18 @@ def compare(name, ours, ref, rows_csv):
             if (og["threshold"] is None) != (rg["threshold"] is None) or (
                     og["threshold"] is not None and not close(og["threshold"], rg["threshold"])):
                 fail(f"{where}: threshold {og['threshold']!r} vs {rg['threshold']!r}")
+            cells = [rows_csv[r][og["name"] + "_t2"]
+                     for r in range(ob["first_sample"], ob["last_sample"] + 1)]
             if og["status"] != "ok":
-                if og["t2_sum"] is not None or og["row_t2"]:
+                if og["t2_sum"] is not None or any(cells):
                     fail(f"{where}: undefined group reports numbers")
                 continue
             if not close(og["t2_sum"], rg["t2_sum"]):
                 fail(f"{where}: t2_sum {og['t2_sum']!r} vs {rg['t2_sum']!r}")
-            for i, (a, r) in enumerate(zip(og["row_t2"], rg["row_t2"])):
-                if not close(a, r):
-                    fail(f"{where} row {i}: T2 {a!r} vs {r!r}")
-                row = rows_csv[ob["first_row"] + i]
-                if float(row[og["name"] + "_t2"]) != a:
-                    fail(f"{where} row {i}: --rows-out {row[og['name'] + '_t2']} vs JSON {a!r}")
+            # The per-row T^2 (Eq. 4) of the --rows-out table against the reference's.
+            for i, (cell, r) in enumerate(zip(cells, rg["row_t2"])):
+                if not close(float(cell), r):
+                    fail(f"{where} row {i}: T2 {cell} vs {r!r}")
                 checked += 1
     return checked
 
@@ -153,8 +154,6 @@ def main(argv):
                         [*common, "--n-var", n_var, *resolution])
         if ours["blocks"][0]["groups"][0]["status"] != "ok":
             fail("resolution: the constant opening block was not decided with r > 0")
-        if ours["config"]["resolution"]["depth_m"] != 0.05:
-            fail("resolution: the JSON config does not report the resolution")
 
     common = [*paper_groups, "--n-obsv", "25", "--alpha", "0.05"]
     ours = run_case(subfdc, work, "parallel_analysis", basis, real,

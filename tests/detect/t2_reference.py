@@ -3,7 +3,7 @@
 
 Written from the paper, not from the C++: numpy.linalg.svd for Eq. (2), scipy.stats.f.isf for
 Eq. (7). Reads the same CSV files as `subfdc monitor` and prints a JSON document:
-  {"blocks": [{"first_row", "last_row", "groups": [{"name", "status", "n_var", "threshold",
+  {"blocks": [{"first_sample", "last_sample", "groups": [{"name", "status", "n_var", "threshold",
    "t2_sum", "row_t2"}]}]}
 Policies mirrored from detect/README.md: the sample standard deviation (ddof=1) floored per
 column, a column of identical values having exactly that mean and zero deviation; a zero divisor -> status "zero_variance"; n_var above the numerical rank (numpy's
@@ -126,7 +126,7 @@ def main(argv):
     start = args.first_block_start
     while start + n <= n_rows:
         rows = slice(start, start + n)
-        result = {"first_row": start, "last_row": start + n - 1, "groups": []}
+        result = {"first_sample": start, "last_sample": start + n - 1, "groups": []}
         for g, (name, cols) in enumerate(groups):
             a = np.column_stack([basis[c][rows] for c in cols])
             x = np.column_stack([data[c][rows] for c in cols])

@@ -202,8 +202,14 @@ TEST(Recovery, ACalibratedCampaignRefusesIt) {
   const Calibration calibration{};  // Refused before any use.
   CampaignOptions options;
   options.calibration = &calibration;
-  EXPECT_THROW(RunCampaign(PlanSweep(ShortRecoveryRun(), ShortSweep()), options),
-               std::invalid_argument);
+  // The message names the rule, so that another refusal (of the empty calibration) cannot pass
+  // for this one.
+  try {
+    RunCampaign(PlanSweep(ShortRecoveryRun(), ShortSweep()), options);
+    ADD_FAILURE() << "a calibrated recovery campaign ran";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("recovery.enabled"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Spread, MedianP95AndMaxAsNumpysLinearPercentile) {
