@@ -1,5 +1,5 @@
 // The right-hand side in speed mode (a) against 50 derivative vectors of an independent
-// implementation (tests/data/xdot_vectors.csv; see ../shared/reference/npsauv/README.md).
+// implementation (tests/data/xdot_vectors.csv, described in tests/data/README.md).
 
 #include <gtest/gtest.h>
 
