@@ -9,7 +9,8 @@ namespace subfdc::detect {
 ///
 /// Invariants: all vectors have one entry per column; `scale(j) = max(stddev(j), std_floor(j))`;
 /// `zero_scale` is true when some column has scale exactly 0 (zero spread and a zero floor), in
-/// which case ApplyScaling must not be used and the block is undecidable.
+/// which case ApplyScaling must not be used and the block is undecidable, never NaN
+/// (docs/design-notes.md#zero-spread-blocks).
 struct Scaling {
   Eigen::VectorXd mean;    ///< Column means, in the columns' own units.
   Eigen::VectorXd stddev;  ///< Sample standard deviations (divisor n - 1), same units.

@@ -14,7 +14,8 @@ namespace subfdc::detect {
 /// The first block that decided a fault.
 struct Detection {
   int block_index = 0;
-  double t_s = 0.0;  ///< t_end_s of that block: the paper's detection time.
+  double t_s = 0.0;  ///< t_end_s of that block: the paper's detection time (its phase adds up to
+                     ///< one block to a delay: docs/design-notes.md#block-phase).
   int group = -1;
   std::string fault_class;
 };

@@ -30,7 +30,8 @@ RetainedComponents SelectComponents(const PcaModel& model, int n_var);
 
 /// Numerical rank of the decomposed block with the tolerance numpy.linalg.matrix_rank uses:
 /// singular values above max(rows, cols) * eps * sigma_max count. Retained components beyond the
-/// rank carry only round-off, and Eq. (4) would divide by (almost) zero.
+/// rank carry only round-off, and Eq. (4) would divide by (almost) zero
+/// (docs/design-notes.md#near-singular-blocks).
 int NumericalRank(const PcaModel& model);
 
 }  // namespace subfdc::detect

@@ -5,7 +5,8 @@
 // direction of that spread. The paper's Eq. (4) nevertheless divides by it, and at a bit-exact or
 // near-steady state a jam that moves the vehicle by 1e-7 ft gives a huge T^2. Adding the
 // resolution's variance to the basis covariance, Sigma + diag(r_j^2), bounds every eigenvalue
-// below by the resolution, so differences well under the resolution give a small T^2.
+// below by the resolution, so differences well under the resolution give a small T^2, at the
+// price of longer delays (docs/design-notes.md#noise-in-the-basis-covariance).
 
 #include <Eigen/Dense>
 

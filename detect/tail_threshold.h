@@ -29,7 +29,8 @@ double GumbelThreshold(const GumbelFit& fit, double p_per_run);
 /// One-sided 95 % (or `confidence`) Clopper-Pearson upper bound on a binomial probability after
 /// `events` in `trials`: the `confidence` quantile of Beta(events + 1, trials - events), and 1
 /// when events == trials (Clopper & Pearson, Biometrika 26, 1934). With no event it is
-/// 1 - (1 - confidence)^(1/trials), about 3 / trials at 95 %. Throws std::invalid_argument unless
+/// 1 - (1 - confidence)^(1/trials), about 3 / trials at 95 % (why a false-alarm count is reported
+/// with it: docs/design-notes.md#false-alarm-rates). Throws std::invalid_argument unless
 /// 0 <= events <= trials, trials >= 1 and 0 < confidence < 1.
 double BinomialUpperBound(long events, long trials, double confidence = 0.95);
 

@@ -5,7 +5,8 @@
 // with a threshold for a target false-alarm probability per run fitted to the calibration runs'
 // largest statistics (detect/tail_threshold.h), and the jam classified by fault signatures: the
 // residual each hypothesis "surface s jammed at time t0 at angle a" predicts, simulated from the
-// basis vehicle's state at t0, compared by likelihood (experiment/signature_classifier.h).
+// basis vehicle's state at t0, compared by likelihood (experiment/signature_classifier.h). What
+// the no-fault residual looks like under noise: docs/design-notes.md#residuals-under-noise.
 //
 // The basis vehicle (nominal model, exact measurements, no fault) is the same for every seed, so
 // it is simulated once per scenario (BasisTrajectory); every calibration or evaluation run

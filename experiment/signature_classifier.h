@@ -16,7 +16,8 @@
 // jumps in linear systems", IEEE Trans. Automatic Control 21(1), 1976; Basseville & Nikiforov,
 // "Detection of Abrupt Changes", 1993, Sec. 7.2). The window grows sample by sample after the
 // alarm until one surface leads every other by the decision margin (SignatureSettings); that
-// surface is the class, and the estimated jam time and angle come with it.
+// surface is the class, and the estimated jam time and angle come with it. The angle is estimated
+// because under noise it differs from run to run: docs/design-notes.md#jam-size-under-noise.
 
 #include <memory>
 #include <optional>

@@ -6,7 +6,8 @@
 
 namespace subfdc::render {
 
-/// Samples per pixel of the multisample framebuffer (GL_MAX_SAMPLES is 4 on llvmpipe).
+/// Samples per pixel of the multisample framebuffer (GL_MAX_SAMPLES is 4 on llvmpipe; OSMesa has
+/// no multisample visual: docs/design-notes.md#osmesa).
 inline constexpr int kMsaaSamples = 4;
 
 /// Draws a Canvas with OpenGL into a 4x multisample framebuffer, resolves it with a blit and

@@ -2,6 +2,8 @@
 # requests, jobs on a bounded worker pool (kept in SQLite), streams, cached artifacts, metrics,
 # limits, and the browser page's files (web/). Everything
 # but main.cpp forms subfdc_server_core, which tests/server links.
+# pkg-config also gives the CPPHTTPLIB_* defines the library was built with
+# (docs/design-notes.md#cpp-httplib).
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(prometheus-cpp CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)  # durable jobs (server/job_database.h)

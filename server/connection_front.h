@@ -4,7 +4,8 @@
 // and a buffer, never a thread. A request whose head is complete within header_timeout_s goes to
 // a worker thread, which lets httplib read its body (at min_body_rate_bytes_s) and answer; the
 // connection then comes back to the front to wait for its next request. GET /healthz, /readyz and
-// /metrics have a thread of their own, so the probes answer while every worker is busy.
+// /metrics have a thread of their own, so the probes answer while every worker is busy. (httplib
+// alone holds a thread per connection for the connection's life: docs/design-notes.md#cpp-httplib.)
 //
 // Every connection is in the epoll set with EPOLLONESHOT: one readiness event disarms it, so a
 // connection being served raises none, and a worker that keeps a connection alive re-arms it

@@ -37,8 +37,8 @@ int HealthCheck(const ServerOptions& o) {
   return 1;
 }
 
-// The Mesa shader cache wants a writable folder (render/README.md); the default may not be one
-// in a container.
+// The Mesa shader cache wants a writable folder (render/README.md,
+// docs/design-notes.md#osmesa); the default may not be one in a container.
 void PrepareDataDir(ServerOptions& o) {
   if (o.data_dir.empty()) {
     const char* tmp = std::getenv("TMPDIR");

@@ -1,6 +1,7 @@
 // Block streams: the blocks a run has so far, then the live ones as the worker adds them, then
 // one end item. The provider waits on the job's condition variable with a timeout, so a stream
-// notices a closed client, a final state and the server stopping within half a second.
+// notices a closed client, a final state and the server stopping within half a second (an open
+// stream holds an HTTP thread: docs/design-notes.md#cpp-httplib).
 
 #include <chrono>
 

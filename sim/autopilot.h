@@ -8,7 +8,9 @@
 // surface. In the vertical plane the measured variables are an invertible map of the state
 // [w q z theta], so the state gain converts exactly to a gain on measurements. In the horizontal
 // plane sway velocity v is not measured; its gain is dropped (that loop stays
-// stable, and the test checks the eigenvalues of the loop as flown).
+// stable, and the test checks the eigenvalues of the loop as flown). Why this design:
+// docs/design-notes.md#autopilot; why there is no integral action:
+// docs/design-notes.md#no-integral-action.
 
 #include <Eigen/Core>
 

@@ -5,7 +5,8 @@
 // raised-cosine bell over a window (zero rate and acceleration at both ends, no constant-rate
 // plateau), because during a plateau, or once one plane has finished long before the other, a
 // basis block is nearly constant and so nearly singular (with trapezoidal rates B.1 misclassifies
-// jams the bell does not: the sensitivity table of docs/reproduction.md). The pitch reference
+// jams the bell does not: the sensitivity table of docs/reproduction.md;
+// docs/design-notes.md#reference-shapes). The pitch reference
 // follows from the dive rate at constant speed U: theta_ref = -asin(zdot_ref / U) (nose down to
 // dive), and its rate is differentiated analytically. Roll and roll rate references are zero.
 

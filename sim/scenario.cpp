@@ -106,7 +106,7 @@ OdeIntegrator::Options DefaultIntegratorOptions() {
 Scenario PaperScenario() {
   Scenario s;
   s.name = "paper";
-  s.vehicle_length_m = 53.0;
+  s.vehicle_length_m = 53.0;  // the paper's timeline: docs/design-notes.md#vehicle-length
   s.buoyancy_k1_per_m = 5e-6;
   s.buoyancy_k2_per_m2 = 1e-8;
   s.buoyancy_k3_per_m3 = 1e-10;

@@ -1,5 +1,7 @@
 # Unit tests, one folder per library; each registers its GoogleTest cases with CTest.
 set(SUBFDC_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+# Debian's numpy and scipy are for /usr/bin/python3 only
+# (docs/design-notes.md#python-for-the-reference-tests).
 find_program(SUBFDC_SCIPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 
 # Adds a GoogleTest executable NAME from SOURCES linked with LIBS, discovered by CTest.
