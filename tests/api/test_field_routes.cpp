@@ -105,35 +105,34 @@ TEST(FieldRoutes, DetectorRulesPointAtTheWireField) {
             "/detector/groups/1/variables");
 }
 
+// The pointer of the problem `settings.Validate()` reports under `base`; "" when it passes.
+template <typename Settings>
+std::string PointerOfRule(const Settings& settings, const std::vector<FieldRoute>& routes,
+                          const std::string& base) {
+  try {
+    settings.Validate();
+  } catch (const FieldError& e) {
+    return ProblemOf(e, routes, base).pointer;
+  }
+  return "";
+}
+
 TEST(FieldRoutes, CalibrationAndEvaluationRulesPointAtTheWireField) {
   experiment::CalibrationSettings settings;
+  EXPECT_EQ(PointerOfRule(settings, CalibrationSettingsRoutes(), "/calibration"), "");
   settings.methods[0].chart.kind = detect::ChartKind::kMewma;
   settings.methods[0].chart.lambda = 2.0;
-  try {
-    settings.Validate();
-    ADD_FAILURE() << "a lambda of 2 passed";
-  } catch (const FieldError& e) {
-    EXPECT_EQ(ProblemOf(e, CalibrationSettingsRoutes(), "/calibration").pointer,
-              "/calibration/methods/0/chart/lambda");
-  }
+  EXPECT_EQ(PointerOfRule(settings, CalibrationSettingsRoutes(), "/calibration"),
+            "/calibration/methods/0/chart/lambda");
   settings = {};
   settings.signature.angle_step_rad = 1.0;
-  try {
-    settings.Validate();
-    ADD_FAILURE() << "an angle step of 1 rad passed";
-  } catch (const FieldError& e) {
-    EXPECT_EQ(ProblemOf(e, CalibrationSettingsRoutes(), "/settings").pointer,
-              "/settings/signature/angle_step_deg");
-  }
+  EXPECT_EQ(PointerOfRule(settings, CalibrationSettingsRoutes(), "/settings"),
+            "/settings/signature/angle_step_deg");
   experiment::EvaluationSettings evaluation;
+  EXPECT_EQ(PointerOfRule(evaluation, EvaluationSettingsRoutes(), "/evaluation"), "");
   evaluation.first_fault_s = evaluation.last_fault_s + 1.0;
-  try {
-    evaluation.Validate();
-    ADD_FAILURE() << "first_fault_s after last_fault_s passed";
-  } catch (const FieldError& e) {
-    EXPECT_EQ(ProblemOf(e, EvaluationSettingsRoutes(), "/evaluation").pointer,
-              "/evaluation/last_fault_s");
-  }
+  EXPECT_EQ(PointerOfRule(evaluation, EvaluationSettingsRoutes(), "/evaluation"),
+            "/evaluation/last_fault_s");
 }
 
 }  // namespace
