@@ -4,7 +4,8 @@ project(subfdc VERSION 0.1.0 LANGUAGES C CXX)
 # subfdc: T^2 fault detection and classification for a simulated submarine.
 # Libraries: sim (vehicle, autopilot, maneuver), detect (PCA / T^2), render (offscreen plots);
 # api maps JSON to them, server hosts it over HTTP (with the browser page of web/), cli runs the
-# same work offline; cluster spreads cli's campaigns over an MPI job.
+# same work offline; cluster spreads cli's campaigns over an MPI job; flags is the option toolkit
+# of both tools.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -57,6 +58,7 @@ add_subdirectory(render)
 add_subdirectory(experiment)
 add_subdirectory(api)
 add_subdirectory(web)
+add_subdirectory(flags)
 add_subdirectory(server)
 add_subdirectory(cli)
 add_subdirectory(cluster)

@@ -4,11 +4,11 @@
 #include <thread>
 
 #include "api/calibration_json.h"
-#include "cli/arguments.h"
 #include "cli/calibration_file.h"
 #include "cli/calibration_flags.h"
 #include "cli/progress.h"
 #include "cli/request_flags.h"
+#include "flags/flag_reader.h"
 
 namespace subfdc::cli {
 
@@ -37,7 +37,7 @@ reuses, and prints its summary (JSON) on stdout.
 
 CalibrateOptions Parse(const std::vector<std::string>& args) {
   CalibrateOptions o;
-  FlagReader r(args);
+  flags::FlagReader r(args);
   while (r.Next()) {
     const std::string& f = r.flag();
     if (f == "--help" || f == "-h") {
@@ -50,7 +50,7 @@ CalibrateOptions Parse(const std::vector<std::string>& args) {
       r.Unknown();
     }
   }
-  if (!o.help && o.out.empty()) throw UsageError("--out FILE.json is required");
+  if (!o.help && o.out.empty()) throw flags::UsageError("--out FILE.json is required");
   return o;
 }
 

@@ -5,16 +5,16 @@
 
 namespace subfdc::cli {
 
-bool ApplyCalibrationFlag(FlagReader& r, experiment::CalibrationSettings& settings) {
+bool ApplyCalibrationFlag(flags::FlagReader& r, experiment::CalibrationSettings& settings) {
   const std::string& f = r.flag();
   if (f == "--calibration-seed") {
-    settings.first_seed = ParseNumber<std::uint64_t>(f, r.Value());
+    settings.first_seed = flags::ParseNumber<std::uint64_t>(f, r.Value());
   } else if (f == "--model-runs") {
-    settings.model_runs = ParseNumber<int>(f, r.Value());
+    settings.model_runs = flags::ParseNumber<int>(f, r.Value());
   } else if (f == "--threshold-runs") {
-    settings.threshold_runs = ParseNumber<int>(f, r.Value());
+    settings.threshold_runs = flags::ParseNumber<int>(f, r.Value());
   } else if (f == "--false-alarm") {
-    settings.false_alarm_per_run = ParseNumber<double>(f, r.Value());
+    settings.false_alarm_per_run = flags::ParseNumber<double>(f, r.Value());
   } else {
     return false;
   }
@@ -29,14 +29,14 @@ std::string CalibrationFlagsUsage() {
 )";
 }
 
-bool ApplyEvaluationFlag(FlagReader& r, experiment::EvaluationSettings& settings) {
+bool ApplyEvaluationFlag(flags::FlagReader& r, experiment::EvaluationSettings& settings) {
   const std::string& f = r.flag();
   if (f == "--first-seed") {
-    settings.first_seed = ParseNumber<std::uint64_t>(f, r.Value());
+    settings.first_seed = flags::ParseNumber<std::uint64_t>(f, r.Value());
   } else if (f == "--seeds") {
-    settings.seeds = ParseNumber<int>(f, r.Value());
+    settings.seeds = flags::ParseNumber<int>(f, r.Value());
   } else if (f == "--fault-seeds") {
-    settings.fault_seeds = ParseNumber<int>(f, r.Value());
+    settings.fault_seeds = flags::ParseNumber<int>(f, r.Value());
   } else {
     return false;
   }
@@ -56,13 +56,12 @@ std::string EvaluationFlagsUsage(const std::string& default_seeds,
 RunControl::RunControl()
     : threads(static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))) {}
 
-bool ApplyRunControlFlag(FlagReader& r, RunControl& control) {
+bool ApplyRunControlFlag(flags::FlagReader& r, RunControl& control) {
   const std::string& f = r.flag();
   if (f == "--threads") {
-    control.threads = ParseNumber<int>(f, r.Value());
-    if (control.threads < 1) {
-      throw UsageError("--threads " + std::to_string(control.threads) + ": must be >= 1");
-    }
+    const std::string text = r.Value();
+    control.threads = flags::ParseNumber<int>(f, text);
+    if (control.threads < 1) flags::Reject(f, text, "must be >= 1");
   } else if (f == "--quiet") {
     r.NoValue();
     control.quiet = true;

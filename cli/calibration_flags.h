@@ -4,22 +4,23 @@
 
 #include <string>
 
-#include "cli/arguments.h"
 #include "experiment/residual_detection.h"
 #include "experiment/robust_evaluation.h"
+#include "flags/flag_reader.h"
 
 namespace subfdc::cli {
 
 /// If the reader's current flag is --calibration-seed, --model-runs, --threshold-runs or
-/// --false-alarm, applies it to `settings` and returns true. Throws UsageError for a bad value.
-bool ApplyCalibrationFlag(FlagReader& reader, experiment::CalibrationSettings& settings);
+/// --false-alarm, applies it to `settings` and returns true. Throws flags::UsageError for a bad
+/// value.
+bool ApplyCalibrationFlag(flags::FlagReader& reader, experiment::CalibrationSettings& settings);
 
 /// Help text for those flags.
 std::string CalibrationFlagsUsage();
 
 /// If the reader's current flag is --first-seed, --seeds or --fault-seeds, applies it to
-/// `settings` and returns true. Throws UsageError for a bad value.
-bool ApplyEvaluationFlag(FlagReader& reader, experiment::EvaluationSettings& settings);
+/// `settings` and returns true. Throws flags::UsageError for a bad value.
+bool ApplyEvaluationFlag(flags::FlagReader& reader, experiment::EvaluationSettings& settings);
 
 /// Help text for those flags, with the defaults of the command that takes them.
 std::string EvaluationFlagsUsage(const std::string& default_seeds,
@@ -32,7 +33,7 @@ struct RunControl {
   RunControl();
 };
 /// If the reader's current flag is --threads or --quiet, applies it and returns true.
-bool ApplyRunControlFlag(FlagReader& reader, RunControl& control);
+bool ApplyRunControlFlag(flags::FlagReader& reader, RunControl& control);
 std::string RunControlUsage();
 
 }  // namespace subfdc::cli

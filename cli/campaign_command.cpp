@@ -15,6 +15,7 @@
 #include "cli/robust_report.h"
 #include "experiment/campaign_table.h"
 #include "experiment/figure_inputs.h"
+#include "flags/flag_reader.h"
 #include "render/png_codec.h"
 #include "render/renderer.h"
 
@@ -39,13 +40,14 @@ sim::FaultKind ParseKind(const std::string& flag, const std::string& text) {
        {sim::FaultKind::kSternPlaneJam, sim::FaultKind::kRudderJam, sim::FaultKind::kBowPlaneJam}) {
     if (text == sim::FaultKindName(kind)) return kind;
   }
-  throw UsageError(flag + " " + text + ": must be stern_plane_jam, rudder_jam or bow_plane_jam");
+  flags::Reject(flag, text, "must be stern_plane_jam, rudder_jam or bow_plane_jam");
 }
 
 template <typename T>
 std::vector<T> ParseList(const std::string& flag, const std::string& text) {
   std::vector<T> values;
-  for (const auto& part : SplitOn(text, ',')) values.push_back(ParseNumber<T>(flag, part));
+  for (const auto& part : flags::SplitOn(text, ','))
+    values.push_back(flags::ParseNumber<T>(flag, part));
   return values;
 }
 
@@ -94,14 +96,13 @@ on depth. Defaults: 10 seeds from 1, faults at 250 s.
 
 CampaignCommandOptions Parse(const std::string& command, const std::vector<std::string>& args) {
   CampaignCommandOptions o;
-  FlagReader r(args);
+  flags::FlagReader r(args);
   while (r.Next()) {
     const std::string& f = r.flag();
     if (f == "--help" || f == "-h") {
       o.help = true;
     } else if (f == "--threads") {
-      o.threads = ParseNumber<int>(f, r.Value());
-      if (o.threads < 1 || o.threads > 256) throw UsageError("--threads must be between 1 and 256");
+      o.threads = flags::ParseInRange<int>(f, r.Value(), 1, 256);
     } else if (f == "--records-out") {
       o.records_out = r.Value();
     } else if (f == "--plot") {
@@ -116,15 +117,15 @@ CampaignCommandOptions Parse(const std::string& command, const std::vector<std::
     } else if (command == "sweep" && f == "--kind") {
       o.sweep.kind = ParseKind(f, r.Value());
     } else if (command == "sweep" && f == "--first-s") {
-      o.sweep.first_fault_s = ParseNumber<double>(f, r.Value());
+      o.sweep.first_fault_s = flags::ParseNumber<double>(f, r.Value());
     } else if (command == "sweep" && f == "--last-s") {
-      o.sweep.last_fault_s = ParseNumber<double>(f, r.Value());
+      o.sweep.last_fault_s = flags::ParseNumber<double>(f, r.Value());
     } else if (command == "sweep" && f == "--step-s") {
-      o.sweep.step_s = ParseNumber<double>(f, r.Value());
+      o.sweep.step_s = flags::ParseNumber<double>(f, r.Value());
     } else if (command == "study" && f == "--kind") {
       o.study.kind = ParseKind(f, r.Value());
     } else if (command == "study" && f == "--fault-time-s") {
-      o.study.fault_time_s = ParseNumber<double>(f, r.Value());
+      o.study.fault_time_s = flags::ParseNumber<double>(f, r.Value());
     } else if (command == "study" && f == "--n-var-list") {
       o.study.n_var = ParseList<int>(f, r.Value());
     } else if (command == "study" && f == "--extra-obsv-list") {
@@ -132,21 +133,21 @@ CampaignCommandOptions Parse(const std::string& command, const std::vector<std::
     } else if (command == "study" && f == "--alpha-list") {
       o.study.alpha = ParseList<double>(f, r.Value());
     } else if (command == "noise-study" && f == "--seeds") {
-      o.noise.seeds = ParseNumber<int>(f, r.Value());
+      o.noise.seeds = flags::ParseNumber<int>(f, r.Value());
     } else if (command == "noise-study" && f == "--first-seed") {
-      o.noise.first_seed = ParseNumber<std::uint64_t>(f, r.Value());
+      o.noise.first_seed = flags::ParseNumber<std::uint64_t>(f, r.Value());
     } else if (command == "noise-study" && f == "--fault-time-s") {
-      o.noise.fault_time_s = ParseNumber<double>(f, r.Value());
+      o.noise.fault_time_s = flags::ParseNumber<double>(f, r.Value());
     } else if (!ApplyRequestFlag(r, o.base) && !ApplyRecoveryFlag(r, o.base.scenario.recovery) &&
                !ApplyRenderFlag(r, o.render)) {
       r.Unknown();
     }
   }
   if (!o.residual_out.empty() && o.calibration_file.empty()) {
-    throw UsageError("--residual-out needs --calibration");
+    throw flags::UsageError("--residual-out needs --calibration");
   }
   if (o.base.scenario.recovery.enabled && !o.calibration_file.empty()) {
-    throw UsageError(
+    throw flags::UsageError(
         "--recovery with --calibration: the calibrated methods judge the real vehicle without "
         "the switch");
   }
@@ -174,7 +175,7 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
            : command == "study" ? experiment::PlanParameterStudy(o.base, o.study)
                                 : experiment::PlanNoiseStudy(o.base, o.noise);
     for (const auto& p : plan) p.request.Validate();
-  } catch (const UsageError& e) {
+  } catch (const flags::UsageError& e) {
     err << name << ": " << e.what() << '\n';
     return 2;
   } catch (const std::invalid_argument& e) {
@@ -187,10 +188,10 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
       calibration = ReadCalibrationFile(o.calibration_file);
       const std::string calibrated = api::ScenarioHash(calibration->scenario);
       if (api::ScenarioHash(o.base.scenario) != calibrated) {
-        throw UsageError("the request flags give another scenario than the one " +
-                         o.calibration_file +
-                         " was calibrated on (apart from faults and noise seed): pass the "
-                         "flags the calibration was made with");
+        throw flags::UsageError("the request flags give another scenario than the one " +
+                                o.calibration_file +
+                                " was calibrated on (apart from faults and noise seed): pass the "
+                                "flags the calibration was made with");
       }
     }
     ProgressLine progress(err, "runs", !o.quiet && isatty(STDERR_FILENO));
@@ -228,11 +229,11 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
                              {"runs", api::CampaignResidualRunsToJson(result)}}
                   .dump(1)
            << '\n';
-      if (!file) throw UsageError("cannot write " + o.residual_out);
+      if (!file) throw flags::UsageError("cannot write " + o.residual_out);
     }
     if (!o.records_out.empty()) {
       std::ofstream file(o.records_out);
-      if (!file) throw UsageError("cannot write " + o.records_out);
+      if (!file) throw flags::UsageError("cannot write " + o.records_out);
       experiment::WriteCampaignRecordsCsv(file, result.runs);
     }
     if (!o.plot_out.empty()) {
@@ -242,7 +243,7 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
                           ? renderer.RenderStudyPng(experiment::StudyFigure(result), o.render)
                           : renderer.RenderSweepPng(experiment::SweepFigure(result), o.render));
     }
-  } catch (const UsageError& e) {
+  } catch (const flags::UsageError& e) {
     err << name << ": " << e.what() << '\n';
     return 2;
   } catch (const std::exception& e) {

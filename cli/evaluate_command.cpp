@@ -6,13 +6,13 @@
 #include <sstream>
 #include <thread>
 
-#include "cli/arguments.h"
 #include "cli/calibration_file.h"
 #include "cli/calibration_flags.h"
 #include "cli/progress.h"
 #include "cli/request_flags.h"
 #include "cli/robust_report.h"
 #include "experiment/robust_evaluation.h"
+#include "flags/flag_reader.h"
 
 namespace subfdc::cli {
 
@@ -49,7 +49,7 @@ percentile, max) per method.
 
 EvaluateOptions Parse(const std::vector<std::string>& args) {
   EvaluateOptions o;
-  FlagReader r(args);
+  flags::FlagReader r(args);
   while (r.Next()) {
     const std::string& f = r.flag();
     if (f == "--help" || f == "-h") {

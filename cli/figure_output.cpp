@@ -2,13 +2,13 @@
 
 namespace subfdc::cli {
 
-bool ApplyRenderFlag(FlagReader& r, render::RenderOptions& options) {
+bool ApplyRenderFlag(flags::FlagReader& r, render::RenderOptions& options) {
   if (r.flag() == "--width-px") {
-    options.width_px = ParseNumber<int>(r.flag(), r.Value());
+    options.width_px = flags::ParseNumber<int>(r.flag(), r.Value());
   } else if (r.flag() == "--height-px") {
-    options.height_px = ParseNumber<int>(r.flag(), r.Value());
+    options.height_px = flags::ParseNumber<int>(r.flag(), r.Value());
   } else if (r.flag() == "--pixel-density") {
-    options.pixel_density = ParseNumber<double>(r.flag(), r.Value());
+    options.pixel_density = flags::ParseNumber<double>(r.flag(), r.Value());
   } else {
     return false;
   }

@@ -3,13 +3,13 @@
 
 #include <string>
 
-#include "cli/arguments.h"
+#include "flags/flag_reader.h"
 #include "render/figure_data.h"
 
 namespace subfdc::cli {
 
 /// If the current flag is --width-px, --height-px or --pixel-density, applies it and returns true.
-bool ApplyRenderFlag(FlagReader& reader, render::RenderOptions& options);
+bool ApplyRenderFlag(flags::FlagReader& reader, render::RenderOptions& options);
 std::string RenderFlagsUsage();
 
 }  // namespace subfdc::cli

@@ -10,9 +10,9 @@
 #include <optional>
 #include <stdexcept>
 
-#include "cli/arguments.h"
 #include "cli/csv_table.h"
 #include "detect/block_detector.h"
+#include "flags/flag_reader.h"
 
 namespace subfdc::cli {
 namespace {
@@ -42,12 +42,12 @@ GroupSpec ParseGroup(const std::string& text) {
   const auto eq = text.find('='), colon = text.find(':');
   if (eq == std::string::npos || colon == std::string::npos || colon < eq || eq == 0 ||
       colon == eq + 1 || colon + 1 == text.size()) {
-    throw UsageError("--group " + text + ": expected NAME=CLASS:COLUMN[,COLUMN...]");
+    flags::Reject("--group", text, "expected NAME=CLASS:COLUMN[,COLUMN...]");
   }
   GroupSpec g{text.substr(0, eq), text.substr(eq + 1, colon - eq - 1),
-              SplitOn(text.substr(colon + 1), ',')};
+              flags::SplitOn(text.substr(colon + 1), ',')};
   for (const auto& c : g.columns) {
-    if (c.empty()) throw UsageError("--group " + text + ": empty column name");
+    if (c.empty()) flags::Reject("--group", text, "empty column name");
   }
   return g;
 }
@@ -56,77 +56,68 @@ GroupSpec ParseGroup(const std::string& text) {
 std::pair<std::string, double> ParseColumnValue(const std::string& flag, const std::string& text) {
   const auto eq = text.rfind('=');
   if (eq == std::string::npos || eq == 0) {
-    throw UsageError(flag + " " + text + ": expected COLUMN=VALUE");
+    flags::Reject(flag, text, "expected COLUMN=VALUE");
   }
-  return {text.substr(0, eq), ParseNumber<double>(flag, text.substr(eq + 1))};
+  return {text.substr(0, eq), flags::ParseNumber<double>(flag, text.substr(eq + 1))};
 }
 
 Options ParseOptions(const std::vector<std::string>& args) {
   Options o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string flag = args[i], value;
-    bool has_inline_value = false;
-    if (const auto eq = flag.find('='); flag.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = flag.substr(eq + 1);
-      flag = flag.substr(0, eq);
-      has_inline_value = true;
-    }
-    auto next = [&]() -> std::string {
-      if (has_inline_value) return value;
-      if (i + 1 >= args.size()) throw UsageError(flag + ": missing value");
-      return args[++i];
-    };
+  flags::FlagReader r(args);
+  while (r.Next()) {
+    const std::string& flag = r.flag();
     if (flag == "--help" || flag == "-h") {
       o.help = true;
     } else if (flag == "--basis") {
-      o.basis_path = next();
+      o.basis_path = r.Value();
     } else if (flag == "--data") {
-      o.data_path = next();
+      o.data_path = r.Value();
     } else if (flag == "--group") {
-      o.groups.push_back(ParseGroup(next()));
+      o.groups.push_back(ParseGroup(r.Value()));
     } else if (flag == "--n-obsv") {
-      o.n_obsv = ParseNumber<int>(flag, next());
+      o.n_obsv = flags::ParseNumber<int>(flag, r.Value());
     } else if (flag == "--n-var") {
-      o.n_var = ParseNumber<int>(flag, next());
+      o.n_var = flags::ParseNumber<int>(flag, r.Value());
     } else if (flag == "--parallel-analysis") {
-      if (has_inline_value) throw UsageError("--parallel-analysis takes no value");
+      r.NoValue();
       o.parallel_analysis = true;
     } else if (flag == "--pa-matrices") {
-      o.pa_matrices = ParseNumber<int>(flag, next());
+      o.pa_matrices = flags::ParseNumber<int>(flag, r.Value());
     } else if (flag == "--pa-seed") {
-      o.pa_seed = ParseNumber<std::uint64_t>(flag, next());
+      o.pa_seed = flags::ParseNumber<std::uint64_t>(flag, r.Value());
     } else if (flag == "--alpha") {
-      o.alpha = ParseNumber<double>(flag, next());
+      o.alpha = flags::ParseNumber<double>(flag, r.Value());
     } else if (flag == "--time-column") {
-      o.time_column = next();
+      o.time_column = r.Value();
     } else if (flag == "--first-block-start") {
-      o.first_block_start = ParseNumber<int>(flag, next());
+      o.first_block_start = flags::ParseNumber<int>(flag, r.Value());
     } else if (flag == "--std-floor") {
-      o.std_floors.push_back(ParseColumnValue(flag, next()));
+      o.std_floors.push_back(ParseColumnValue(flag, r.Value()));
     } else if (flag == "--resolution") {
-      o.resolutions.push_back(ParseColumnValue(flag, next()));
+      o.resolutions.push_back(ParseColumnValue(flag, r.Value()));
     } else if (flag == "--format") {
-      o.format = next();
+      o.format = r.Value();
       if (o.format != "csv" && o.format != "json") {
-        throw UsageError("--format " + o.format + ": expected csv or json");
+        flags::Reject(flag, o.format, "expected csv or json");
       }
     } else if (flag == "--rows-out") {
-      o.rows_out = next();
+      o.rows_out = r.Value();
     } else {
-      throw UsageError("unknown argument " + args[i]);
+      r.Unknown();
     }
   }
   if (o.help) return o;
-  if (o.basis_path.empty()) throw UsageError("--basis FILE is required");
-  if (o.data_path.empty()) throw UsageError("--data FILE is required");
-  if (o.groups.empty()) throw UsageError("at least one --group NAME=CLASS:COLUMNS is required");
-  if (!o.n_obsv) throw UsageError("--n-obsv N is required");
-  if (!o.alpha) throw UsageError("--alpha A is required (the paper uses 0.05 and 0.01)");
+  if (o.basis_path.empty()) throw flags::UsageError("--basis FILE is required");
+  if (o.data_path.empty()) throw flags::UsageError("--data FILE is required");
+  if (o.groups.empty())
+    throw flags::UsageError("at least one --group NAME=CLASS:COLUMNS is required");
+  if (!o.n_obsv) throw flags::UsageError("--n-obsv N is required");
+  if (!o.alpha) throw flags::UsageError("--alpha A is required (the paper uses 0.05 and 0.01)");
   if (o.n_var.has_value() == o.parallel_analysis) {
-    throw UsageError("give exactly one of --n-var N and --parallel-analysis");
+    throw flags::UsageError("give exactly one of --n-var N and --parallel-analysis");
   }
   if (!o.parallel_analysis && (o.pa_matrices || o.pa_seed)) {
-    throw UsageError("--pa-matrices and --pa-seed need --parallel-analysis");
+    throw flags::UsageError("--pa-matrices and --pa-seed need --parallel-analysis");
   }
   return o;
 }
@@ -149,7 +140,8 @@ Eigen::VectorXd PerColumn(const std::string& flag,
   for (const auto& [column, value] : given) {
     const auto it = index.find(column);
     if (it == index.end()) {
-      throw UsageError(flag + " " + column + "=" + Num(value) + ": column is not in any --group");
+      throw flags::UsageError(flag + " " + column + "=" + Num(value) +
+                              ": column is not in any --group");
     }
     v(it->second) = value;
   }
@@ -167,9 +159,9 @@ Prepared Prepare(const Options& o) {
   const CsvTable basis = ReadCsvFile(o.basis_path);
   const CsvTable data = ReadCsvFile(o.data_path);
   if (basis.rows.size() != data.rows.size()) {
-    throw UsageError("--basis has " + std::to_string(basis.rows.size()) + " rows but --data has " +
-                     std::to_string(data.rows.size()) +
-                     "; rows are paired by position and must match in number");
+    throw flags::UsageError("--basis has " + std::to_string(basis.rows.size()) +
+                            " rows but --data has " + std::to_string(data.rows.size()) +
+                            "; rows are paired by position and must match in number");
   }
   Prepared p;
   std::map<std::string, int> index;
@@ -380,9 +372,9 @@ int RunMonitorCommand(const std::vector<std::string>& args, std::ostream& out, s
     const detect::DetectionRun run = detect::DetectAll(p.basis, p.data, p.t_s, p.config);
     if (!o.rows_out.empty()) {
       std::ofstream rows(o.rows_out);
-      if (!rows) throw UsageError("--rows-out " + o.rows_out + ": cannot open for writing");
+      if (!rows) throw flags::UsageError("--rows-out " + o.rows_out + ": cannot open for writing");
       WriteRowsCsv(run, p, rows);
-      if (!rows.flush()) throw UsageError("--rows-out " + o.rows_out + ": write failed");
+      if (!rows.flush()) throw flags::UsageError("--rows-out " + o.rows_out + ": write failed");
     }
     if (o.format == "json") {
       out << ToJson(run, p).dump(2) << '\n';
@@ -396,7 +388,7 @@ int RunMonitorCommand(const std::vector<std::string>& args, std::ostream& out, s
       }
     }
     return 0;
-  } catch (const UsageError& e) {
+  } catch (const flags::UsageError& e) {
     err << "subfdc monitor: " << e.what() << "\n(see subfdc monitor --help)\n";
     return 2;
   } catch (const CsvError& e) {

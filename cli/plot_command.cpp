@@ -5,6 +5,7 @@
 
 #include "cli/csv_table.h"
 #include "cli/figure_output.h"
+#include "flags/flag_reader.h"
 #include "render/png_codec.h"
 #include "render/renderer.h"
 #include "sim/environment.h"
@@ -43,7 +44,7 @@ Options:
 
 PlotOptions Parse(const std::vector<std::string>& args) {
   PlotOptions o;
-  FlagReader r(args);
+  flags::FlagReader r(args);
   while (r.Next()) {
     const std::string& f = r.flag();
     if (f == "--help" || f == "-h") {
@@ -57,13 +58,13 @@ PlotOptions Parse(const std::vector<std::string>& args) {
     } else if (f == "--out") {
       o.out = r.Value();
     } else if (f == "--fault-time-s") {
-      o.fault_time_s = ParseNumber<double>(f, r.Value());
+      o.fault_time_s = flags::ParseNumber<double>(f, r.Value());
     } else if (f == "--detection-time-s") {
-      o.detection_time_s = ParseNumber<double>(f, r.Value());
+      o.detection_time_s = flags::ParseNumber<double>(f, r.Value());
     } else if (f == "--azimuth-deg") {
-      o.azimuth_deg = ParseNumber<double>(f, r.Value());
+      o.azimuth_deg = flags::ParseNumber<double>(f, r.Value());
     } else if (f == "--elevation-deg") {
-      o.elevation_deg = ParseNumber<double>(f, r.Value());
+      o.elevation_deg = flags::ParseNumber<double>(f, r.Value());
     } else if (!ApplyRenderFlag(r, o.render)) {
       if (o.figure.empty() && f.rfind("--", 0) != 0) {
         o.figure = f;
@@ -76,7 +77,8 @@ PlotOptions Parse(const std::vector<std::string>& args) {
 }
 
 std::string Require(const std::string& value, const char* flag, const std::string& figure) {
-  if (value.empty()) throw UsageError(std::string(flag) + " FILE.csv is required for " + figure);
+  if (value.empty())
+    throw flags::UsageError(std::string(flag) + " FILE.csv is required for " + figure);
   return value;
 }
 
@@ -197,7 +199,7 @@ int RunPlotCommand(const std::vector<std::string>& args, std::ostream& out, std:
       out << Usage();
       return 0;
     }
-    if (o.out.empty()) throw UsageError("--out FILE.png is required");
+    if (o.out.empty()) throw flags::UsageError("--out FILE.png is required");
     render::Renderer renderer;
     std::vector<std::uint8_t> png;
     if (o.figure == "trajectory") {
@@ -229,12 +231,13 @@ int RunPlotCommand(const std::vector<std::string>& args, std::ostream& out, std:
       png = renderer.RenderStudyPng(
           Study(ReadCsvTextFile(Require(o.records, "--records", o.figure))), o.render);
     } else {
-      throw UsageError("figure must be trajectory, timeseries, statistics, sweep or study (got \"" +
-                       o.figure + "\")");
+      throw flags::UsageError(
+          "figure must be trajectory, timeseries, statistics, sweep or study (got \"" + o.figure +
+          "\")");
     }
     render::WriteFileAtomically(o.out, png);
     return 0;
-  } catch (const UsageError& e) {
+  } catch (const flags::UsageError& e) {
     err << "subfdc plot: " << e.what() << '\n';
     return 2;
   } catch (const CsvError& e) {

@@ -7,11 +7,11 @@
 #include <sstream>
 #include <thread>
 
-#include "cli/arguments.h"
 #include "cli/report_format.h"
 #include "experiment/campaign.h"
 #include "experiment/figure_inputs.h"
 #include "experiment/run_experiment.h"
+#include "flags/flag_reader.h"
 #include "render/png_codec.h"
 #include "render/renderer.h"
 #include "sim/reconfigured_autopilot.h"
@@ -55,7 +55,7 @@ every number in it comes from this run.
 
 ReportOptions Parse(const std::vector<std::string>& args) {
   ReportOptions o;
-  FlagReader r(args);
+  flags::FlagReader r(args);
   while (r.Next()) {
     if (r.flag() == "--help" || r.flag() == "-h") {
       o.help = true;
@@ -373,7 +373,7 @@ int RunRecoveryReportCommand(const std::vector<std::string>& args, std::ostream&
   ReportOptions o;
   try {
     o = Parse(args);
-  } catch (const UsageError& e) {
+  } catch (const flags::UsageError& e) {
     err << "subfdc recovery-report: " << e.what() << "\n";
     return 2;
   }

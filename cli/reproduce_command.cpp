@@ -8,13 +8,13 @@
 #include <functional>
 #include <tuple>
 
-#include "cli/arguments.h"
 #include "cli/calibration_flags.h"
 #include "cli/progress.h"
 #include "cli/reproduction_report.h"
 #include "detect/block_detector.h"
 #include "experiment/figure_inputs.h"
 #include "experiment/parallel_for.h"
+#include "flags/flag_reader.h"
 #include "render/png_codec.h"
 #include "render/renderer.h"
 #include "sim/environment.h"
@@ -49,7 +49,7 @@ to our modelling choices. It also writes the figures of README.md (a stern plane
 
 ReproduceOptions Parse(const std::vector<std::string>& args) {
   ReproduceOptions o;
-  FlagReader r(args);
+  flags::FlagReader r(args);
   while (r.Next()) {
     const std::string& f = r.flag();
     if (f == "--help" || f == "-h") {
@@ -59,9 +59,9 @@ ReproduceOptions Parse(const std::vector<std::string>& args) {
     } else if (f == "--figures-dir") {
       o.figures_dir = r.Value();
     } else if (f == "--sweep-step-s") {
-      o.sweep_step_s = ParseNumber<double>(f, r.Value());
+      o.sweep_step_s = flags::ParseNumber<double>(f, r.Value());
     } else if (f == "--noise-seeds") {
-      o.noise_seeds = ParseNumber<int>(f, r.Value());
+      o.noise_seeds = flags::ParseNumber<int>(f, r.Value());
     } else if (ApplyRunControlFlag(r, o.control)) {
     } else {
       r.Unknown();
@@ -480,7 +480,7 @@ int RunReproduceCommand(const std::vector<std::string>& args, std::ostream& out,
       out << Usage();
       return 0;
     }
-  } catch (const UsageError& e) {
+  } catch (const flags::UsageError& e) {
     err << "subfdc reproduce: " << e.what() << '\n';
     return 2;
   }
@@ -493,9 +493,9 @@ int RunReproduceCommand(const std::vector<std::string>& args, std::ostream& out,
     WriteFigures(o, results);
     std::ofstream file(o.out);
     file << ReproductionReport(results);
-    if (!file) throw UsageError("cannot write " + o.out);
+    if (!file) throw flags::UsageError("cannot write " + o.out);
     out << "wrote " << o.out << '\n';
-  } catch (const UsageError& e) {
+  } catch (const flags::UsageError& e) {
     err << "subfdc reproduce: " << e.what() << '\n';
     return 2;
   } catch (const std::exception& e) {

@@ -15,15 +15,14 @@ using sim::MeasuredVariable;
 
 sim::FaultKind ParseFaultKind(const std::string& flag, const std::string& text) {
   if (const auto kind = sim::FaultKindFromName(text)) return *kind;
-  throw UsageError(flag + " " + text +
-                   ": fault kind must be stern_plane_jam, rudder_jam or bow_plane_jam");
+  flags::Reject(flag, text, "fault kind must be stern_plane_jam, rudder_jam or bow_plane_jam");
 }
 
 MeasuredVariable ParseVariable(const std::string& flag, const std::string& text) {
   if (const auto v = sim::MeasuredVariableFromKey(text)) return *v;
-  throw UsageError(flag + " " + text +
-                   ": variable must be one of depth, pitch, depth_rate, pitch_rate, roll, yaw, "
-                   "roll_rate, yaw_rate");
+  flags::Reject(flag, text,
+                "variable must be one of depth, pitch, depth_rate, pitch_rate, roll, yaw, "
+                "roll_rate, yaw_rate");
 }
 
 // API unit of each measured variable -> SI: feet for depth, degrees for angles.
@@ -40,25 +39,23 @@ double ToSi(MeasuredVariable v, double value) {
 // KIND@TIME_S or KIND@TIME_S=ANGLE_DEG
 sim::Fault ParseFault(const std::string& flag, const std::string& text) {
   const auto at = text.find('@');
-  if (at == std::string::npos)
-    throw UsageError(flag + " " + text + ": expected KIND@TIME_S[=ANGLE_DEG]");
+  if (at == std::string::npos) flags::Reject(flag, text, "expected KIND@TIME_S[=ANGLE_DEG]");
   sim::Fault fault;
   fault.kind = ParseFaultKind(flag, text.substr(0, at));
   const std::string rest = text.substr(at + 1);
   const auto eq = rest.find('=');
-  fault.time_s = ParseNumber<double>(flag, rest.substr(0, eq));
+  fault.time_s = flags::ParseNumber<double>(flag, rest.substr(0, eq));
   if (eq != std::string::npos) {
-    fault.angle_rad = ParseNumber<double>(flag, rest.substr(eq + 1)) * sim::kDegToRad;
+    fault.angle_rad = flags::ParseNumber<double>(flag, rest.substr(eq + 1)) * sim::kDegToRad;
   }
   return fault;
 }
 
 // VARIABLE:uniform|gaussian:AMPLITUDE[:STEP[:BIAS]] (in the variable's API unit)
 sim::NoiseSpec ParseNoise(const std::string& flag, const std::string& text) {
-  const auto parts = SplitOn(text, ':');
+  const auto parts = flags::SplitOn(text, ':');
   if (parts.size() < 3 || parts.size() > 5)
-    throw UsageError(flag + " " + text +
-                     ": expected VARIABLE:DISTRIBUTION:AMPLITUDE[:STEP[:BIAS]]");
+    flags::Reject(flag, text, "expected VARIABLE:DISTRIBUTION:AMPLITUDE[:STEP[:BIAS]]");
   sim::NoiseSpec spec;
   spec.variable = ParseVariable(flag, parts[0]);
   if (parts[1] == "uniform") {
@@ -66,51 +63,52 @@ sim::NoiseSpec ParseNoise(const std::string& flag, const std::string& text) {
   } else if (parts[1] == "gaussian") {
     spec.distribution = sim::NoiseDistribution::kGaussian;
   } else {
-    throw UsageError(flag + " " + text + ": distribution must be uniform or gaussian");
+    flags::Reject(flag, text, "distribution must be uniform or gaussian");
   }
-  spec.amplitude = ToSi(spec.variable, ParseNumber<double>(flag, parts[2]));
+  spec.amplitude = ToSi(spec.variable, flags::ParseNumber<double>(flag, parts[2]));
   if (parts.size() > 3)
-    spec.quantization = ToSi(spec.variable, ParseNumber<double>(flag, parts[3]));
-  if (parts.size() > 4) spec.bias_bound = ToSi(spec.variable, ParseNumber<double>(flag, parts[4]));
+    spec.quantization = ToSi(spec.variable, flags::ParseNumber<double>(flag, parts[3]));
+  if (parts.size() > 4)
+    spec.bias_bound = ToSi(spec.variable, flags::ParseNumber<double>(flag, parts[4]));
   return spec;
 }
 
 experiment::GroupSpec ParseGroup(const std::string& flag, const std::string& text) {
   const auto eq = text.find('='), colon = text.find(':');
   if (eq == std::string::npos || colon == std::string::npos || colon < eq || eq == 0) {
-    throw UsageError(flag + " " + text + ": expected NAME=CLASS:VARIABLE[,VARIABLE...]");
+    flags::Reject(flag, text, "expected NAME=CLASS:VARIABLE[,VARIABLE...]");
   }
   experiment::GroupSpec group{text.substr(0, eq), text.substr(eq + 1, colon - eq - 1), {}};
-  for (const auto& v : SplitOn(text.substr(colon + 1), ','))
+  for (const auto& v : flags::SplitOn(text.substr(colon + 1), ','))
     group.variables.push_back(ParseVariable(flag, v));
   return group;
 }
 
 experiment::RunRequest LoadRequest(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw UsageError("--request " + path + ": cannot open file");
+  if (!in) throw flags::UsageError("--request " + path + ": cannot open file");
   std::stringstream text;
   text << in.rdbuf();
   const nlohmann::json doc = nlohmann::json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) throw UsageError("--request " + path + ": not valid JSON");
+  if (doc.is_discarded()) throw flags::UsageError("--request " + path + ": not valid JSON");
   try {
     return api::ParseRunRequest(doc);
   } catch (const api::RequestError& e) {
-    throw UsageError("--request " + path + ": " + api::Describe(e.problems()));
+    throw flags::UsageError("--request " + path + ": " + api::Describe(e.problems()));
   }
 }
 
 // VARIABLE=VALUE (in the variable's API unit) into the variable's entry of `target`, in SI.
 void SetPerVariable(const std::string& flag, const std::string& text, sim::Measurement& target) {
   const auto eq = text.find('=');
-  if (eq == std::string::npos) throw UsageError(flag + " " + text + ": expected VARIABLE=VALUE");
+  if (eq == std::string::npos) flags::Reject(flag, text, "expected VARIABLE=VALUE");
   const MeasuredVariable var = ParseVariable(flag, text.substr(0, eq));
-  target(sim::Index(var)) = ToSi(var, ParseNumber<double>(flag, text.substr(eq + 1)));
+  target(sim::Index(var)) = ToSi(var, flags::ParseNumber<double>(flag, text.substr(eq + 1)));
 }
 
 }  // namespace
 
-bool ApplyRequestFlag(FlagReader& r, experiment::RunRequest& request) {
+bool ApplyRequestFlag(flags::FlagReader& r, experiment::RunRequest& request) {
   auto& s = request.scenario;
   auto& d = request.detector;
   const std::string& f = r.flag();
@@ -123,7 +121,7 @@ bool ApplyRequestFlag(FlagReader& r, experiment::RunRequest& request) {
     } else if (name == "realistic") {
       s = sim::RealisticScenario();
     } else {
-      throw UsageError(f + " " + name + ": preset must be paper or realistic");
+      flags::Reject(f, name, "preset must be paper or realistic");
     }
   } else if (f == "--fault") {
     s.faults.push_back(ParseFault(f, r.Value()));
@@ -134,30 +132,30 @@ bool ApplyRequestFlag(FlagReader& r, experiment::RunRequest& request) {
     s.noise.push_back(ParseNoise(f, r.Value()));
   } else if (f == "--depth-noise-ft") {
     s.noise.push_back({MeasuredVariable::kDepth, sim::NoiseDistribution::kUniform,
-                       ParseNumber<double>(f, r.Value()) * sim::kFeetToMeters});
+                       flags::ParseNumber<double>(f, r.Value()) * sim::kFeetToMeters});
   } else if (f == "--seed") {
-    s.noise_seed = ParseNumber<std::uint64_t>(f, r.Value());
+    s.noise_seed = flags::ParseNumber<std::uint64_t>(f, r.Value());
   } else if (f == "--coefficient-mismatch") {
-    s.model_mismatch.coefficient_fraction = ParseNumber<double>(f, r.Value());
+    s.model_mismatch.coefficient_fraction = flags::ParseNumber<double>(f, r.Value());
   } else if (f == "--weight-offset") {
-    s.model_mismatch.weight_offset_fraction = ParseNumber<double>(f, r.Value());
+    s.model_mismatch.weight_offset_fraction = flags::ParseNumber<double>(f, r.Value());
   } else if (f == "--model-seed") {
-    s.model_mismatch.seed = ParseNumber<std::uint64_t>(f, r.Value());
+    s.model_mismatch.seed = flags::ParseNumber<std::uint64_t>(f, r.Value());
   } else if (f == "--duration-s") {
-    s.maneuver.duration_s = ParseNumber<double>(f, r.Value());
+    s.maneuver.duration_s = flags::ParseNumber<double>(f, r.Value());
   } else if (f == "--length-m") {
-    s.vehicle_length_m = ParseNumber<double>(f, r.Value());
+    s.vehicle_length_m = flags::ParseNumber<double>(f, r.Value());
   } else if (f == "--speed-kn") {
-    s.maneuver.speed_m_s = ParseNumber<double>(f, r.Value()) * sim::kKnotsToMetersPerSecond;
+    s.maneuver.speed_m_s = flags::ParseNumber<double>(f, r.Value()) * sim::kKnotsToMetersPerSecond;
   } else if (f == "--n-obsv") {
-    d.n_obsv = ParseNumber<int>(f, r.Value());
+    d.n_obsv = flags::ParseNumber<int>(f, r.Value());
   } else if (f == "--n-var") {
-    d.components = detect::FixedComponents{ParseNumber<int>(f, r.Value())};
+    d.components = detect::FixedComponents{flags::ParseNumber<int>(f, r.Value())};
   } else if (f == "--parallel-analysis") {
     r.NoValue();
     d.components = detect::ParallelAnalysis{};
   } else if (f == "--alpha") {
-    d.alpha = ParseNumber<double>(f, r.Value());
+    d.alpha = flags::ParseNumber<double>(f, r.Value());
   } else if (f == "--group") {
     d.groups.push_back(ParseGroup(f, r.Value()));
   } else if (f == "--clear-groups") {
@@ -214,17 +212,18 @@ vertical=stern_plane_jam:depth,pitch and horizontal=rudder_jam:roll,yaw):
 )";
 }
 
-bool ApplyRecoveryFlag(FlagReader& r, sim::RecoverySettings& recovery) {
+bool ApplyRecoveryFlag(flags::FlagReader& r, sim::RecoverySettings& recovery) {
   const std::string& f = r.flag();
   if (f == "--recovery") {
     r.NoValue();
     recovery.enabled = true;
   } else if (f == "--recovery-delay-s") {
-    recovery.delay_s = ParseNumber<double>(f, r.Value());
+    recovery.delay_s = flags::ParseNumber<double>(f, r.Value());
   } else if (f == "--recovery-speed-kn") {
-    recovery.speed_after_m_s = ParseNumber<double>(f, r.Value()) * sim::kKnotsToMetersPerSecond;
+    recovery.speed_after_m_s =
+        flags::ParseNumber<double>(f, r.Value()) * sim::kKnotsToMetersPerSecond;
   } else if (f == "--recovery-ramp-kn-s") {
-    recovery.ramp_m_s2 = ParseNumber<double>(f, r.Value()) * sim::kKnotsToMetersPerSecond;
+    recovery.ramp_m_s2 = flags::ParseNumber<double>(f, r.Value()) * sim::kKnotsToMetersPerSecond;
   } else {
     return false;
   }

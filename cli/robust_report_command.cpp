@@ -7,12 +7,12 @@
 #include <sstream>
 #include <thread>
 
-#include "cli/arguments.h"
 #include "cli/calibration_flags.h"
 #include "cli/progress.h"
 #include "cli/robust_report.h"
 #include "experiment/figure_inputs.h"
 #include "experiment/robust_evaluation.h"
+#include "flags/flag_reader.h"
 #include "render/png_codec.h"
 #include "render/renderer.h"
 #include "sim/environment.h"
@@ -49,7 +49,7 @@ run (by default calibration seeds from 1, evaluation seeds from 1000001).
 
 ReportOptions Parse(const std::vector<std::string>& args) {
   ReportOptions o;
-  FlagReader r(args);
+  flags::FlagReader r(args);
   while (r.Next()) {
     const std::string& f = r.flag();
     if (f == "--help" || f == "-h") {

@@ -9,6 +9,7 @@
 #include "cli/request_flags.h"
 #include "experiment/figure_inputs.h"
 #include "experiment/sample_table.h"
+#include "flags/flag_reader.h"
 #include "render/png_codec.h"
 #include "render/renderer.h"
 
@@ -43,7 +44,7 @@ std::string Usage() {
 
 RunCommandOptions Parse(const std::vector<std::string>& args) {
   RunCommandOptions o;
-  FlagReader r(args);
+  flags::FlagReader r(args);
   while (r.Next()) {
     if (r.flag() == "--help" || r.flag() == "-h") {
       o.help = true;
@@ -69,7 +70,7 @@ RunCommandOptions Parse(const std::vector<std::string>& args) {
 
 std::ofstream OpenOutput(const std::string& path) {
   std::ofstream out(path);
-  if (!out) throw UsageError("cannot write " + path);
+  if (!out) throw flags::UsageError("cannot write " + path);
   return out;
 }
 
@@ -110,10 +111,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out, std::
       out << api::ToJson(o.request).dump(2) << '\n';
       return 0;
     }
-  } catch (const std::invalid_argument& e) {  // UsageError and rule violations alike
-    err << "subfdc run: " << e.what() << '\n';
-    return 2;
-  } catch (const UsageError& e) {
+  } catch (const std::invalid_argument& e) {  // flags::UsageError and rule violations alike
     err << "subfdc run: " << e.what() << '\n';
     return 2;
   }
@@ -143,7 +141,7 @@ int RunRunCommand(const std::vector<std::string>& args, std::ostream& out, std::
           (dir / "timeseries.png").string(),
           renderer.RenderTimeSeriesPng(experiment::TimeSeriesFigure(result), o.render));
     }
-  } catch (const UsageError& e) {
+  } catch (const flags::UsageError& e) {
     err << "subfdc run: " << e.what() << '\n';
     return 2;
   } catch (const std::exception& e) {

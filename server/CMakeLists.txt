@@ -1,7 +1,8 @@
 # subfdc-server: the HTTP/JSON service over api/ (cpp-httplib, prometheus-cpp core). Hosting only:
 # requests, jobs on a bounded worker pool (kept in SQLite), streams, cached artifacts, metrics,
-# limits, and the browser page's files (web/). Everything
-# but main.cpp forms subfdc_server_core, which tests/server links.
+# limits, and the browser page's files (web/); its options are read with flags/ (the toolkit
+# subfdc's commands use too). Everything but main.cpp forms subfdc_server_core, which
+# tests/server links.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(prometheus-cpp CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)  # durable jobs (server/job_database.h)
@@ -12,7 +13,7 @@ add_library(subfdc_server_core STATIC ${SERVER_SOURCES})
 target_include_directories(subfdc_server_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(subfdc_server_core
   PUBLIC subfdc_api subfdc_web PkgConfig::HTTPLIB prometheus-cpp::core SQLite::SQLite3 Threads::Threads
-  PRIVATE subfdc_warnings)
+  PRIVATE subfdc_flags subfdc_warnings)
 
 add_executable(subfdc-server main.cpp)
 target_link_libraries(subfdc-server PRIVATE subfdc_server_core subfdc_warnings)

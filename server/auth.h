@@ -13,6 +13,8 @@ struct AccessPolicy {
   bool protect_reads = false;  ///< GET/HEAD need the token too (but the probes and the page).
   /// Allowed CORS origins; "*" allows any. Empty: no Access-Control-Allow-Origin at all.
   std::vector<std::string> cors_origins;
+
+  bool operator==(const AccessPolicy&) const = default;
 };
 
 /// Whether `presented` equals `expected`, in time that depends only on the longer length: the

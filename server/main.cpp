@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
   try {
     options = subfdc::server::ParseOptions(std::vector<std::string>(argv + 1, argv + argc));
   } catch (const std::invalid_argument& e) {
-    std::cerr << "subfdc-server: " << e.what() << "\n";
+    std::cerr << "subfdc-server: " << e.what() << "\n(see subfdc-server --help)\n";
     return 2;
   }
   if (options.help) {

@@ -1,166 +1,116 @@
 #include "server/options.h"
 
-#include <cmath>
+#include <cctype>
 #include <cstdlib>
 #include <fstream>
-#include <functional>
 #include <sstream>
-#include <stdexcept>
+
+#include "flags/option_table.h"
 
 namespace subfdc::server {
 
 namespace {
 
-struct Option {
-  const char* name;  // --name; environment SUBFDC_NAME
-  const char* help;
-  std::function<void(ServerOptions&, const std::string&)> set;
-};
+using flags::Reject;
 
-[[noreturn]] void Bad(const std::string& name, const std::string& value, const std::string& rule) {
-  throw std::invalid_argument("--" + name + " = '" + value + "': " + rule);
-}
-
-long long Integer(const std::string& name, const std::string& value, long long lo, long long hi) {
-  std::size_t used = 0;
-  long long v = 0;
-  try {
-    v = std::stoll(value, &used);
-  } catch (const std::exception&) {
-    Bad(name, value, "must be an integer");
-  }
-  if (used != value.size()) Bad(name, value, "must be an integer");
-  if (v < lo || v > hi) {
-    Bad(name, value, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  return v;
-}
-
-double Number(const std::string& name, const std::string& value, double lo, double hi) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(value, &used);
-  } catch (const std::exception&) {
-    Bad(name, value, "must be a number");
-  }
-  if (used != value.size() || !std::isfinite(v)) Bad(name, value, "must be a finite number");
-  if (v < lo || v > hi) {
-    Bad(name, value, "must lie in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-  return v;
-}
-
-// Option setters; `name` is the option as the user writes it (for messages).
 // The token file's content, without the trailing newline editors add. The message names the
 // file, never what it holds.
-std::string ReadTokenFile(const std::string& path) {
+std::string ReadTokenFile(const std::string& flag, const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) Bad("token-file", path, "must be a readable file");
+  if (!in) Reject(flag, path, "must be a readable file");
   std::ostringstream text;
   text << in.rdbuf();
   std::string token = text.str();
   while (!token.empty() && std::isspace(static_cast<unsigned char>(token.back()))) token.pop_back();
-  if (token.empty()) Bad("token-file", path, "must hold a non-empty token");
+  if (token.empty()) Reject(flag, path, "must hold a non-empty token");
   for (const char c : token) {
-    if (c <= ' ' || c == 0x7f)
-      Bad("token-file", path, "the token must be printable without spaces");
+    if (c <= ' ' || c == 0x7f) Reject(flag, path, "the token must be printable without spaces");
   }
   return token;
 }
 
-#define SUBFDC_INT(name, field, lo, hi)                                 \
-  [](ServerOptions& o, const std::string& v) {                          \
-    o.field = static_cast<decltype(o.field)>(Integer(name, v, lo, hi)); \
-  }
-#define SUBFDC_NUM(name, field, lo, hi) \
-  [](ServerOptions& o, const std::string& v) { o.field = Number(name, v, lo, hi); }
-#define SUBFDC_ON_OFF(name, field)                                  \
-  [](ServerOptions& o, const std::string& v) {                      \
-    if (v != "on" && v != "off") Bad(name, v, "must be on or off"); \
-    o.field = v == "on";                                            \
-  }
+using Table = flags::OptionTable<ServerOptions>;
 
-const std::vector<Option>& Options() {
-  static const std::vector<Option> options = {
-      {"host", "address to listen on (127.0.0.1)",
-       [](ServerOptions& o, const std::string& v) {
-         if (v.empty()) Bad("host", v, "must not be empty");
-         o.host = v;
-       }},
-      {"port", "TCP port (8080)", SUBFDC_INT("port", port, 1, 65535)},
-      {"workers", "simulation worker threads (2)", SUBFDC_INT("workers", workers, 1, 256)},
-      {"worker-nice", "nice increment of the simulation threads; 0 = same as HTTP (10)",
-       SUBFDC_INT("worker-nice", worker_nice, 0, 19)},
-      {"campaign-threads", "threads of one running campaign (2)",
-       SUBFDC_INT("campaign-threads", campaign_threads, 1, 256)},
-      {"http-threads", "threads answering requests; 0 = max-streams + 8 (0)",
-       SUBFDC_INT("http-threads", http_threads, 0, 1024)},
-      {"max-body-bytes", "largest request body; larger gets 413 (8388608)",
-       SUBFDC_INT("max-body-bytes", max_body_bytes, 1024, 1LL << 32)},
-      {"max-run-duration-s", "longest simulated run, s (2000)",
-       SUBFDC_NUM("max-run-duration-s", max_run_duration_s, 1.0, 20000.0)},
-      {"max-campaign-runs", "most runs in one campaign (2500)",
-       SUBFDC_INT("max-campaign-runs", max_campaign_runs, 1, 100000)},
-      {"max-calibration-runs", "most runs in one calibration or evaluation (10000)",
-       SUBFDC_INT("max-calibration-runs", max_calibration_runs, 20, 100000)},
-      {"max-queued-jobs", "jobs waiting for a worker; more gets 429 (16)",
-       SUBFDC_INT("max-queued-jobs", max_queued_jobs, 0, 100000)},
-      {"max-retained-jobs", "finished jobs kept, oldest removed first (64)",
-       SUBFDC_INT("max-retained-jobs", max_retained_jobs, 1, 1000000)},
-      {"max-retained-bytes", "estimated memory of finished jobs kept (1073741824)",
-       SUBFDC_INT("max-retained-bytes", max_retained_bytes, 1 << 20, 1LL << 40)},
-      {"max-retained-age-s", "finished jobs older than this are removed, s (604800)",
-       SUBFDC_NUM("max-retained-age-s", max_retained_age_s, 0.1, 1e9)},
-      {"max-streams", "open block streams; more gets 429 (8)",
-       SUBFDC_INT("max-streams", max_streams, 1, 1000)},
-      {"max-job-wall-s", "wall time a run or campaign may take; then it fails, s (600)",
-       SUBFDC_NUM("max-job-wall-s", max_job_wall_s, 0.1, 86400.0)},
-      {"shutdown-grace-s", "on SIGTERM, how long running jobs may finish, s (10)",
-       SUBFDC_NUM("shutdown-grace-s", shutdown_grace_s, 0.0, 3600.0)},
-      {"monitor-timeout-s", "longest /v1/monitor computation, s (60)",
-       SUBFDC_NUM("monitor-timeout-s", monitor_timeout_s, 0.1, 3600.0)},
-      {"render", "on or off; off answers plot requests with 503 (on)",
-       SUBFDC_ON_OFF("render", render)},
-      {"warm-renderers", "on or off; on draws every figure once per renderer at start-up (on)",
-       SUBFDC_ON_OFF("warm-renderers", warm_renderers)},
-      {"token-file", "file holding the bearer token POST/DELETE need (none; or SUBFDC_TOKEN)",
-       [](ServerOptions& o, const std::string& v) { o.access.token = ReadTokenFile(v); }},
-      {"cors-origin", "allowed CORS origin, repeatable; * = any (* without a token, none with)",
-       [](ServerOptions& o, const std::string& v) {
-         if (v.empty()) Bad("cors-origin", v, "must not be empty");
-         o.access.cors_origins.push_back(v);
-         o.cors_configured = true;
-       }},
-      {"read-timeout-s", "longest wait for one read of a request body, s (10)",
-       SUBFDC_NUM("read-timeout-s", read_timeout_s, 0.05, 3600.0)},
-      {"write-timeout-s", "longest wait for a client to take response bytes, s (10)",
-       SUBFDC_NUM("write-timeout-s", write_timeout_s, 0.05, 3600.0)},
-      {"keep-alive-timeout-s", "idle time of a kept-alive connection, s (2)",
-       SUBFDC_NUM("keep-alive-timeout-s", keep_alive_timeout_s, 0.05, 3600.0)},
-      {"header-timeout-s", "request line and headers must arrive whole within, s; else 408 (5)",
-       SUBFDC_NUM("header-timeout-s", header_timeout_s, 0.05, 3600.0)},
-      {"min-body-rate-bytes-s",
-       "slowest average body rate after header-timeout-s of grace, B/s; else 408 (8192)",
-       SUBFDC_NUM("min-body-rate-bytes-s", min_body_rate_bytes_s, 1.0, 1e12)},
-      {"max-connections", "open client connections; beyond, a waiting one is dropped (4096)",
-       SUBFDC_INT("max-connections", max_connections, 1, 1000000)},
-      {"max-connections-per-client", "open connections per client address (1024)",
-       SUBFDC_INT("max-connections-per-client", max_connections_per_client, 1, 1000000)},
-      {"data-dir", "jobs database, plot files, shader cache ($TMPDIR/subfdc-server)",
-       [](ServerOptions& o, const std::string& v) {
-         if (v.empty()) Bad("data-dir", v, "must not be empty");
-         o.data_dir = v;
-       }},
-      {"persist", "on or off; off keeps jobs in memory only, lost at exit (on)",
-       SUBFDC_ON_OFF("persist", persist)},
-  };
-  return options;
+const Table& Options() {
+  static const Table table =
+      Table()
+          .Text("host", &ServerOptions::host, "H", "address to listen on")
+          .Integer("port", &ServerOptions::port, 1, 65535, "TCP port")
+          .Integer("workers", &ServerOptions::workers, 1, 256, "simulation worker threads")
+          .Integer("worker-nice", &ServerOptions::worker_nice, 0, 19,
+                   "nice increment of the simulation threads; 0 = same as HTTP")
+          .Integer("campaign-threads", &ServerOptions::campaign_threads, 1, 256,
+                   "threads of one running campaign")
+          .Integer("http-threads", &ServerOptions::http_threads, 0, 1024,
+                   "threads answering requests; 0 = max-streams + 8")
+          .Integer("max-body-bytes", &ServerOptions::max_body_bytes, 1024, 1LL << 32,
+                   "largest request body; larger gets 413")
+          .Number("max-run-duration-s", &ServerOptions::max_run_duration_s, 1.0, 20000.0,
+                  "longest simulated run, s")
+          .Integer("max-campaign-runs", &ServerOptions::max_campaign_runs, 1, 100000,
+                   "most runs in one campaign")
+          .Integer("max-calibration-runs", &ServerOptions::max_calibration_runs, 20, 100000,
+                   "most runs in one calibration or evaluation")
+          .Integer("max-queued-jobs", &ServerOptions::max_queued_jobs, 0, 100000,
+                   "jobs waiting for a worker; more gets 429")
+          .Integer("max-retained-jobs", &ServerOptions::max_retained_jobs, 1, 1000000,
+                   "finished jobs kept, oldest removed first")
+          .Integer("max-retained-bytes", &ServerOptions::max_retained_bytes, 1 << 20, 1LL << 40,
+                   "estimated memory of finished jobs kept")
+          .Number("max-retained-age-s", &ServerOptions::max_retained_age_s, 0.1, 1e9,
+                  "finished jobs older than this are removed, s")
+          .Integer("max-streams", &ServerOptions::max_streams, 1, 1000,
+                   "open block streams; more gets 429")
+          .Number("max-job-wall-s", &ServerOptions::max_job_wall_s, 0.1, 86400.0,
+                  "wall time a run or campaign may take; then it fails, s")
+          .Number("shutdown-grace-s", &ServerOptions::shutdown_grace_s, 0.0, 3600.0,
+                  "on SIGTERM, how long running jobs may finish, s")
+          .Number("monitor-timeout-s", &ServerOptions::monitor_timeout_s, 0.1, 3600.0,
+                  "longest /v1/monitor computation, s")
+          .OnOff("render", &ServerOptions::render, "off answers plot requests with 503")
+          .OnOff("warm-renderers", &ServerOptions::warm_renderers,
+                 "on draws every figure once per renderer at start-up")
+          .Custom("token-file", "FILE",
+                  "file holding the bearer token POST/DELETE need (or SUBFDC_TOKEN); none by "
+                  "default",
+                  [](ServerOptions& o, const std::string& flag, const std::string& v) {
+                    o.access.token = ReadTokenFile(flag, v);
+                  })
+          .Custom("protect-reads", "", "GET endpoints (but /healthz, /readyz) need the token too",
+                  [](ServerOptions& o, const std::string&, const std::string&) {
+                    o.access.protect_reads = true;
+                  })
+          .Custom("cors-origin", "ORIGIN",
+                  "allowed CORS origin, repeatable; * = any; none given: * without a token, "
+                  "none with one",
+                  [](ServerOptions& o, const std::string& flag, const std::string& v) {
+                    if (v.empty()) Reject(flag, v, "must not be empty");
+                    o.access.cors_origins.push_back(v);
+                    o.cors_configured = true;
+                  })
+          .Number("read-timeout-s", &ServerOptions::read_timeout_s, 0.05, 3600.0,
+                  "longest wait for one read of a request body, s")
+          .Number("write-timeout-s", &ServerOptions::write_timeout_s, 0.05, 3600.0,
+                  "longest wait for a client to take response bytes, s")
+          .Number("keep-alive-timeout-s", &ServerOptions::keep_alive_timeout_s, 0.05, 3600.0,
+                  "idle time of a kept-alive connection, s")
+          .Number("header-timeout-s", &ServerOptions::header_timeout_s, 0.05, 3600.0,
+                  "request line and headers must arrive whole within this, else 408, s")
+          .Number("min-body-rate-bytes-s", &ServerOptions::min_body_rate_bytes_s, 1.0, 1e12,
+                  "slowest average body rate after header-timeout-s of grace, else 408, B/s")
+          .Integer("max-connections", &ServerOptions::max_connections, 1, 1000000,
+                   "open client connections; beyond, a waiting one is dropped")
+          .Integer("max-connections-per-client", &ServerOptions::max_connections_per_client, 1,
+                   1000000, "open connections per client address")
+          .Text("data-dir", &ServerOptions::data_dir, "DIR",
+                "jobs database, plot files, shader cache; unset: $TMPDIR/subfdc-server")
+          .OnOff("persist", &ServerOptions::persist, "off keeps jobs in memory only, lost at exit")
+          .Custom("healthcheck", "", "probe a running server's /healthz and exit",
+                  [](ServerOptions& o, const std::string&, const std::string&) {
+                    o.healthcheck = true;
+                  });
+  return table;
 }
-
-#undef SUBFDC_INT
-#undef SUBFDC_NUM
-#undef SUBFDC_ON_OFF
 
 std::string EnvName(const std::string& option) {
   std::string env = "SUBFDC_";
@@ -175,72 +125,45 @@ ServerOptions ParseOptions(const std::vector<std::string>& args) {
   if (const char* token = std::getenv("SUBFDC_TOKEN"); token && *token) {
     o.access.token = token;  // --token-file or SUBFDC_TOKEN_FILE, read below, wins
   }
-  for (const auto& option : Options()) {
+  // Options with a value only: a switch (--protect-reads, --healthcheck) is never ambient.
+  for (const auto& option : Options().options()) {
+    if (option.value_name.empty()) continue;
     if (const char* value = std::getenv(EnvName(option.name).c_str())) {
       try {
-        option.set(o, value);
-      } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument(EnvName(option.name) + " (environment): " + e.what());
+        option.set(o, "--" + option.name, value);
+      } catch (const flags::UsageError& e) {
+        throw flags::UsageError(EnvName(option.name) + " (environment): " + e.what());
       }
     }
   }
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    if (arg == "--help" || arg == "-h") {
+  flags::FlagReader reader(args);
+  while (reader.Next()) {
+    if (reader.flag() == "--help" || reader.flag() == "-h") {
+      reader.NoValue();
       o.help = true;
-      continue;
+    } else if (!Options().Apply(reader, o)) {
+      reader.Unknown();
     }
-    if (arg == "--protect-reads") {
-      o.access.protect_reads = true;
-      continue;
-    }
-    if (arg == "--healthcheck") {
-      o.healthcheck = true;
-      continue;
-    }
-    if (arg.rfind("--", 0) != 0) throw std::invalid_argument("unexpected argument '" + arg + "'");
-    std::string name = arg.substr(2), value;
-    const auto eq = name.find('=');
-    if (eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-    } else {
-      if (i + 1 >= args.size()) throw std::invalid_argument("--" + name + " needs a value");
-      value = args[++i];
-    }
-    bool known = false;
-    for (const auto& option : Options()) {
-      if (name == option.name) {
-        option.set(o, value);
-        known = true;
-      }
-    }
-    if (!known) throw std::invalid_argument("unknown option --" + name + " (see --help)");
   }
   if (o.access.protect_reads && o.access.token.empty()) {
-    throw std::invalid_argument("--protect-reads needs a token (--token-file or SUBFDC_TOKEN)");
+    throw flags::UsageError("--protect-reads needs a token (--token-file or SUBFDC_TOKEN)");
   }
   if (!o.cors_configured && o.access.token.empty()) o.access.cors_origins = {"*"};
   if (o.http_threads == 0) o.http_threads = static_cast<int>(o.max_streams) + 8;
   if (static_cast<std::size_t>(o.http_threads) <= o.max_streams) {
-    throw std::invalid_argument(
-        "--http-threads must exceed --max-streams, or streams starve the API");
+    throw flags::UsageError("--http-threads must exceed --max-streams, or streams starve the API");
   }
   return o;
 }
 
 std::string Usage() {
-  std::string text =
-      "usage: subfdc-server [options]\n"
-      "       subfdc-server --healthcheck [--host H] [--port N]   exit 0 when the server answers\n"
-      "Serves the subfdc HTTP/JSON API (GET /openapi.json). SIGTERM or SIGINT stops it.\n"
-      "Every option can also be set as an environment variable (--max-streams: "
-      "SUBFDC_MAX_STREAMS).\n\n"
-      "  --protect-reads\tGET endpoints (but /healthz, /readyz) need the token too\n";
-  for (const auto& option : Options()) {
-    text += "  --" + std::string(option.name) + " V\t" + option.help + "\n";
-  }
-  return text;
+  return "usage: subfdc-server [options]\n"
+         "       subfdc-server --healthcheck [--host H] [--port N]   exit 0 when the server "
+         "answers\n"
+         "Serves the subfdc HTTP/JSON API (GET /openapi.json). SIGTERM or SIGINT stops it.\n"
+         "Every option with a value can also be set as an environment variable (--max-streams: "
+         "SUBFDC_MAX_STREAMS).\n\n" +
+         Options().Help(ServerOptions{});
 }
 
 }  // namespace subfdc::server

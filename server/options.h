@@ -57,13 +57,16 @@ struct ServerOptions {
   std::size_t max_connections_per_client = 1024;  ///< Open connections per remote address.
   bool healthcheck = false;  ///< --healthcheck: probe a running server's /healthz and exit.
   bool help = false;
+
+  /// Field by field (the option tests read each default the help prints back through its option).
+  bool operator==(const ServerOptions&) const = default;
 };
 
 /// Reads the environment first, then `args` (argv without the program name). Throws
-/// std::invalid_argument naming the option, its value and the rule.
+/// flags::UsageError (an std::invalid_argument) naming the option, its value and the rule.
 ServerOptions ParseOptions(const std::vector<std::string>& args);
 
-/// The --help text, with every option and its default.
+/// The --help text, with every option, its range and its default (printed from ServerOptions{}).
 std::string Usage();
 
 }  // namespace subfdc::server

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <future>
+#include <sstream>
 #include <thread>
 
 #include "server/jobs.h"
@@ -22,6 +23,16 @@ namespace subfdc::server {
 namespace {
 
 using namespace std::chrono_literals;
+
+// What ParseOptions says of `args`: its error's message, or "(accepted)".
+std::string OptionsMessage(const std::vector<std::string>& args) {
+  try {
+    ParseOptions(args);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
 
 TEST(Options, DefaultsAreTheDocumentedOnes) {
   const auto o = ParseOptions({});
@@ -43,22 +54,54 @@ TEST(Options, OptionBeatsEnvironmentAndBadValuesAreNamed) {
   EXPECT_EQ(ParseOptions({"--max-streams", "5"}).max_streams, 5u);
   EXPECT_EQ(ParseOptions({"--max-streams=6"}).max_streams, 6u);
   unsetenv("SUBFDC_MAX_STREAMS");
-  const auto message = [](const std::vector<std::string>& args) {
-    try {
-      ParseOptions(args);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("(accepted)");
-  };
-  EXPECT_NE(message({"--port", "70000"}).find("--port"), std::string::npos);
-  EXPECT_NE(message({"--port", "80x"}).find("integer"), std::string::npos);
-  EXPECT_NE(message({"--shutdown-grace-s", "nan"}).find("finite"), std::string::npos);
-  EXPECT_NE(message({"--render", "maybe"}).find("on or off"), std::string::npos);
-  EXPECT_NE(message({"--frobnicate", "1"}).find("unknown option"), std::string::npos);
-  EXPECT_NE(message({"--port"}).find("needs a value"), std::string::npos);
-  EXPECT_NE(message({"--max-streams", "8", "--http-threads", "8"}).find("exceed"),
+  EXPECT_NE(OptionsMessage({"--port", "70000"}).find("--port"), std::string::npos);
+  EXPECT_NE(OptionsMessage({"--port", "80x"}).find("integer"), std::string::npos);
+  EXPECT_NE(OptionsMessage({"--shutdown-grace-s", "nan"}).find("finite"), std::string::npos);
+  EXPECT_NE(OptionsMessage({"--render", "maybe"}).find("on or off"), std::string::npos);
+  EXPECT_NE(OptionsMessage({"--frobnicate", "1"}).find("unknown argument --frobnicate"),
             std::string::npos);
+  EXPECT_NE(OptionsMessage({"--port"}).find("--port: missing value"), std::string::npos);
+  EXPECT_NE(OptionsMessage({"--max-streams", "8", "--http-threads", "8"}).find("exceed"),
+            std::string::npos);
+}
+
+// A bad value's message names the option, the value and the rule, on the command line and in
+// the environment alike; a switch refuses a value.
+TEST(Options, BadValueMessagesNameOptionValueAndRule) {
+  EXPECT_EQ(OptionsMessage({"--max-retained-age-s", "0"}),
+            "--max-retained-age-s = '0': must lie in [0.1, 1e+09]");
+  EXPECT_EQ(OptionsMessage({"--workers=300"}), "--workers = '300': must lie in [1, 256]");
+  EXPECT_EQ(OptionsMessage({"--max-streams", "2.5"}), "--max-streams = '2.5': not a valid integer");
+  EXPECT_EQ(OptionsMessage({"--read-timeout-s", "soon"}),
+            "--read-timeout-s = 'soon': not a valid number");
+  EXPECT_EQ(OptionsMessage({"--host", ""}), "--host = '': must not be empty");
+  EXPECT_EQ(OptionsMessage({"--protect-reads=yes"}), "--protect-reads takes no value");
+  setenv("SUBFDC_PORT", "0", 1);
+  EXPECT_EQ(OptionsMessage({}), "SUBFDC_PORT (environment): --port = '0': must lie in [1, 65535]");
+  EXPECT_EQ(ParseOptions({"--port", "9000"}).port, 9000);  // the option wins over the variable
+  unsetenv("SUBFDC_PORT");
+}
+
+// Every default the help prints is ServerOptions{}'s: given back to its option, it leaves the
+// options as they are without it.
+TEST(Options, HelpPrintsEachDefaultOfServerOptions) {
+  const ServerOptions defaults = ParseOptions({});
+  std::istringstream help(Usage());
+  std::vector<std::string> shown;
+  for (std::string line; std::getline(help, line);) {
+    const auto at = line.find(" (default ");
+    if (line.rfind("  --", 0) != 0 || at == std::string::npos || line.back() != ')') continue;
+    const std::string option = line.substr(2, line.find(' ', 2) - 2);
+    const std::string value = line.substr(at + 10, line.size() - at - 11);
+    EXPECT_EQ(ParseOptions({option, value}), defaults) << line;
+    shown.push_back(option);
+  }
+  // Every option with a value but those whose default is "unset" (token, origins, data folder).
+  EXPECT_EQ(shown.size(), 28u);
+  EXPECT_NE(std::find(shown.begin(), shown.end(), "--port"), shown.end());
+  EXPECT_NE(std::find(shown.begin(), shown.end(), "--max-retained-age-s"), shown.end());
+  EXPECT_NE(Usage().find("--port N"), std::string::npos);
+  EXPECT_NE(Usage().find("TCP port, in [1, 65535] (default 8080)"), std::string::npos);
 }
 
 TEST(WorkerPool, RefusesBeyondItsQueueAndDropsQueuedTasksOnShutdown) {

@@ -1,6 +1,15 @@
-#include "cli/arguments.h"
+#include "flags/flag_reader.h"
 
-namespace subfdc::cli {
+namespace subfdc::flags {
+
+void Reject(const std::string& flag, const std::string& value, const std::string& rule) {
+  throw UsageError(flag + " = '" + value + "': " + rule);
+}
+
+bool ParseOnOff(const std::string& flag, const std::string& text) {
+  if (text != "on" && text != "off") Reject(flag, text, "must be on or off");
+  return text == "on";
+}
 
 std::vector<std::string> SplitOn(const std::string& s, char sep) {
   std::vector<std::string> parts;
@@ -39,4 +48,4 @@ void FlagReader::Unknown() const {
   throw UsageError("unknown argument " + flag_);
 }
 
-}  // namespace subfdc::cli
+}  // namespace subfdc::flags
