@@ -58,49 +58,34 @@ CalibrateOptions Parse(const std::vector<std::string>& args) {
 
 int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
                         const RobustExecution* execution) {
-  CalibrateOptions o;
-  api::CalibrationRequest request;
-  try {
-    o = Parse(args);
-    if (o.help) {
-      out << Usage();
-      return 0;
-    }
-    o.request.Validate();
-    // Through the wire form, as the server reads it: the stored model then reloads to the same
-    // doubles (a default such as 0.25 deg in radians need not survive deg -> rad -> deg).
-    request = api::ParseCalibrationRequest(
-        api::CalibrationRequestToJson(o.request.scenario, o.calibration),
-        std::numeric_limits<std::size_t>::max());
-  } catch (const api::RequestError& e) {
-    err << "subfdc calibrate: " << api::Describe(e.problems()) << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    err << "subfdc calibrate: " << e.what() << "\n";
-    return 2;
+  const CalibrateOptions o = Parse(args);
+  if (o.help) {
+    out << Usage();
+    return 0;
   }
-  try {
-    experiment::Calibration calibration;
-    {
-      ProgressLine progress(err, "calibration runs", !o.control.quiet);
-      experiment::CalibrationOptions options;
-      options.threads = o.control.threads;
-      options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
-      if (!execution) {
-        calibration = experiment::Calibrate(request.scenario, request.settings, options);
-      } else if (auto mine =
-                     execution->calibrate(request.scenario, request.settings, options, false)) {
-        calibration = std::move(*mine);
-      } else {
-        return 0;  // Another process writes.
-      }
+  o.request.Validate();
+  // Through the wire form, as the server reads it: the stored model then reloads to the same
+  // doubles (a default such as 0.25 deg in radians need not survive deg -> rad -> deg).
+  const api::CalibrationRequest request =
+      api::ParseCalibrationRequest(api::CalibrationRequestToJson(o.request.scenario, o.calibration),
+                                   std::numeric_limits<std::size_t>::max());
+  experiment::Calibration calibration;
+  {
+    ProgressLine progress(err, "calibration runs", !o.control.quiet);
+    experiment::CalibrationOptions options;
+    options.threads = o.control.threads;
+    options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
+    if (!execution) {
+      calibration = experiment::Calibrate(request.scenario, request.settings, options);
+    } else if (auto mine =
+                   execution->calibrate(request.scenario, request.settings, options, false)) {
+      calibration = std::move(*mine);
+    } else {
+      return 0;  // Another process writes.
     }
-    WriteCalibrationFile(calibration, o.out);
-    out << api::CalibrationSummaryToJson(calibration).dump(2) << "\n";
-  } catch (const std::exception& e) {
-    err << "subfdc calibrate: " << e.what() << "\n";
-    return 1;
   }
+  WriteCalibrationFile(calibration, o.out);
+  out << api::CalibrationSummaryToJson(calibration).dump(2) << "\n";
   return 0;
 }
 

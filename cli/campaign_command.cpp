@@ -162,93 +162,73 @@ CampaignCommandOptions Parse(const std::string& command, const std::vector<std::
 
 int RunCampaignCommand(const std::string& command, const std::vector<std::string>& args,
                        std::ostream& out, std::ostream& err, const CampaignExecution* execution) {
-  const std::string name = "subfdc " + command;
-  CampaignCommandOptions o;
-  std::vector<experiment::PlannedRun> plan;
-  try {
-    o = Parse(command, args);
-    if (o.help) {
-      out << Usage(command);
-      return 0;
-    }
-    plan = command == "sweep"   ? experiment::PlanSweep(o.base, o.sweep)
-           : command == "study" ? experiment::PlanParameterStudy(o.base, o.study)
-                                : experiment::PlanNoiseStudy(o.base, o.noise);
-    for (const auto& p : plan) p.request.Validate();
-  } catch (const flags::UsageError& e) {
-    err << name << ": " << e.what() << '\n';
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    err << name << ": " << e.what() << '\n';
-    return 2;
+  const CampaignCommandOptions o = Parse(command, args);
+  if (o.help) {
+    out << Usage(command);
+    return 0;
   }
-  try {
-    std::optional<experiment::Calibration> calibration;
-    if (!o.calibration_file.empty()) {
-      calibration = ReadCalibrationFile(o.calibration_file);
-      const std::string calibrated = api::ScenarioHash(calibration->scenario);
-      if (api::ScenarioHash(o.base.scenario) != calibrated) {
-        throw flags::UsageError("the request flags give another scenario than the one " +
-                                o.calibration_file +
-                                " was calibrated on (apart from faults and noise seed): pass the "
-                                "flags the calibration was made with");
-      }
+  std::vector<experiment::PlannedRun> plan =
+      command == "sweep"   ? experiment::PlanSweep(o.base, o.sweep)
+      : command == "study" ? experiment::PlanParameterStudy(o.base, o.study)
+                           : experiment::PlanNoiseStudy(o.base, o.noise);
+  for (const auto& p : plan) p.request.Validate();
+  std::optional<experiment::Calibration> calibration;
+  if (!o.calibration_file.empty()) {
+    calibration = ReadCalibrationFile(o.calibration_file);
+    const std::string calibrated = api::ScenarioHash(calibration->scenario);
+    if (api::ScenarioHash(o.base.scenario) != calibrated) {
+      throw flags::UsageError("the request flags give another scenario than the one " +
+                              o.calibration_file +
+                              " was calibrated on (apart from faults and noise seed): pass the "
+                              "flags the calibration was made with");
     }
-    ProgressLine progress(err, "runs", !o.quiet && isatty(STDERR_FILENO));
-    experiment::CampaignOptions options;
-    options.threads = o.threads;
-    if (calibration) options.calibration = &*calibration;
-    options.on_progress = [&](std::size_t done, std::size_t total) {
-      progress.Update(done, total);
-    };
-    const auto started = std::chrono::steady_clock::now();
-    std::optional<experiment::CampaignResult> gathered;
-    if (execution) {
-      gathered = execution->run(plan, options);
-      if (!gathered) return 0;  // Another process writes the outputs.
-    } else {
-      gathered = experiment::RunCampaign(std::move(plan), options);
-    }
-    const experiment::CampaignResult& result = *gathered;
-    const double wall_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    experiment::WriteCampaignSummary(out, result.summary);
-    if (result.recovery) experiment::WriteRecoverySummary(out, *result.recovery);
-    if (calibration) {
-      out << "\nresidual methods of " << o.calibration_file << ":\n"
-          << MethodOutcomeTable(result.residual_summaries);
-    }
-    out << "wall time " << wall_s << " s on ";
-    if (execution && execution->processes > 1) out << execution->processes << " processes of ";
-    out << o.threads << " threads";
-    if (execution && execution->detail) out << execution->detail();
-    out << '\n';
-    if (!o.residual_out.empty()) {
-      std::ofstream file(o.residual_out);
-      file << nlohmann::json{{"methods", api::MethodSummariesToJson(result.residual_summaries)},
-                             {"runs", api::CampaignResidualRunsToJson(result)}}
-                  .dump(1)
-           << '\n';
-      if (!file) throw flags::UsageError("cannot write " + o.residual_out);
-    }
-    if (!o.records_out.empty()) {
-      std::ofstream file(o.records_out);
-      if (!file) throw flags::UsageError("cannot write " + o.records_out);
-      experiment::WriteCampaignRecordsCsv(file, result.runs);
-    }
-    if (!o.plot_out.empty()) {
-      render::Renderer renderer;
-      render::WriteFileAtomically(
-          o.plot_out, command == "study"
-                          ? renderer.RenderStudyPng(experiment::StudyFigure(result), o.render)
-                          : renderer.RenderSweepPng(experiment::SweepFigure(result), o.render));
-    }
-  } catch (const flags::UsageError& e) {
-    err << name << ": " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    err << name << ": failed: " << e.what() << '\n';
-    return 1;
+  }
+  ProgressLine progress(err, "runs", !o.quiet && isatty(STDERR_FILENO));
+  experiment::CampaignOptions options;
+  options.threads = o.threads;
+  if (calibration) options.calibration = &*calibration;
+  options.on_progress = [&](std::size_t done, std::size_t total) { progress.Update(done, total); };
+  const auto started = std::chrono::steady_clock::now();
+  std::optional<experiment::CampaignResult> gathered;
+  if (execution) {
+    gathered = execution->run(plan, options);
+    if (!gathered) return 0;  // Another process writes the outputs.
+  } else {
+    gathered = experiment::RunCampaign(std::move(plan), options);
+  }
+  const experiment::CampaignResult& result = *gathered;
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  experiment::WriteCampaignSummary(out, result.summary);
+  if (result.recovery) experiment::WriteRecoverySummary(out, *result.recovery);
+  if (calibration) {
+    out << "\nresidual methods of " << o.calibration_file << ":\n"
+        << MethodOutcomeTable(result.residual_summaries);
+  }
+  out << "wall time " << wall_s << " s on ";
+  if (execution && execution->processes > 1) out << execution->processes << " processes of ";
+  out << o.threads << " threads";
+  if (execution && execution->detail) out << execution->detail();
+  out << '\n';
+  if (!o.residual_out.empty()) {
+    std::ofstream file(o.residual_out);
+    file << nlohmann::json{{"methods", api::MethodSummariesToJson(result.residual_summaries)},
+                           {"runs", api::CampaignResidualRunsToJson(result)}}
+                .dump(1)
+         << '\n';
+    if (!file) throw flags::UsageError("cannot write " + o.residual_out);
+  }
+  if (!o.records_out.empty()) {
+    std::ofstream file(o.records_out);
+    if (!file) throw flags::UsageError("cannot write " + o.records_out);
+    experiment::WriteCampaignRecordsCsv(file, result.runs);
+  }
+  if (!o.plot_out.empty()) {
+    render::Renderer renderer;
+    render::WriteFileAtomically(
+        o.plot_out, command == "study"
+                        ? renderer.RenderStudyPng(experiment::StudyFigure(result), o.render)
+                        : renderer.RenderSweepPng(experiment::SweepFigure(result), o.render));
   }
   return 0;
 }

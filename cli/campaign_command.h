@@ -24,7 +24,7 @@ struct CampaignExecution {
 
 /// `subfdc sweep`, `subfdc study` and `subfdc noise-study`: the paper's campaigns. `command`
 /// is one of "sweep", "study", "noise-study". `execution` runs the plan (nullptr: in this
-/// process). Returns the exit status.
+/// process). Returns the exit status; throws on bad input or failure (cli::RunCommand maps it).
 int RunCampaignCommand(const std::string& command, const std::vector<std::string>& args,
                        std::ostream& out, std::ostream& err,
                        const CampaignExecution* execution = nullptr);

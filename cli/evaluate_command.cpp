@@ -72,74 +72,63 @@ EvaluateOptions Parse(const std::vector<std::string>& args) {
 
 int RunEvaluateCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
                        const RobustExecution* execution) {
-  EvaluateOptions o;
-  try {
-    o = Parse(args);
-    if (o.help) {
-      out << Usage();
-      return 0;
-    }
-    o.request.Validate();
-    o.calibration.Validate();
-    o.evaluation.paper = o.request.detector;
-    o.evaluation.Validate();
-  } catch (const std::exception& e) {
-    err << "subfdc evaluate: " << e.what() << "\n";
-    return 2;
+  EvaluateOptions o = Parse(args);
+  if (o.help) {
+    out << Usage();
+    return 0;
   }
-  try {
-    const auto start = std::chrono::steady_clock::now();
-    experiment::Calibration calibration;
-    {
-      ProgressLine progress(err, "calibration runs", !o.control.quiet);
-      experiment::CalibrationOptions options;
-      options.threads = o.control.threads;
-      options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
-      if (!o.calibration_file.empty()) {
-        calibration = ReadCalibrationFile(o.calibration_file);
-      } else if (!execution) {
-        calibration = experiment::Calibrate(o.request.scenario, o.calibration, options);
-      } else {
-        // Every process evaluates, so every process needs the calibration.
-        calibration = *execution->calibrate(o.request.scenario, o.calibration, options, true);
-      }
+  o.request.Validate();
+  o.calibration.Validate();
+  o.evaluation.paper = o.request.detector;
+  o.evaluation.Validate();
+  const auto start = std::chrono::steady_clock::now();
+  experiment::Calibration calibration;
+  {
+    ProgressLine progress(err, "calibration runs", !o.control.quiet);
+    experiment::CalibrationOptions options;
+    options.threads = o.control.threads;
+    options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
+    if (!o.calibration_file.empty()) {
+      calibration = ReadCalibrationFile(o.calibration_file);
+    } else if (!execution) {
+      calibration = experiment::Calibrate(o.request.scenario, o.calibration, options);
+    } else {
+      // Every process evaluates, so every process needs the calibration.
+      calibration = *execution->calibrate(o.request.scenario, o.calibration, options, true);
     }
-    const double calibration_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    experiment::Evaluation evaluation;
-    {
-      ProgressLine progress(err, "evaluation seeds", !o.control.quiet);
-      experiment::EvaluationOptions options;
-      options.threads = o.control.threads;
-      options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
-      if (!execution) {
-        evaluation = experiment::Evaluate(calibration, o.evaluation, options);
-      } else if (auto mine = execution->evaluate(calibration, o.evaluation, options)) {
-        evaluation = std::move(*mine);
-      } else {
-        return 0;  // Another process writes.
-      }
+  }
+  const double calibration_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  experiment::Evaluation evaluation;
+  {
+    ProgressLine progress(err, "evaluation seeds", !o.control.quiet);
+    experiment::EvaluationOptions options;
+    options.threads = o.control.threads;
+    options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
+    if (!execution) {
+      evaluation = experiment::Evaluate(calibration, o.evaluation, options);
+    } else if (auto mine = execution->evaluate(calibration, o.evaluation, options)) {
+      evaluation = std::move(*mine);
+    } else {
+      return 0;  // Another process writes.
     }
-    const double total_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const RobustReportInput input{&calibration, &evaluation};
-    out << RobustTables(input) << "\ncalibration " << calibration_s << " s, total " << total_s
-        << " s wall on ";
-    if (execution && execution->processes > 1) out << execution->processes << " processes of ";
-    out << o.control.threads << " threads";
-    if (execution && execution->detail) out << execution->detail();
-    out << "\n";
-    if (!o.report.empty()) {
-      std::ofstream file(o.report);
-      file << RobustTables(input);
-      if (!file) {
-        err << "subfdc evaluate: cannot write " << o.report << "\n";
-        return 1;
-      }
+  }
+  const double total_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const RobustReportInput input{&calibration, &evaluation};
+  out << RobustTables(input) << "\ncalibration " << calibration_s << " s, total " << total_s
+      << " s wall on ";
+  if (execution && execution->processes > 1) out << execution->processes << " processes of ";
+  out << o.control.threads << " threads";
+  if (execution && execution->detail) out << execution->detail();
+  out << "\n";
+  if (!o.report.empty()) {
+    std::ofstream file(o.report);
+    file << RobustTables(input);
+    if (!file) {
+      err << "subfdc evaluate: cannot write " << o.report << "\n";
+      return 1;
     }
-  } catch (const std::exception& e) {
-    err << "subfdc evaluate: " << e.what() << "\n";
-    return 1;
   }
   return 0;
 }

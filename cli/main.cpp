@@ -1,10 +1,14 @@
-// subfdc: command-line entry point; each command lives in its own <name>_command.cpp.
+// subfdc: command-line entry point; each command lives in its own <name>_command.cpp and throws
+// what goes wrong; RunCommand (cli/command_status.h) turns it into the exit status and message.
+#include <functional>
 #include <iostream>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "cli/calibrate_command.h"
 #include "cli/campaign_command.h"
+#include "cli/command_status.h"
 #include "cli/evaluate_command.h"
 #include "cli/monitor_command.h"
 #include "cli/plot_command.h"
@@ -40,21 +44,28 @@ int main(int argc, char** argv) {
     std::cout << usage;
     return 0;
   }
-  if (command == "run") return subfdc::cli::RunRunCommand(rest, std::cout, std::cerr);
-  if (command == "sweep" || command == "study" || command == "noise-study") {
-    return subfdc::cli::RunCampaignCommand(command, rest, std::cout, std::cerr);
+  namespace cli = subfdc::cli;
+  std::ostream& out = std::cout;
+  std::ostream& err = std::cerr;
+  const auto campaign = [&] { return cli::RunCampaignCommand(command, rest, out, err); };
+  const std::map<std::string, std::function<int()>> commands = {
+      {"run", [&] { return cli::RunRunCommand(rest, out, err); }},
+      {"sweep", campaign},
+      {"study", campaign},
+      {"noise-study", campaign},
+      {"plot", [&] { return cli::RunPlotCommand(rest, out, err); }},
+      {"monitor", [&] { return cli::RunMonitorCommand(rest, out, err); }},
+      {"reproduce", [&] { return cli::RunReproduceCommand(rest, out, err); }},
+      {"calibrate", [&] { return cli::RunCalibrateCommand(rest, out, err); }},
+      {"evaluate", [&] { return cli::RunEvaluateCommand(rest, out, err); }},
+      {"robust-report", [&] { return cli::RunRobustReportCommand(rest, out, err); }},
+      {"recovery-report", [&] { return cli::RunRecoveryReportCommand(rest, out, err); }},
+  };
+  const auto found = commands.find(command);
+  if (found == commands.end()) {
+    err << "subfdc: unknown command \"" << command << "\"\n" << usage;
+    return 2;
   }
-  if (command == "plot") return subfdc::cli::RunPlotCommand(rest, std::cout, std::cerr);
-  if (command == "reproduce") return subfdc::cli::RunReproduceCommand(rest, std::cout, std::cerr);
-  if (command == "robust-report") {
-    return subfdc::cli::RunRobustReportCommand(rest, std::cout, std::cerr);
-  }
-  if (command == "recovery-report") {
-    return subfdc::cli::RunRecoveryReportCommand(rest, std::cout, std::cerr);
-  }
-  if (command == "calibrate") return subfdc::cli::RunCalibrateCommand(rest, std::cout, std::cerr);
-  if (command == "evaluate") return subfdc::cli::RunEvaluateCommand(rest, std::cout, std::cerr);
-  if (command == "monitor") return subfdc::cli::RunMonitorCommand(rest, std::cout, std::cerr);
-  std::cerr << "subfdc: unknown command \"" << command << "\"\n" << usage;
-  return 2;
+  // The only catch: what a command throws becomes its exit status and message here.
+  return cli::RunCommand(command, err, found->second);
 }

@@ -362,45 +362,31 @@ Exit status: 0 on success (fault or not), 2 on bad flags or input, 1 on an inter
 }
 
 int RunMonitorCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  try {
-    const Options o = ParseOptions(args);
-    if (o.help) {
-      out << MonitorUsage();
-      return 0;
-    }
-    const Prepared p = Prepare(o);
-    const detect::DetectionRun run = detect::DetectAll(p.basis, p.data, p.t_s, p.config);
-    if (!o.rows_out.empty()) {
-      std::ofstream rows(o.rows_out);
-      if (!rows) throw flags::UsageError("--rows-out " + o.rows_out + ": cannot open for writing");
-      WriteRowsCsv(run, p, rows);
-      if (!rows.flush()) throw flags::UsageError("--rows-out " + o.rows_out + ": write failed");
-    }
-    if (o.format == "json") {
-      out << ToJson(run, p).dump(2) << '\n';
-    } else {
-      WriteBlocksCsv(run, p.config, out);
-      if (run.detection) {
-        err << "subfdc monitor: detection at t_s = " << Num(run.detection->t_s) << " (block "
-            << run.detection->block_index << "): " << run.detection->fault_class << '\n';
-      } else {
-        err << "subfdc monitor: no detection in " << run.blocks.size() << " blocks\n";
-      }
-    }
+  const Options o = ParseOptions(args);
+  if (o.help) {
+    out << MonitorUsage();
     return 0;
-  } catch (const flags::UsageError& e) {
-    err << "subfdc monitor: " << e.what() << "\n(see subfdc monitor --help)\n";
-    return 2;
-  } catch (const CsvError& e) {
-    err << "subfdc monitor: " << e.what() << '\n';
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    err << "subfdc monitor: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    err << "subfdc monitor: internal error: " << e.what() << '\n';
-    return 1;
   }
+  const Prepared p = Prepare(o);
+  const detect::DetectionRun run = detect::DetectAll(p.basis, p.data, p.t_s, p.config);
+  if (!o.rows_out.empty()) {
+    std::ofstream rows(o.rows_out);
+    if (!rows) throw flags::UsageError("--rows-out " + o.rows_out + ": cannot open for writing");
+    WriteRowsCsv(run, p, rows);
+    if (!rows.flush()) throw flags::UsageError("--rows-out " + o.rows_out + ": write failed");
+  }
+  if (o.format == "json") {
+    out << ToJson(run, p).dump(2) << '\n';
+  } else {
+    WriteBlocksCsv(run, p.config, out);
+    if (run.detection) {
+      err << "subfdc monitor: detection at t_s = " << Num(run.detection->t_s) << " (block "
+          << run.detection->block_index << "): " << run.detection->fault_class << '\n';
+    } else {
+      err << "subfdc monitor: no detection in " << run.blocks.size() << " blocks\n";
+    }
+  }
+  return 0;
 }
 
 }  // namespace subfdc::cli

@@ -8,8 +8,8 @@ namespace subfdc::cli {
 
 /// `subfdc monitor`: the block T² detector (detect::DetectAll) on a basis CSV and a new-data CSV
 /// the user brings. `args` are the arguments after "monitor". Writes results to `out` (and to the
-/// --rows-out file), messages to `err`. Returns 0 on success (whether or not a fault was detected),
-/// 2 on bad input or flags (with a message on `err`), 1 on an unexpected internal error.
+/// --rows-out file), messages to `err`. Returns 0 on success (whether or not a fault was detected);
+/// throws on bad input or flags (cli::RunCommand: exit status 2) or an internal error (1).
 int RunMonitorCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 /// The --help text of the monitor command.

@@ -192,61 +192,50 @@ render::StudyFigureData Study(const CsvTextTable& t) {
 
 }  // namespace
 
-int RunPlotCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  try {
-    const PlotOptions o = Parse(args);
-    if (o.help) {
-      out << Usage();
-      return 0;
-    }
-    if (o.out.empty()) throw flags::UsageError("--out FILE.png is required");
-    render::Renderer renderer;
-    std::vector<std::uint8_t> png;
-    if (o.figure == "trajectory") {
-      const CsvTable t = ReadCsvFile(Require(o.samples, "--samples", o.figure));
-      render::TrajectoryFigureData fig;
-      fig.basis = Path(t, "basis_");
-      fig.real = Path(t, "real_");
-      fig.fault_point = PointAt(t, fig.real, o.fault_time_s);
-      fig.detection_point = PointAt(t, fig.real, o.detection_time_s);
-      fig.azimuth_deg = o.azimuth_deg;
-      fig.elevation_deg = o.elevation_deg;
-      png = renderer.RenderTrajectoryPng(fig, o.render);
-    } else if (o.figure == "timeseries") {
-      const CsvTable t = ReadCsvFile(Require(o.samples, "--samples", o.figure));
-      render::TimeSeriesFigureData fig;
-      fig.t_s = t.Column(t.ColumnIndex("t_s"));
-      fig.basis = Vehicle(t, "basis_");
-      fig.real = Vehicle(t, "real_");
-      fig.fault_time_s = o.fault_time_s;
-      fig.detection_time_s = o.detection_time_s;
-      png = renderer.RenderTimeSeriesPng(fig, o.render);
-    } else if (o.figure == "statistics") {
-      png = renderer.RenderStatisticsPng(
-          Statistics(ReadCsvTextFile(Require(o.blocks, "--blocks", o.figure)), o), o.render);
-    } else if (o.figure == "sweep") {
-      png = renderer.RenderSweepPng(
-          Sweep(ReadCsvTextFile(Require(o.records, "--records", o.figure))), o.render);
-    } else if (o.figure == "study") {
-      png = renderer.RenderStudyPng(
-          Study(ReadCsvTextFile(Require(o.records, "--records", o.figure))), o.render);
-    } else {
-      throw flags::UsageError(
-          "figure must be trajectory, timeseries, statistics, sweep or study (got \"" + o.figure +
-          "\")");
-    }
-    render::WriteFileAtomically(o.out, png);
+int RunPlotCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream&) {
+  const PlotOptions o = Parse(args);
+  if (o.help) {
+    out << Usage();
     return 0;
-  } catch (const flags::UsageError& e) {
-    err << "subfdc plot: " << e.what() << '\n';
-    return 2;
-  } catch (const CsvError& e) {
-    err << "subfdc plot: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    err << "subfdc plot: failed: " << e.what() << '\n';
-    return 1;
   }
+  if (o.out.empty()) throw flags::UsageError("--out FILE.png is required");
+  render::Renderer renderer;
+  std::vector<std::uint8_t> png;
+  if (o.figure == "trajectory") {
+    const CsvTable t = ReadCsvFile(Require(o.samples, "--samples", o.figure));
+    render::TrajectoryFigureData fig;
+    fig.basis = Path(t, "basis_");
+    fig.real = Path(t, "real_");
+    fig.fault_point = PointAt(t, fig.real, o.fault_time_s);
+    fig.detection_point = PointAt(t, fig.real, o.detection_time_s);
+    fig.azimuth_deg = o.azimuth_deg;
+    fig.elevation_deg = o.elevation_deg;
+    png = renderer.RenderTrajectoryPng(fig, o.render);
+  } else if (o.figure == "timeseries") {
+    const CsvTable t = ReadCsvFile(Require(o.samples, "--samples", o.figure));
+    render::TimeSeriesFigureData fig;
+    fig.t_s = t.Column(t.ColumnIndex("t_s"));
+    fig.basis = Vehicle(t, "basis_");
+    fig.real = Vehicle(t, "real_");
+    fig.fault_time_s = o.fault_time_s;
+    fig.detection_time_s = o.detection_time_s;
+    png = renderer.RenderTimeSeriesPng(fig, o.render);
+  } else if (o.figure == "statistics") {
+    png = renderer.RenderStatisticsPng(
+        Statistics(ReadCsvTextFile(Require(o.blocks, "--blocks", o.figure)), o), o.render);
+  } else if (o.figure == "sweep") {
+    png = renderer.RenderSweepPng(Sweep(ReadCsvTextFile(Require(o.records, "--records", o.figure))),
+                                  o.render);
+  } else if (o.figure == "study") {
+    png = renderer.RenderStudyPng(Study(ReadCsvTextFile(Require(o.records, "--records", o.figure))),
+                                  o.render);
+  } else {
+    throw flags::UsageError(
+        "figure must be trajectory, timeseries, statistics, sweep or study (got \"" + o.figure +
+        "\")");
+  }
+  render::WriteFileAtomically(o.out, png);
+  return 0;
 }
 
 }  // namespace subfdc::cli

@@ -370,32 +370,21 @@ std::string Report(const ReportOptions& o) {
 
 int RunRecoveryReportCommand(const std::vector<std::string>& args, std::ostream& out,
                              std::ostream& err) {
-  ReportOptions o;
-  try {
-    o = Parse(args);
-  } catch (const flags::UsageError& e) {
-    err << "subfdc recovery-report: " << e.what() << "\n";
-    return 2;
-  }
+  const ReportOptions o = Parse(args);
   if (o.help) {
     out << Usage();
     return 0;
   }
-  try {
-    const std::string report = Report(o);
-    const auto dir = std::filesystem::path(o.out).parent_path();
-    if (!dir.empty()) std::filesystem::create_directories(dir);
-    std::ofstream file(o.out);
-    file << report;
-    if (!file) {
-      err << "subfdc recovery-report: cannot write " << o.out << "\n";
-      return 1;
-    }
-    if (!o.quiet) out << "wrote " << o.out << "\n";
-  } catch (const std::exception& e) {
-    err << "subfdc recovery-report: " << e.what() << "\n";
+  const std::string report = Report(o);
+  const auto dir = std::filesystem::path(o.out).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir);
+  std::ofstream file(o.out);
+  file << report;
+  if (!file) {
+    err << "subfdc recovery-report: cannot write " << o.out << "\n";
     return 1;
   }
+  if (!o.quiet) out << "wrote " << o.out << "\n";
   return 0;
 }
 

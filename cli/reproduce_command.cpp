@@ -473,35 +473,21 @@ void WriteFigures(const ReproduceOptions& o, const ReproductionResults& r) {
 
 int RunReproduceCommand(const std::vector<std::string>& args, std::ostream& out,
                         std::ostream& err) {
-  ReproduceOptions o;
-  try {
-    o = Parse(args);
-    if (o.help) {
-      out << Usage();
-      return 0;
-    }
-  } catch (const flags::UsageError& e) {
-    err << "subfdc reproduce: " << e.what() << '\n';
-    return 2;
+  const ReproduceOptions o = Parse(args);
+  if (o.help) {
+    out << Usage();
+    return 0;
   }
-  try {
-    ReproductionResults results = RunEverything(o, err);
-    auto report_dir = std::filesystem::path(o.out).parent_path();
-    if (report_dir.empty()) report_dir = ".";
-    results.figures_prefix =
-        std::filesystem::relative(std::filesystem::path(o.figures_dir), report_dir).string() + "/";
-    WriteFigures(o, results);
-    std::ofstream file(o.out);
-    file << ReproductionReport(results);
-    if (!file) throw flags::UsageError("cannot write " + o.out);
-    out << "wrote " << o.out << '\n';
-  } catch (const flags::UsageError& e) {
-    err << "subfdc reproduce: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    err << "subfdc reproduce: failed: " << e.what() << '\n';
-    return 1;
-  }
+  ReproductionResults results = RunEverything(o, err);
+  auto report_dir = std::filesystem::path(o.out).parent_path();
+  if (report_dir.empty()) report_dir = ".";
+  results.figures_prefix =
+      std::filesystem::relative(std::filesystem::path(o.figures_dir), report_dir).string() + "/";
+  WriteFigures(o, results);
+  std::ofstream file(o.out);
+  file << ReproductionReport(results);
+  if (!file) throw flags::UsageError("cannot write " + o.out);
+  out << "wrote " << o.out << '\n';
   return 0;
 }
 

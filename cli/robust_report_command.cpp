@@ -101,61 +101,50 @@ std::vector<ReportCase> Cases() {
 
 int RunRobustReportCommand(const std::vector<std::string>& args, std::ostream& out,
                            std::ostream& err) {
-  ReportOptions o;
-  try {
-    o = Parse(args);
-    if (o.help) {
-      out << Usage();
-      return 0;
-    }
-  } catch (const std::exception& e) {
-    err << "subfdc robust-report: " << e.what() << "\n";
-    return 2;
+  const ReportOptions o = Parse(args);
+  if (o.help) {
+    out << Usage();
+    return 0;
   }
-  try {
-    std::vector<RobustCaseResult> results;
-    for (const ReportCase& c : Cases()) {
-      const experiment::CalibrationSettings& settings = o.calibration;
-      experiment::EvaluationSettings evaluation = o.evaluation;
-      evaluation.fault_seeds = std::min(evaluation.FaultSeeds(), evaluation.seeds);
-      RobustCaseResult result{c.title, c.description, c.goals, {}, {}, ""};
-      {
-        ProgressLine progress(err, c.title + ": calibration runs", !o.control.quiet);
-        experiment::CalibrationOptions options;
-        options.threads = o.control.threads;
-        options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
-        result.calibration = experiment::Calibrate(c.scenario, settings, options);
-      }
-      {
-        ProgressLine progress(err, c.title + ": evaluation seeds", !o.control.quiet);
-        experiment::EvaluationOptions options;
-        options.threads = o.control.threads;
-        options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
-        result.evaluation = experiment::Evaluate(result.calibration, evaluation, options);
-      }
-      std::filesystem::create_directories(o.figures_dir);
-      const auto path =
-          std::filesystem::path(o.figures_dir) / ("robust_" + c.slug + "_operating_curves.png");
-      render::Renderer renderer;
-      render::WriteFileAtomically(
-          path.string(),
-          renderer.RenderStudyPng(experiment::OperatingCurvesFigure(result.evaluation), {}));
-      auto report_dir = std::filesystem::path(o.out).parent_path();
-      if (report_dir.empty()) report_dir = ".";
-      result.figure = std::filesystem::relative(path, report_dir).string();
-      results.push_back(std::move(result));
+  std::vector<RobustCaseResult> results;
+  for (const ReportCase& c : Cases()) {
+    const experiment::CalibrationSettings& settings = o.calibration;
+    experiment::EvaluationSettings evaluation = o.evaluation;
+    evaluation.fault_seeds = std::min(evaluation.FaultSeeds(), evaluation.seeds);
+    RobustCaseResult result{c.title, c.description, c.goals, {}, {}, ""};
+    {
+      ProgressLine progress(err, c.title + ": calibration runs", !o.control.quiet);
+      experiment::CalibrationOptions options;
+      options.threads = o.control.threads;
+      options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
+      result.calibration = experiment::Calibrate(c.scenario, settings, options);
     }
-    std::ofstream file(o.out);
-    file << RobustReport(results);
-    if (!file) {
-      err << "subfdc robust-report: cannot write " << o.out << "\n";
-      return 1;
+    {
+      ProgressLine progress(err, c.title + ": evaluation seeds", !o.control.quiet);
+      experiment::EvaluationOptions options;
+      options.threads = o.control.threads;
+      options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
+      result.evaluation = experiment::Evaluate(result.calibration, evaluation, options);
     }
-    out << "wrote " << o.out << "\n";
-  } catch (const std::exception& e) {
-    err << "subfdc robust-report: " << e.what() << "\n";
+    std::filesystem::create_directories(o.figures_dir);
+    const auto path =
+        std::filesystem::path(o.figures_dir) / ("robust_" + c.slug + "_operating_curves.png");
+    render::Renderer renderer;
+    render::WriteFileAtomically(
+        path.string(),
+        renderer.RenderStudyPng(experiment::OperatingCurvesFigure(result.evaluation), {}));
+    auto report_dir = std::filesystem::path(o.out).parent_path();
+    if (report_dir.empty()) report_dir = ".";
+    result.figure = std::filesystem::relative(path, report_dir).string();
+    results.push_back(std::move(result));
+  }
+  std::ofstream file(o.out);
+  file << RobustReport(results);
+  if (!file) {
+    err << "subfdc robust-report: cannot write " << o.out << "\n";
     return 1;
   }
+  out << "wrote " << o.out << "\n";
   return 0;
 }
 

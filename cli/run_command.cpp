@@ -98,55 +98,41 @@ void PrintSummary(std::ostream& out, const experiment::RunResult& r) {
 
 }  // namespace
 
-int RunRunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  RunCommandOptions o;
-  try {
-    o = Parse(args);
-    if (o.help) {
-      out << Usage();
-      return 0;
-    }
-    o.request.Validate();
-    if (o.print_request) {
-      out << api::ToJson(o.request).dump(2) << '\n';
-      return 0;
-    }
-  } catch (const std::invalid_argument& e) {  // flags::UsageError and rule violations alike
-    err << "subfdc run: " << e.what() << '\n';
-    return 2;
+int RunRunCommand(const std::vector<std::string>& args, std::ostream& out, std::ostream&) {
+  RunCommandOptions o = Parse(args);
+  if (o.help) {
+    out << Usage();
+    return 0;
   }
-  try {
-    const experiment::RunResult result = experiment::RunExperiment(o.request);
-    PrintSummary(out, result);
-    if (!o.samples_out.empty()) {
-      auto file = OpenOutput(o.samples_out);
-      experiment::WriteSamplesCsv(file, result.samples);
-    }
-    if (!o.blocks_out.empty()) {
-      auto file = OpenOutput(o.blocks_out);
-      experiment::WriteBlocksCsv(file, result.blocks, o.request.detector);
-    }
-    if (!o.plot_dir.empty()) {
-      std::filesystem::create_directories(o.plot_dir);
-      render::Renderer renderer;
-      const std::filesystem::path dir(o.plot_dir);
-      render::WriteFileAtomically(
-          (dir / "trajectory.png").string(),
-          renderer.RenderTrajectoryPng(experiment::TrajectoryFigure(result), o.render));
-      render::WriteFileAtomically(
-          (dir / "statistics.png").string(),
-          renderer.RenderStatisticsPng(experiment::StatisticsFigure(result, o.request.detector),
-                                       o.render));
-      render::WriteFileAtomically(
-          (dir / "timeseries.png").string(),
-          renderer.RenderTimeSeriesPng(experiment::TimeSeriesFigure(result), o.render));
-    }
-  } catch (const flags::UsageError& e) {
-    err << "subfdc run: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    err << "subfdc run: failed: " << e.what() << '\n';
-    return 1;
+  o.request.Validate();
+  if (o.print_request) {
+    out << api::ToJson(o.request).dump(2) << '\n';
+    return 0;
+  }
+  const experiment::RunResult result = experiment::RunExperiment(o.request);
+  PrintSummary(out, result);
+  if (!o.samples_out.empty()) {
+    auto file = OpenOutput(o.samples_out);
+    experiment::WriteSamplesCsv(file, result.samples);
+  }
+  if (!o.blocks_out.empty()) {
+    auto file = OpenOutput(o.blocks_out);
+    experiment::WriteBlocksCsv(file, result.blocks, o.request.detector);
+  }
+  if (!o.plot_dir.empty()) {
+    std::filesystem::create_directories(o.plot_dir);
+    render::Renderer renderer;
+    const std::filesystem::path dir(o.plot_dir);
+    render::WriteFileAtomically(
+        (dir / "trajectory.png").string(),
+        renderer.RenderTrajectoryPng(experiment::TrajectoryFigure(result), o.render));
+    render::WriteFileAtomically(
+        (dir / "statistics.png").string(),
+        renderer.RenderStatisticsPng(experiment::StatisticsFigure(result, o.request.detector),
+                                     o.render));
+    render::WriteFileAtomically(
+        (dir / "timeseries.png").string(),
+        renderer.RenderTimeSeriesPng(experiment::TimeSeriesFigure(result), o.render));
   }
   return 0;
 }

@@ -1,14 +1,14 @@
 // subfdc-mpi: subfdc's campaign, calibrate and evaluate commands over the processes of an MPI
-// job, with subfdc's flags, checks and outputs (cli::RunCampaignCommand, RunCalibrateCommand,
-// RunEvaluateCommand). Every process plans the same campaign from the same flags (planning is
-// deterministic), runs its block of run indices (cluster/run_partition.h) on --threads threads,
-// and sends its runs as bytes (cluster/campaign_run_codec.h) to rank 0, which merges them and
-// writes exactly what `subfdc <command>` writes. A calibration goes pass by pass
-// (experiment::CalibrationPasses): each process runs its block of the pass's seeds, rank 0 adds
-// its own runs and then every other process's in rank order -- the seed order one process adds
-// them in -- fits, and sends what it fitted to every process for the next pass
-// (cluster/calibration_codec.h). An evaluation's seeds are split the same way. The only code
-// that calls MPI.
+// job, with subfdc's flags, checks, outputs and exit statuses (cli::RunCampaignCommand,
+// RunCalibrateCommand, RunEvaluateCommand, run through cli::RunCommand as subfdc runs them). Every
+// process plans the same campaign from the same flags (planning is deterministic), runs its block
+// of run indices (cluster/run_partition.h) on --threads threads, and sends its runs as bytes
+// (cluster/campaign_run_codec.h) to rank 0, which merges them and writes exactly what `subfdc
+// <command>` writes. A calibration goes pass by pass (experiment::CalibrationPasses): each process
+// runs its block of the pass's seeds, rank 0 adds its own runs and then every other process's in
+// rank order -- the seed order one process adds them in -- fits, and sends what it fitted to every
+// process for the next pass (cluster/calibration_codec.h). An evaluation's seeds are split the same
+// way. The only code that calls MPI.
 #include <mpi.h>
 
 #include <algorithm>
@@ -26,6 +26,7 @@
 
 #include "cli/calibrate_command.h"
 #include "cli/campaign_command.h"
+#include "cli/command_status.h"
 #include "cli/evaluate_command.h"
 #include "cluster/calibration_codec.h"
 #include "cluster/campaign_run_codec.h"
@@ -355,8 +356,10 @@ int Main(const std::vector<std::string>& args, int rank, int processes) {
              std::to_string(traffic.broadcast) + " bytes to each";
     };
     const std::vector<std::string> rest(args.begin() + 1, args.end());
-    return command == "calibrate" ? subfdc::cli::RunCalibrateCommand(rest, out, err, &execution)
-                                  : subfdc::cli::RunEvaluateCommand(rest, out, err, &execution);
+    return subfdc::cli::RunCommand(command, err, [&] {
+      return command == "calibrate" ? subfdc::cli::RunCalibrateCommand(rest, out, err, &execution)
+                                    : subfdc::cli::RunEvaluateCommand(rest, out, err, &execution);
+    });
   }
   if (command != "sweep" && command != "study" && command != "noise-study") {
     err << "subfdc-mpi: unknown command \"" << command << "\"\n" << usage;
@@ -376,8 +379,10 @@ int Main(const std::vector<std::string>& args, int rank, int processes) {
     std::snprintf(per_run, sizeof per_run, "%.1f", static_cast<double>(gathered_bytes) / runs);
     return "; gathered " + std::to_string(gathered_bytes) + " bytes, " + per_run + " per run";
   };
-  return subfdc::cli::RunCampaignCommand(command, {args.begin() + 1, args.end()}, out, err,
-                                         &execution);
+  return subfdc::cli::RunCommand(command, err, [&] {
+    return subfdc::cli::RunCampaignCommand(command, {args.begin() + 1, args.end()}, out, err,
+                                           &execution);
+  });
 }
 
 }  // namespace
