@@ -128,14 +128,20 @@ json OptionalNumber(const std::optional<double>& v) {
 }  // namespace
 
 const char* CampaignKindName(const CampaignKind& kind) {
-  switch (kind.index()) {
-    case 0:
-      return "sweep";
-    case 1:
-      return "parameter_study";
-    default:
-      return "noise_study";
-  }
+  return std::visit(
+      [](const auto& k) {
+        using T = std::decay_t<decltype(k)>;
+        if constexpr (std::is_same_v<T, experiment::FaultTimeSweep>) {
+          return "sweep";
+        } else if constexpr (std::is_same_v<T, experiment::ParameterStudy>) {
+          return "parameter_study";
+        } else {
+          static_assert(std::is_same_v<T, experiment::NoiseStudy>,
+                        "a campaign kind without a name");
+          return "noise_study";
+        }
+      },
+      kind);
 }
 
 std::vector<experiment::PlannedRun> PlanCampaign(const CampaignSpec& spec, std::size_t max_runs) {

@@ -3,7 +3,9 @@
 // -> running -> succeeded | failed | cancelled), what they produced, and the store that keeps a
 // bounded number of finished ones (by count, estimated bytes and age) and, given a JobDatabase,
 // writes every accepted job and every state change to it before anyone can see the change. Each job
-// has its own mutex and a condition variable that streams wait on.
+// has its own mutex and a condition variable that streams wait on. Defined in job_views.cpp (the
+// JSON documents), job_rows.cpp (database rows, server/job_rows.h), job_store.cpp (the store) and
+// job_retention.cpp (memory estimates and the retention limits).
 
 #include <atomic>
 #include <chrono>
