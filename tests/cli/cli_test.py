@@ -297,6 +297,18 @@ class BadInput(unittest.TestCase):
             with self.subTest(args=args):
                 self.expect_usage_error(args, *fragments)
 
+    def test_usage_errors_point_to_help_and_failures_say_failed(self):
+        proc = run("sweep", "--threads", "0", expect=2)
+        self.assertIn("subfdc sweep: --threads = '0': must lie in [1, 256]\n"
+                      "(see subfdc sweep --help)\n", proc.stderr)
+        # A rule of the libraries (the scenario's) is bad input too, without the hint.
+        proc = run("run", "--duration-s", "-4", expect=2)
+        self.assertTrue(proc.stderr.startswith("subfdc run: "), proc.stderr)
+        self.assertNotIn("--help", proc.stderr)
+        # Work that fails once it runs: status 1, "failed:".
+        proc = run("run", "--duration-s", "60", "--plot-dir", "/proc/subfdc-no/such", expect=1)
+        self.assertTrue(proc.stderr.startswith("subfdc run: failed: "), proc.stderr)
+
     def test_every_command_documents_itself(self):
         for command in ("run", "sweep", "study", "noise-study", "plot", "monitor", "reproduce",
                         "calibrate", "recovery-report"):

@@ -78,7 +78,8 @@ TEST(Options, BadValueMessagesNameOptionValueAndRule) {
   EXPECT_EQ(OptionsMessage({"--protect-reads=yes"}), "--protect-reads takes no value");
   setenv("SUBFDC_PORT", "0", 1);
   EXPECT_EQ(OptionsMessage({}), "SUBFDC_PORT (environment): --port = '0': must lie in [1, 65535]");
-  EXPECT_EQ(ParseOptions({"--port", "9000"}).port, 9000);  // the option wins over the variable
+  // A bad variable is refused even when the option is given too: the environment is read first.
+  EXPECT_EQ(OptionsMessage({"--port", "9000"}), OptionsMessage({}));
   unsetenv("SUBFDC_PORT");
 }
 
