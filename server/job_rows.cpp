@@ -14,7 +14,7 @@ using nlohmann::json;
 
 namespace {
 
-std::optional<std::int64_t> EpochMicros(const std::optional<Clock::time_point>& t) {
+std::optional<std::int64_t> OptionalMicros(const std::optional<Clock::time_point>& t) {
   return t ? std::optional<std::int64_t>(EpochMicros(*t)) : std::nullopt;
 }
 
@@ -47,8 +47,8 @@ StoredJob Job::ToStored() const {
   row.kind = kind;
   row.state = ToString(state);
   row.created_us = EpochMicros(created_at);
-  row.started_us = EpochMicros(started_at);
-  row.finished_us = EpochMicros(finished_at);
+  row.started_us = OptionalMicros(started_at);
+  row.finished_us = OptionalMicros(finished_at);
   row.error = error;
   row.request = request_body;
   return row;
