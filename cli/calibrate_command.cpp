@@ -72,9 +72,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   experiment::Calibration calibration;
   {
     ProgressLine progress(err, "calibration runs", !o.control.quiet);
-    experiment::CalibrationOptions options;
-    options.threads = o.control.threads;
-    options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
+    auto options = ReportingTo<experiment::CalibrationOptions>(progress, o.control.threads);
     if (!execution) {
       calibration = experiment::Calibrate(request.scenario, request.settings, options);
     } else if (auto mine =

@@ -184,10 +184,8 @@ int RunCampaignCommand(const std::string& command, const std::vector<std::string
     }
   }
   ProgressLine progress(err, "runs", !o.quiet && isatty(STDERR_FILENO));
-  experiment::CampaignOptions options;
-  options.threads = o.threads;
+  auto options = ReportingTo<experiment::CampaignOptions>(progress, o.threads);
   if (calibration) options.calibration = &*calibration;
-  options.on_progress = [&](std::size_t done, std::size_t total) { progress.Update(done, total); };
   const auto started = std::chrono::steady_clock::now();
   std::optional<experiment::CampaignResult> gathered;
   if (execution) {

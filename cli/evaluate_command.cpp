@@ -85,9 +85,7 @@ int RunEvaluateCommand(const std::vector<std::string>& args, std::ostream& out, 
   experiment::Calibration calibration;
   {
     ProgressLine progress(err, "calibration runs", !o.control.quiet);
-    experiment::CalibrationOptions options;
-    options.threads = o.control.threads;
-    options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
+    auto options = ReportingTo<experiment::CalibrationOptions>(progress, o.control.threads);
     if (!o.calibration_file.empty()) {
       calibration = ReadCalibrationFile(o.calibration_file);
     } else if (!execution) {
@@ -102,9 +100,7 @@ int RunEvaluateCommand(const std::vector<std::string>& args, std::ostream& out, 
   experiment::Evaluation evaluation;
   {
     ProgressLine progress(err, "evaluation seeds", !o.control.quiet);
-    experiment::EvaluationOptions options;
-    options.threads = o.control.threads;
-    options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
+    auto options = ReportingTo<experiment::EvaluationOptions>(progress, o.control.threads);
     if (!execution) {
       evaluation = experiment::Evaluate(calibration, o.evaluation, options);
     } else if (auto mine = execution->evaluate(calibration, o.evaluation, options)) {

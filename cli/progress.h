@@ -26,4 +26,17 @@ class ProgressLine {
   std::mutex mutex_;
 };
 
+/// Options of experiment work (experiment::CampaignOptions, CalibrationOptions or
+/// EvaluationOptions) on `threads` threads that report their progress to `progress`, which must
+/// outlive the work.
+template <typename Options>
+Options ReportingTo(ProgressLine& progress, int threads) {
+  Options options;
+  options.threads = threads;
+  options.on_progress = [&progress](std::size_t done, std::size_t total) {
+    progress.Update(done, total);
+  };
+  return options;
+}
+
 }  // namespace subfdc::cli

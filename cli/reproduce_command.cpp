@@ -80,11 +80,7 @@ class CampaignRunner {
                                         const std::string& label) {
     const auto start = std::chrono::steady_clock::now();
     ProgressLine progress(err_, label + ": runs", !control_.quiet);
-    experiment::CampaignOptions options;
-    options.threads = control_.threads;
-    options.on_progress = [&](std::size_t done, std::size_t total) {
-      progress.Update(done, total);
-    };
+    auto options = ReportingTo<experiment::CampaignOptions>(progress, control_.threads);
     const std::size_t runs = plan.size();
     experiment::CampaignResult result = experiment::RunCampaign(std::move(plan), options);
     const double wall_s =

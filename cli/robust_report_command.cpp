@@ -114,16 +114,12 @@ int RunRobustReportCommand(const std::vector<std::string>& args, std::ostream& o
     RobustCaseResult result{c.title, c.description, c.goals, {}, {}, ""};
     {
       ProgressLine progress(err, c.title + ": calibration runs", !o.control.quiet);
-      experiment::CalibrationOptions options;
-      options.threads = o.control.threads;
-      options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
+      auto options = ReportingTo<experiment::CalibrationOptions>(progress, o.control.threads);
       result.calibration = experiment::Calibrate(c.scenario, settings, options);
     }
     {
       ProgressLine progress(err, c.title + ": evaluation seeds", !o.control.quiet);
-      experiment::EvaluationOptions options;
-      options.threads = o.control.threads;
-      options.on_progress = [&](std::size_t d, std::size_t t) { progress.Update(d, t); };
+      auto options = ReportingTo<experiment::EvaluationOptions>(progress, o.control.threads);
       result.evaluation = experiment::Evaluate(result.calibration, evaluation, options);
     }
     std::filesystem::create_directories(o.figures_dir);
