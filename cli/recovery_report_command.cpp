@@ -11,7 +11,7 @@
 #include "experiment/campaign.h"
 #include "experiment/figure_inputs.h"
 #include "experiment/run_experiment.h"
-#include "flags/flag_reader.h"
+#include "flags/option_table.h"
 #include "render/png_codec.h"
 #include "render/renderer.h"
 #include "sim/reconfigured_autopilot.h"
@@ -40,6 +40,15 @@ struct ReportOptions {
   bool help = false;
 };
 
+const flags::OptionTable<ReportOptions>& Flags() {
+  static const auto table =
+      flags::OptionTable<ReportOptions>()
+          .Text("out", &ReportOptions::out, "FILE.md", "the report")
+          .Text("figures-dir", &ReportOptions::figures_dir, "DIR", "its figures")
+          .Switch("quiet", &ReportOptions::quiet, "no progress output");
+  return table;
+}
+
 std::string Usage() {
   return R"(usage: subfdc recovery-report [options]
 
@@ -47,10 +56,7 @@ Flies the paper's jams at 250 s with and without the autopilot reconfigured afte
 classification (recovery delays, speed reductions, a wrong class), computes the bow planes'
 authority over a stern plane jam by speed from the linearization, and writes docs/recovery.md:
 every number in it comes from this run.
-  --out FILE.md            the report (default docs/recovery.md)
-  --figures-dir DIR        its figures (default docs/figures)
-  --quiet                  no progress output
-)";
+)" + Flags().Help(ReportOptions{});
 }
 
 ReportOptions Parse(const std::vector<std::string>& args) {
@@ -59,14 +65,7 @@ ReportOptions Parse(const std::vector<std::string>& args) {
   while (r.Next()) {
     if (r.flag() == "--help" || r.flag() == "-h") {
       o.help = true;
-    } else if (r.flag() == "--out") {
-      o.out = r.Value();
-    } else if (r.flag() == "--figures-dir") {
-      o.figures_dir = r.Value();
-    } else if (r.flag() == "--quiet") {
-      r.NoValue();
-      o.quiet = true;
-    } else {
+    } else if (!Flags().Apply(r, o)) {
       r.Unknown();
     }
   }

@@ -71,6 +71,13 @@ class OptionTable {
                 [field](const Settings& s) { return s.*field; }});
   }
 
+  /// A bare switch that turns `field` on.
+  OptionTable& Switch(std::string name, bool Settings::*field, std::string help) {
+    return Add({std::move(name), "", std::move(help),
+                [field](Settings& s, const std::string&, const std::string&) { s.*field = true; },
+                nullptr});
+  }
+
   /// An option with its own rule; `value_name` empty makes it a switch (set gets "").
   OptionTable& Custom(std::string name, std::string value_name, std::string help, Setter set) {
     return Add({std::move(name), std::move(value_name), std::move(help), std::move(set), nullptr});

@@ -105,10 +105,8 @@ const Table& Options() {
           .Text("data-dir", &ServerOptions::data_dir, "DIR",
                 "jobs database, plot files, shader cache; unset: $TMPDIR/subfdc-server")
           .OnOff("persist", &ServerOptions::persist, "off keeps jobs in memory only, lost at exit")
-          .Custom("healthcheck", "", "probe a running server's /healthz and exit",
-                  [](ServerOptions& o, const std::string&, const std::string&) {
-                    o.healthcheck = true;
-                  });
+          .Switch("healthcheck", &ServerOptions::healthcheck,
+                  "probe a running server's /healthz and exit");
   return table;
 }
 

@@ -88,8 +88,7 @@ OptionTable<Settings> Table() {
       .OnOff("render", &Settings::render, "draw")
       .Text("host", &Settings::host, "H", "address")
       .Text("folder", &Settings::folder, "DIR", "where")
-      .Custom("quiet", "", "no output",
-              [](Settings& s, const std::string&, const std::string&) { s.quiet = true; });
+      .Switch("quiet", &Settings::quiet, "no output");
 }
 
 TEST(OptionTable, HelpPrintsTheDefaultsItIsGiven) {
