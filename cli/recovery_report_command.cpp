@@ -7,11 +7,11 @@
 #include <sstream>
 #include <thread>
 
-#include "cli/arguments.h"
 #include "cli/report_format.h"
 #include "experiment/campaign.h"
 #include "experiment/figure_inputs.h"
 #include "experiment/run_experiment.h"
+#include "flags/option_table.h"
 #include "render/png_codec.h"
 #include "render/renderer.h"
 #include "sim/reconfigured_autopilot.h"
@@ -40,6 +40,15 @@ struct ReportOptions {
   bool help = false;
 };
 
+const flags::OptionTable<ReportOptions>& Flags() {
+  static const auto table =
+      flags::OptionTable<ReportOptions>()
+          .Text("out", &ReportOptions::out, "FILE.md", "the report")
+          .Text("figures-dir", &ReportOptions::figures_dir, "DIR", "its figures")
+          .Switch("quiet", &ReportOptions::quiet, "no progress output");
+  return table;
+}
+
 std::string Usage() {
   return R"(usage: subfdc recovery-report [options]
 
@@ -47,26 +56,16 @@ Flies the paper's jams at 250 s with and without the autopilot reconfigured afte
 classification (recovery delays, speed reductions, a wrong class), computes the bow planes'
 authority over a stern plane jam by speed from the linearization, and writes docs/recovery.md:
 every number in it comes from this run.
-  --out FILE.md            the report (default docs/recovery.md)
-  --figures-dir DIR        its figures (default docs/figures)
-  --quiet                  no progress output
-)";
+)" + Flags().Help(ReportOptions{});
 }
 
 ReportOptions Parse(const std::vector<std::string>& args) {
   ReportOptions o;
-  FlagReader r(args);
+  flags::FlagReader r(args);
   while (r.Next()) {
     if (r.flag() == "--help" || r.flag() == "-h") {
       o.help = true;
-    } else if (r.flag() == "--out") {
-      o.out = r.Value();
-    } else if (r.flag() == "--figures-dir") {
-      o.figures_dir = r.Value();
-    } else if (r.flag() == "--quiet") {
-      r.NoValue();
-      o.quiet = true;
-    } else {
+    } else if (!Flags().Apply(r, o)) {
       r.Unknown();
     }
   }
@@ -370,32 +369,21 @@ std::string Report(const ReportOptions& o) {
 
 int RunRecoveryReportCommand(const std::vector<std::string>& args, std::ostream& out,
                              std::ostream& err) {
-  ReportOptions o;
-  try {
-    o = Parse(args);
-  } catch (const UsageError& e) {
-    err << "subfdc recovery-report: " << e.what() << "\n";
-    return 2;
-  }
+  const ReportOptions o = Parse(args);
   if (o.help) {
     out << Usage();
     return 0;
   }
-  try {
-    const std::string report = Report(o);
-    const auto dir = std::filesystem::path(o.out).parent_path();
-    if (!dir.empty()) std::filesystem::create_directories(dir);
-    std::ofstream file(o.out);
-    file << report;
-    if (!file) {
-      err << "subfdc recovery-report: cannot write " << o.out << "\n";
-      return 1;
-    }
-    if (!o.quiet) out << "wrote " << o.out << "\n";
-  } catch (const std::exception& e) {
-    err << "subfdc recovery-report: " << e.what() << "\n";
+  const std::string report = Report(o);
+  const auto dir = std::filesystem::path(o.out).parent_path();
+  if (!dir.empty()) std::filesystem::create_directories(dir);
+  std::ofstream file(o.out);
+  file << report;
+  if (!file) {
+    err << "subfdc recovery-report: cannot write " << o.out << "\n";
     return 1;
   }
+  if (!o.quiet) out << "wrote " << o.out << "\n";
   return 0;
 }
 
