@@ -14,6 +14,7 @@ target_link_libraries(subfdc_sim
   PUBLIC Eigen3::Eigen subfdc_rng
   PRIVATE Boost::headers SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunlinsoldense_shared
           SUNDIALS::sunmatrixdense_shared ${SLICOT_LIBRARY} subfdc_warnings)
-# Its CVODE handles are members of Impl typed in an anonymous namespace; GCC's -Wsubobject-linkage
-# accepts that only in a main source file, so a unity build (CMAKE_UNITY_BUILD) compiles it alone.
-set_source_files_properties(ode_integrator.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# The CVODE backend's handles are members of its Impl typed in an anonymous namespace; GCC's
+# -Wsubobject-linkage accepts that only in a main source file, so a unity build
+# (CMAKE_UNITY_BUILD) compiles it alone.
+set_source_files_properties(cvode_backend.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

@@ -15,7 +15,9 @@
 //
 // Each Restart is an ERKStepReInit: no step size or error history survives it, so the result of an
 // AdvanceTo is a function of (t, x, t_end) alone. Snapshots of a vehicle loop at sample boundaries
-// (sim/vehicle_loop.h) rely on that.
+// (sim/vehicle_loop.h) rely on that. ERKStep's counters restart there too: they are folded into the
+// totals first. The callbacks, the flag check and the failure message are those of the CVODE
+// backend (sim/sundials_callbacks.h).
 
 #include <memory>
 
@@ -38,7 +40,7 @@ class ExplicitRungeKutta final : public IntegratorBackend {
   /// x has state_size finite entries (checked by OdeIntegrator).
   void Restart(double t_s, const double* x) override;
   /// Integrates to exactly t_end_s (>= the current time). Throws OdeIntegrationError on an ARKODE
-  /// failure, or whatever the rhs threw.
+  /// failure (x is then unchanged), or whatever the rhs threw.
   void AdvanceTo(double t_end_s, double* x) override;
   OdeIntegrator::Statistics statistics() const override;
 

@@ -1,5 +1,6 @@
-// OdeIntegrator (SUNDIALS CVODE) on problems with closed-form solutions, its restart-per-sample
-// use, error propagation, determinism, and bad input.
+// OdeIntegrator (SUNDIALS CVODE and ARKODE ERKStep) on problems with closed-form solutions, its
+// restart-per-sample use, error propagation and failure messages, statistics, determinism, and bad
+// input.
 
 #include <gtest/gtest.h>
 
@@ -49,6 +50,23 @@ class OdeIntegratorTest : public ::testing::TestWithParam<Method> {};
 
 bool IsCvode(Method method) {
   return method == Method::kAdams || method == Method::kBdf;
+}
+
+// AdvanceTo(t_end_s) must fail with OdeIntegrationError, print nothing to stderr and leave x as
+// it was; returns the message ("" when it did not fail).
+std::string AdvanceFailure(OdeIntegrator& integrator, double t_end_s, std::vector<double>& x) {
+  const std::vector<double> before = x;
+  std::string message;
+  ::testing::internal::CaptureStderr();
+  try {
+    integrator.AdvanceTo(t_end_s, x.data());
+    ADD_FAILURE() << "no exception";
+  } catch (const OdeIntegrationError& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(x, before);  // Nothing written on failure.
+  return message;
 }
 
 // Integrates from (0, x0) to t_end_s in one AdvanceTo and returns the max-norm error against the
@@ -206,23 +224,50 @@ TEST_P(OdeIntegratorTest, NonFiniteDerivativeGivesIntegrationError) {
     xdot[0] = std::numeric_limits<double>::quiet_NaN();
   };
   OdeIntegrator integrator(1, rhs, Tolerances(GetParam(), 1e-8));
-  double x = 1.0;
-  integrator.Restart(2.0, &x);
-  ::testing::internal::CaptureStderr();
-  try {
-    integrator.AdvanceTo(3.0, &x);
-    ADD_FAILURE() << "no exception";
-  } catch (const OdeIntegrationError& e) {
-    const std::string message = e.what();
-    // The Runge-Kutta methods report ARKODE's flag (ERKStep does not retry a failed rhs).
-    EXPECT_NE(message.find(IsCvode(GetParam()) ? "CV_FIRST_RHSFUNC_ERR" : "ARK_RHSFUNC_FAIL"),
-              std::string::npos)
-        << message;
-    EXPECT_NE(message.find("at t = 2"), std::string::npos) << message;
-    EXPECT_NE(message.find("non-finite derivative"), std::string::npos) << message;
-  }
-  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
-  EXPECT_EQ(x, 1.0);  // Nothing written on failure.
+  std::vector<double> x = {1.0};
+  integrator.Restart(2.0, x.data());
+  const std::string message = AdvanceFailure(integrator, 3.0, x);
+  // The Runge-Kutta methods report ARKODE's flag (ERKStep does not retry a failed rhs).
+  EXPECT_NE(message.find(IsCvode(GetParam()) ? "CV_FIRST_RHSFUNC_ERR" : "ARK_RHSFUNC_FAIL"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("at t = 2"), std::string::npos) << message;
+  EXPECT_NE(message.find("non-finite derivative"), std::string::npos) << message;
+}
+
+// The rhs leaves its domain after t = 0.5: both SUNDIALS backends fail with one message, which
+// names the first time the rhs returned a non-finite derivative.
+TEST_P(OdeIntegratorTest, FailureMessageNamesTheFirstNonFiniteTime) {
+  constexpr double kDomainEnd_s = 0.5;
+  double first_nan_t_s = std::numeric_limits<double>::quiet_NaN();
+  const auto rhs = [&](double t_s, const double* x, double* xdot) {
+    xdot[0] = -x[0];
+    if (t_s > kDomainEnd_s) {
+      if (std::isnan(first_nan_t_s)) first_nan_t_s = t_s;
+      xdot[0] = std::numeric_limits<double>::quiet_NaN();
+    }
+  };
+  OdeIntegrator::Options options = Tolerances(GetParam(), 1e-8);
+  // CVODE retries ever smaller steps against t = 0.5 until the step limit: keep that short.
+  options.max_steps_per_call = 1000;
+  OdeIntegrator integrator(1, rhs, options);
+  std::vector<double> x = {1.0};
+  integrator.Restart(0.0, x.data());
+  const std::string message = AdvanceFailure(integrator, 1.0, x);
+  EXPECT_EQ(message.rfind("OdeIntegrator::AdvanceTo: ", 0), 0u) << message;
+  EXPECT_NE(message.find("(integrating from 0 s to 1 s)"), std::string::npos) << message;
+  const std::string count = "non-finite derivative ";
+  const std::size_t count_at = message.find(count);
+  ASSERT_NE(count_at, std::string::npos) << message;
+  EXPECT_GE(std::stol(message.substr(count_at + count.size())), 1) << message;
+  const std::string first = " times, first at t = ";
+  const std::size_t first_at = message.find(first);
+  ASSERT_NE(first_at, std::string::npos) << message;
+  // Printed with 17 digits: the time the rhs saw, to the last bit.
+  EXPECT_EQ(std::stod(message.substr(first_at + first.size())), first_nan_t_s) << message;
+  EXPECT_GT(first_nan_t_s, kDomainEnd_s);
+  EXPECT_LE(first_nan_t_s, 1.0);
+  EXPECT_THROW(integrator.AdvanceTo(1.0, x.data()), std::logic_error);
 }
 
 TEST_P(OdeIntegratorTest, StepLimitGivesTooMuchWorkWithCvodeMessage) {
@@ -231,18 +276,47 @@ TEST_P(OdeIntegratorTest, StepLimitGivesTooMuchWorkWithCvodeMessage) {
   OdeIntegrator integrator(12, ode_problems::Pendulums, options);
   std::vector<double> x(12, 0.5);
   integrator.Restart(0.0, x.data());
-  ::testing::internal::CaptureStderr();
-  try {
-    integrator.AdvanceTo(100.0, x.data());
-    ADD_FAILURE() << "no exception";
-  } catch (const OdeIntegrationError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find(IsCvode(GetParam()) ? "CV_TOO_MUCH_WORK" : "ARK_TOO_MUCH_WORK"),
-              std::string::npos)
-        << message;
-    EXPECT_NE(message.find("mxstep"), std::string::npos) << message;  // CVODE's (ARKODE's) text.
-  }
-  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  const std::string message = AdvanceFailure(integrator, 100.0, x);
+  EXPECT_NE(message.find(IsCvode(GetParam()) ? "CV_TOO_MUCH_WORK" : "ARK_TOO_MUCH_WORK"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("mxstep"), std::string::npos) << message;  // CVODE's (ARKODE's) text.
+}
+
+// Two samples after each other report the sums of the two samples integrated by fresh
+// integrators: every restart folds the engine's counters in, none is lost or counted twice.
+TEST_P(OdeIntegratorTest, StatisticsAddUpOverRestarts) {
+  std::vector<double> x(12, 0.4);
+  const std::vector<double> x0 = x;
+  OdeIntegrator both(12, ode_problems::Pendulums, Tolerances(GetParam(), 1e-8));
+  both.Restart(0.0, x.data());
+  both.AdvanceTo(0.5, x.data());
+  const std::vector<double> x_half = x;
+  both.Restart(0.5, x.data());
+  both.AdvanceTo(1.0, x.data());
+
+  OdeIntegrator first(12, ode_problems::Pendulums, Tolerances(GetParam(), 1e-8));
+  x = x0;
+  first.Restart(0.0, x.data());
+  first.AdvanceTo(0.5, x.data());
+  OdeIntegrator second(12, ode_problems::Pendulums, Tolerances(GetParam(), 1e-8));
+  x = x_half;
+  second.Restart(0.5, x.data());
+  second.AdvanceTo(1.0, x.data());
+
+  OdeIntegrator::Statistics sum = first.statistics();
+  sum += second.statistics();
+  const OdeIntegrator::Statistics total = both.statistics();
+  EXPECT_GT(first.statistics().steps, 0);
+  EXPECT_EQ(total.steps, sum.steps);
+  EXPECT_EQ(total.rhs_evaluations, sum.rhs_evaluations);
+  EXPECT_EQ(total.jacobian_rhs_evaluations, sum.jacobian_rhs_evaluations);
+  EXPECT_EQ(total.jacobian_evaluations, sum.jacobian_evaluations);
+  EXPECT_EQ(total.error_test_failures, sum.error_test_failures);
+  EXPECT_EQ(total.nonlinear_iterations, sum.nonlinear_iterations);
+  EXPECT_EQ(total.nonlinear_convergence_failures, sum.nonlinear_convergence_failures);
+  EXPECT_EQ(total.restarts, 2);
+  EXPECT_EQ(sum.restarts, 2);
 }
 
 TEST_P(OdeIntegratorTest, ContinuesWithoutRestartAndSurvivesAMove) {
@@ -311,6 +385,31 @@ TEST(OdeIntegratorStiffTest, BdfTakesFarFewerStepsThanAdams) {
   EXPECT_LT(10 * steps[1], steps[0]) << "Adams " << steps[0] << " steps, BDF " << steps[1];
 }
 
+TEST(OdeIntegratorStatisticsTest, PlusEqualsAddsEveryField) {
+  OdeIntegrator::Statistics a;
+  a.steps = 1;
+  a.rhs_evaluations = 2;
+  a.jacobian_rhs_evaluations = 3;
+  a.jacobian_evaluations = 4;
+  a.error_test_failures = 5;
+  a.nonlinear_iterations = 6;
+  a.nonlinear_convergence_failures = 7;
+  a.restarts = 8;
+  a.warnings = 9;
+  OdeIntegrator::Statistics b = a;
+  b += a;
+  b += a;
+  EXPECT_EQ(b.steps, 3);
+  EXPECT_EQ(b.rhs_evaluations, 6);
+  EXPECT_EQ(b.jacobian_rhs_evaluations, 9);
+  EXPECT_EQ(b.jacobian_evaluations, 12);
+  EXPECT_EQ(b.error_test_failures, 15);
+  EXPECT_EQ(b.nonlinear_iterations, 18);
+  EXPECT_EQ(b.nonlinear_convergence_failures, 21);
+  EXPECT_EQ(b.restarts, 24);
+  EXPECT_EQ(b.warnings, 27);
+}
+
 TEST(OdeIntegratorInputTest, BadArgumentsAreRejected) {
   const auto rhs = [](double, const double*, double* xdot) { xdot[0] = 0.0; };
   OdeIntegrator::Options options;
@@ -327,6 +426,14 @@ TEST(OdeIntegratorInputTest, BadArgumentsAreRejected) {
   options = {};
   options.max_step_s = -0.1;
   EXPECT_THROW(OdeIntegrator(1, rhs, options), std::invalid_argument);
+  options = {};
+  options.method = static_cast<Method>(99);
+  try {
+    OdeIntegrator(1, rhs, options);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("method = 99"), std::string::npos) << e.what();
+  }
   options = {};
   options.absolute_tolerances = Eigen::VectorXd::Constant(1, 0.0);
   try {
