@@ -77,11 +77,13 @@ struct Scenario {
   bool operator==(const Scenario&) const = default;
 };
 
-/// Integrator settings of the default scenario: adaptive explicit Bogacki-Shampine 3(2) (ARKODE
-/// ERKStep; docs/performance.md measured it ~3x cheaper than CVODE Adams, which restarts at order 1
-/// every sample, and more accurate: docs/performance.md) with relative tolerance 1e-7 and absolute
-/// tolerances scaled to each state, first trial step 0.125 s (tests/sim checks convergence against
-/// 1e-11 and against CVODE BDF).
+/// Integrator settings of the default scenario: Bogacki-Shampine's third-order formula in one fixed
+/// step per 0.125 s sample (Method::kFixedStepRk3, Boost.Odeint), the step the adaptive 3(2) pair
+/// of ARKODE ERKStep almost always took at relative tolerance 1e-7, without its bookkeeping
+/// (docs/performance.md compares them with CVODE Adams, which restarts at order 1 every sample).
+/// The tolerances (relative 1e-7, absolute scaled to each state) and the first trial step 0.125 s
+/// serve the adaptive methods when a request picks one (tests/sim checks convergence against 1e-11
+/// and against CVODE BDF).
 OdeIntegrator::Options DefaultIntegratorOptions();
 
 /// The paper's 12-knot maneuver (Section 3.A) on the default vehicle (README.md, "Vehicle
