@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <thread>
 
+#include "experiment/csv_text.h"
+
 namespace subfdc::cli {
 
 bool ApplyCalibrationFlag(flags::FlagReader& r, experiment::CalibrationSettings& settings) {
@@ -21,12 +23,18 @@ bool ApplyCalibrationFlag(flags::FlagReader& r, experiment::CalibrationSettings&
   return true;
 }
 
-std::string CalibrationFlagsUsage() {
-  return R"(  --calibration-seed N     first calibration seed (default 1)
-  --model-runs N           runs for the whitening model (default 500)
-  --threshold-runs N       runs for the thresholds (default 500)
-  --false-alarm P          target false-alarm probability per run (default 1e-4)
-)";
+std::string CalibrationFlagsUsage(const experiment::CalibrationSettings& defaults) {
+  return "  --calibration-seed N     first calibration seed (default " +
+         std::to_string(defaults.first_seed) +
+         ")\n"
+         "  --model-runs N           runs for the whitening model (default " +
+         std::to_string(defaults.model_runs) +
+         ")\n"
+         "  --threshold-runs N       runs for the thresholds (default " +
+         std::to_string(defaults.threshold_runs) +
+         ")\n"
+         "  --false-alarm P          target false-alarm probability per run (default " +
+         experiment::FormatNumber(defaults.false_alarm_per_run) + ")\n";
 }
 
 bool ApplyEvaluationFlag(flags::FlagReader& r, experiment::EvaluationSettings& settings) {
@@ -43,14 +51,16 @@ bool ApplyEvaluationFlag(flags::FlagReader& r, experiment::EvaluationSettings& s
   return true;
 }
 
-std::string EvaluationFlagsUsage(const std::string& default_seeds,
-                                 const std::string& default_fault_seeds) {
-  return "  --first-seed N           first evaluation seed (default 1000001)\n"
+std::string EvaluationFlagsUsage(const experiment::EvaluationSettings& defaults) {
+  return "  --first-seed N           first evaluation seed (default " +
+         std::to_string(defaults.first_seed) +
+         ")\n"
          "  --seeds N                evaluation seeds, one no-fault run each (default " +
-         default_seeds +
+         std::to_string(defaults.seeds) +
          ")\n"
          "  --fault-seeds N          the first N of them also get one run per jam (default " +
-         default_fault_seeds + ")\n";
+         (defaults.fault_seeds ? std::to_string(*defaults.fault_seeds) : std::string("all")) +
+         ")\n";
 }
 
 RunControl::RunControl()

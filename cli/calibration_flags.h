@@ -15,16 +15,16 @@ namespace subfdc::cli {
 /// value.
 bool ApplyCalibrationFlag(flags::FlagReader& reader, experiment::CalibrationSettings& settings);
 
-/// Help text for those flags.
-std::string CalibrationFlagsUsage();
+/// Help text for those flags, each default printed from `defaults`.
+std::string CalibrationFlagsUsage(
+    const experiment::CalibrationSettings& defaults = experiment::CalibrationSettings{});
 
 /// If the reader's current flag is --first-seed, --seeds or --fault-seeds, applies it to
 /// `settings` and returns true. Throws flags::UsageError for a bad value.
 bool ApplyEvaluationFlag(flags::FlagReader& reader, experiment::EvaluationSettings& settings);
 
-/// Help text for those flags, with the defaults of the command that takes them.
-std::string EvaluationFlagsUsage(const std::string& default_seeds,
-                                 const std::string& default_fault_seeds);
+/// Help text for those flags, each default printed from `defaults` (the command's own).
+std::string EvaluationFlagsUsage(const experiment::EvaluationSettings& defaults);
 
 /// Flags that steer any Monte Carlo command: --threads N (>= 1) and --quiet.
 struct RunControl {

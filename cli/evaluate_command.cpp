@@ -42,7 +42,7 @@ percentile, max) per method.
   --calibration FILE.json  reuse the calibration `subfdc calibrate` wrote (its scenario; the
                            request flags and calibration options are then not used)
 )" + CalibrationFlagsUsage() +
-         EvaluationFlagsUsage("100", "all") +
+         EvaluationFlagsUsage(experiment::EvaluationSettings{}) +
          "  --report FILE.md         also write the tables as Markdown\n" + RunControlUsage() +
          RequestFlagsUsage();
 }

@@ -1,5 +1,7 @@
 #include "cli/figure_output.h"
 
+#include "experiment/csv_text.h"
+
 namespace subfdc::cli {
 
 bool ApplyRenderFlag(flags::FlagReader& r, render::RenderOptions& options) {
@@ -16,10 +18,11 @@ bool ApplyRenderFlag(flags::FlagReader& r, render::RenderOptions& options) {
 }
 
 std::string RenderFlagsUsage() {
-  return R"(Figures:
-  --width-px W --height-px H       image size (default 1200 x 800)
-  --pixel-density D                scale of text and lines (default 1; 2 for high-DPI)
-)";
+  const render::RenderOptions defaults;
+  return "Figures:\n  --width-px W --height-px H       image size (default " +
+         std::to_string(defaults.width_px) + " x " + std::to_string(defaults.height_px) +
+         ")\n  --pixel-density D                scale of text and lines (default " +
+         experiment::FormatNumber(defaults.pixel_density) + "; 2 for high-DPI)\n";
 }
 
 }  // namespace subfdc::cli

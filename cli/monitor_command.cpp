@@ -234,7 +234,10 @@ position; both files must have the same number of rows and every column named in
   --n-var N               retained principal components (1 .. smallest group size), or
   --parallel-analysis     choose n_var per block and group by parallel analysis, averaging the
                           singular values of M autoscaled standard-normal matrices (--pa-matrices,
-                          default 20) drawn from seed S (--pa-seed, default 1)
+                          default )" +
+         std::to_string(detect::ParallelAnalysis{}.num_matrices) +
+         R"() drawn from seed S (--pa-seed, default )" +
+         std::to_string(detect::ParallelAnalysis{}.seed) + R"()
   --alpha A               significance level of the threshold, in (0, 1)
   --time-column NAME      column of --data holding the sample time in seconds (strictly
                           increasing); without it t_s is the row index
@@ -244,7 +247,8 @@ position; both files must have the same number of rows and every column named in
                           algorithm): each basis block's covariance becomes Sigma + diag(r^2) and
                           COL is scaled by sqrt(sd^2 + r^2), so differences well below r give a
                           small T^2 and a zero-spread column with r > 0 is decidable
-  --first-block-start ROW first row (0-based) of the first block; default 0. Blocks are
+  --first-block-start ROW first row (0-based) of the first block; default )" +
+         std::to_string(detect::DetectorConfig{}.first_block_start) + R"(. Blocks are
                           consecutive; a trailing partial block is not evaluated.
   --format csv|json       csv (default): the blocks table on stdout, the detection on stderr;
                           json: the document POST /v1/monitor answers (samples, every block,

@@ -5,6 +5,7 @@
 
 #include "cli/csv_table.h"
 #include "cli/figure_output.h"
+#include "experiment/csv_text.h"
 #include "flags/flag_reader.h"
 #include "render/png_codec.h"
 #include "render/renderer.h"
@@ -26,6 +27,7 @@ struct PlotOptions {
 };
 
 std::string Usage() {
+  const PlotOptions defaults;
   return R"(usage: subfdc plot FIGURE --out FILE.png [options]
 
 Renders a figure from the CSV output of the other commands:
@@ -38,8 +40,9 @@ Renders a figure from the CSV output of the other commands:
 Options:
   --fault-time-s T --detection-time-s T   markers on trajectory, timeseries and statistics;
                                    statistics takes the detection from B.csv when not given
-  --azimuth-deg A --elevation-deg E       trajectory view (default -37.5, 30)
-)" + RenderFlagsUsage();
+  --azimuth-deg A --elevation-deg E       trajectory view (default )" +
+         experiment::FormatNumber(defaults.azimuth_deg) + ", " +
+         experiment::FormatNumber(defaults.elevation_deg) + ")\n" + RenderFlagsUsage();
 }
 
 PlotOptions Parse(const std::vector<std::string>& args) {

@@ -12,6 +12,7 @@
 #include "cli/progress.h"
 #include "cli/reproduction_report.h"
 #include "detect/block_detector.h"
+#include "experiment/csv_text.h"
 #include "experiment/figure_inputs.h"
 #include "experiment/parallel_for.h"
 #include "flags/flag_reader.h"
@@ -33,6 +34,7 @@ struct ReproduceOptions {
 };
 
 std::string Usage() {
+  const ReproduceOptions defaults;
   return R"(usage: subfdc reproduce [options]
 
 Runs the paper's experiments and writes a report with the paper's figures beside ours, every
@@ -40,11 +42,13 @@ number in it from this run: B.1 (2,201 stern plane jams, 50-600 s every 0.25 s),
 for the rudder), the Fig. 4 parameter study, Figs. 5-7, the Section 3.C noise study (uniform
 +-0.224 ft on depth), the measurement-resolution extension and the sensitivity of the agreement
 to our modelling choices. It also writes the figures of README.md (a stern plane jam at 250 s).
-  --out FILE.md            the report (default docs/reproduction.md)
-  --figures-dir DIR        its figures (default docs/figures)
-  --sweep-step-s DT        fault-time step of B.1 and B.2 (default 0.25, the paper's)
-  --noise-seeds N          seeds per case in the noise study (default 20)
-)" + RunControlUsage();
+  --out FILE.md            the report (default )" +
+         defaults.out + ")\n  --figures-dir DIR        its figures (default " +
+         defaults.figures_dir +
+         ")\n  --sweep-step-s DT        fault-time step of B.1 and B.2; the paper's by default (" +
+         experiment::FormatNumber(defaults.sweep_step_s) +
+         ")\n  --noise-seeds N          seeds per case in the noise study (default " +
+         std::to_string(defaults.noise_seeds) + ")\n" + RunControlUsage();
 }
 
 ReproduceOptions Parse(const std::vector<std::string>& args) {

@@ -4,7 +4,9 @@
 #include <sstream>
 
 #include "api/problem.h"
+#include "api/results_json.h"
 #include "api/run_request_json.h"
+#include "api/units.h"
 #include "sim/environment.h"
 
 namespace subfdc::cli {
@@ -171,7 +173,28 @@ bool ApplyRequestFlag(flags::FlagReader& r, experiment::RunRequest& request) {
   return true;
 }
 
+namespace {
+
+// A default as the help prints it: SI `value_si` in the wire unit (`factor` SI per unit).
+std::string Shown(double value_si, double factor = 1.0) {
+  return api::FormatNumber(api::ToWire(value_si, factor));
+}
+
+}  // namespace
+
 std::string RequestFlagsUsage() {
+  const experiment::RunRequest paper = experiment::PaperRunRequest();
+  const sim::Scenario& s = paper.scenario;
+  const experiment::DetectorSettings& d = paper.detector;
+  const auto* fixed = std::get_if<detect::FixedComponents>(&d.components);
+  std::string groups;
+  for (const auto& g : d.groups) {
+    groups += (groups.empty() ? "" : " and ") + g.name + "=" + g.fault_class + ":";
+    for (std::size_t i = 0; i < g.variables.size(); ++i) {
+      groups +=
+          (i ? "," : "") + std::string(sim::kMeasuredVariableKeys[sim::Index(g.variables[i])]);
+    }
+  }
   return R"(Scenario (defaults: the paper's 12-knot maneuver, 200 -> 600 ft turning 120 deg to starboard):
   --request FILE.json              a run request document (the body of POST /v1/runs; every field
                                    optional, see `subfdc run --print-request`); later flags
@@ -188,17 +211,25 @@ std::string RequestFlagsUsage() {
                                    (half-width) or gaussian (std); quantization STEP (0: none); a
                                    constant bias drawn once per run, uniform in +-BIAS; ft, ft/s,
                                    deg or deg/s (repeatable, once per variable)
-  --seed N                         noise seed (default 1)
+  --seed N                         noise seed (default )" +
+         std::to_string(s.noise_seed) + R"()
   --coefficient-mismatch P         the real vehicle's hydrodynamic derivatives each times (1 + e),
-                                   e uniform in [-P, P], P in [0, 0.5] (default 0: the basis model)
+                                   e uniform in [-P, P], P in [0, 0.5] (default )" +
+         Shown(s.model_mismatch.coefficient_fraction) + R"(; 0 is the basis model)
   --weight-offset F                the real vehicle's weight minus buoyancy plus F x weight,
-                                   |F| <= 0.01 (default 0; F > 0 is heavy)
+                                   |F| <= 0.01 (default )" +
+         Shown(s.model_mismatch.weight_offset_fraction) + R"(; F > 0 is heavy)
   --model-seed N                   seed of the mismatch draws (default: derived from --seed)
-  --duration-s T                   run length (default 1000)
-  --length-m L                     vehicle length (default 53, see README "Vehicle length")
-  --speed-kn U                     total speed (default 12)
-Detector (defaults: the paper's n_var = 2, n_obsv = 17, alpha = 0.05, groups
-vertical=stern_plane_jam:depth,pitch and horizontal=rudder_jam:roll,yaw):
+  --duration-s T                   run length (default )" +
+         Shown(s.maneuver.duration_s) + R"()
+  --length-m L                     vehicle length (default )" +
+         Shown(s.vehicle_length_m) + R"(, see README "Vehicle length")
+  --speed-kn U                     total speed (default )" +
+         Shown(s.maneuver.speed_m_s, api::kKn) + R"()
+Detector (defaults: the paper's n_var = )" +
+         (fixed ? std::to_string(fixed->n_var) : std::string("by parallel analysis")) +
+         ", n_obsv = " + std::to_string(d.n_obsv) + ", alpha = " + Shown(d.alpha) + ", groups\n" +
+         groups + R"():
   --n-obsv N                       samples per block
   --n-var N | --parallel-analysis  retained components, fixed or by parallel analysis
   --alpha A                        significance of the F threshold, in (0, 1)
@@ -231,12 +262,18 @@ bool ApplyRecoveryFlag(flags::FlagReader& r, sim::RecoverySettings& recovery) {
 }
 
 std::string RecoveryFlagsUsage() {
+  const sim::RecoverySettings defaults;
   return R"(Recovery (off by default; docs/api.md, "Recovery"):
   --recovery                       on the detector's classification, switch the real vehicle's
                                    autopilot to the controller reconfigured for that class
-  --recovery-delay-s T             the switch T s after the classification (default 0)
-  --recovery-speed-kn U            ramp the speed to U kn from the switch on (2 to 24)
-  --recovery-ramp-kn-s R           the ramp's rate (default 0.1 kn/s, at most 2)
+  --recovery-delay-s T             the switch T s after the classification (default )" +
+         Shown(defaults.delay_s) + R"()
+  --recovery-speed-kn U            ramp the speed to U kn from the switch on ()" +
+         Shown(sim::kMinRecoverySpeedMS, api::kKn) + " to " +
+         Shown(sim::kMaxRecoverySpeedMS, api::kKn) + R"()
+  --recovery-ramp-kn-s R           the ramp's rate in kn/s (default )" +
+         Shown(defaults.ramp_m_s2, api::kKn) + ", at most " +
+         Shown(sim::kMaxRecoveryRampMS2, api::kKn) + R"()
 )";
 }
 

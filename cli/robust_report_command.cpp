@@ -35,16 +35,17 @@ struct ReportOptions {
 };
 
 std::string Usage() {
+  const ReportOptions defaults;
   return R"(usage: subfdc robust-report [options]
 
 Calibrates and evaluates the residual detectors beside the paper's on each documented case (the
 paper's noise: uniform +-0.224 ft on depth; the realistic preset: sensor models on every channel
 and 5 % model mismatch) and writes docs/robust-detection.md: every number in it comes from this
-run (by default calibration seeds from 1, evaluation seeds from 1000001).
-  --out FILE.md            the report (default docs/robust-detection.md)
-  --figures-dir DIR        its figures (default docs/figures)
-)" + CalibrationFlagsUsage() +
-         EvaluationFlagsUsage("3000", "1000") + RunControlUsage();
+run.
+  --out FILE.md            the report (default )" +
+         defaults.out + ")\n  --figures-dir DIR        its figures (default " +
+         defaults.figures_dir + ")\n" + CalibrationFlagsUsage(defaults.calibration) +
+         EvaluationFlagsUsage(defaults.evaluation) + RunControlUsage();
 }
 
 ReportOptions Parse(const std::vector<std::string>& args) {
