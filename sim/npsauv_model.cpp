@@ -16,6 +16,9 @@ double Sign(double x) {
   return (x > 0.0) - (x < 0.0);
 }
 
+// Keeps the cross-flow direction finite in still water (npsauv.m).
+constexpr double kCrossFlowOffset = 1e-6;
+
 }  // namespace
 
 EulerTrigonometry::EulerTrigonometry(double roll_rad, double pitch_rad, double yaw_rad)
@@ -58,6 +61,11 @@ NpsAuvModel::NpsAuvModel(const VehicleDefinition& vehicle, double water_density_
   const Eigen::DiagonalMatrix<double, 6> t(1.0, 1.0, 1.0, L, L, L);
   mass_matrix_ = rigid_body - r3_ * (t * added * t);
   mass_lu_.compute(mass_matrix_);
+
+  const double dx = L / v.strip_count;
+  for (int i = 0; i <= v.strip_count; ++i) stations_m_.push_back(-L / 2.0 + i * dx);
+  cross_flow_y_coefficient_ = v.cd_y * v.mean_height_m;
+  cross_flow_z_coefficient_ = v.cd_z * v.mean_breadth_m;
 }
 
 Vector6 NpsAuvModel::RigidBodyCoriolis(const Vector6& nu) const {
@@ -141,6 +149,12 @@ Vector6 NpsAuvModel::PropulsionForces(const Vector6& nu, const SurfaceDeflection
   const auto& h = vehicle_.hydro;
   const double ds = d.stern_plane_rad, uu = u * u, eps = propeller.epsilon;
   Vector6 tau;
+  if (eps == 0.0 && propeller.surge_coefficient == 0.0) {
+    // At the design advance ratio (the constant-speed model) every term but the propeller's
+    // torque and yaw moment is a product with zero; skipping them leaves every sum as it was.
+    tau << 0.0, 0.0, 0.0, r3_ * uu * u * h.Kprop, 0.0, r3_ * uu * h.Nprop;
+    return tau;
+  }
   tau(0) = r3_ * h.Xqdsn * u * q * ds * eps +
            r2_ * (h.Xwdsn * u * w * ds + h.Xdsdsn * uu * ds * ds) * eps +
            r2_ * uu * propeller.surge_coefficient;
@@ -155,26 +169,44 @@ Vector6 NpsAuvModel::PropulsionForces(const Vector6& nu, const SurfaceDeflection
 Vector6 NpsAuvModel::CrossFlowDrag(const Vector6& nu) const {
   // As in the reference: the integrand is summed at strip_count + 1 stations, each weighted
   // L / strip_count, and the pitch moment takes the local heave velocity as w + x q.
-  constexpr double kFlowOffset = 1e-6;  // Keeps the direction finite in still water (npsauv.m).
+  //
+  // A square root and a division per station bound this loop, so the stations go two at a time
+  // through Eigen's packet arithmetic (one sqrtpd and one divpd per pair with SSE2). Each
+  // station's operations are the scalar formula's, in its order, and the sums are taken station
+  // by station as before: the result is the scalar loop's, bit for bit.
   const double v = nu(1), w = nu(2), q = nu(4), r = nu(5);
-  const auto& b = vehicle_;
-  const double L = b.length_m;
-  const double dx = L / b.strip_count;
+  const double c_y = cross_flow_y_coefficient_, c_z = cross_flow_z_coefficient_;
   double cy = 0.0, cz = 0.0, cm = 0.0, cn = 0.0;
-  for (int i = 0; i <= b.strip_count; ++i) {
-    const double x = -L / 2.0 + i * dx;
-    const double v_local = v + x * r;
-    const double w_local = w - x * q;
-    const double flow = std::sqrt(v_local * v_local + w_local * w_local) + kFlowOffset;
-    const double drag = b.cd_y * b.mean_height_m * v_local * v_local +
-                        b.cd_z * b.mean_breadth_m * w_local * w_local;
-    const double drag_per_flow = drag / flow;
+  const auto add_station = [&](double drag_per_flow, double v_local, double w_local, double x,
+                               double w_pitch) {
     cy += drag_per_flow * v_local;
     cz += drag_per_flow * w_local;
-    cm += drag_per_flow * (w + x * q) * x;
+    cm += drag_per_flow * w_pitch * x;
     cn += drag_per_flow * v_local * x;
+  };
+  const std::size_t count = stations_m_.size();
+  std::size_t i = 0;
+  for (; i + 1 < count; i += 2) {
+    const Eigen::Array2d x = Eigen::Map<const Eigen::Array2d>(&stations_m_[i]);
+    const Eigen::Array2d v_local = v + x * r;
+    const Eigen::Array2d w_local = w - x * q;
+    const Eigen::Array2d flow = (v_local * v_local + w_local * w_local).sqrt() + kCrossFlowOffset;
+    const Eigen::Array2d drag = c_y * v_local * v_local + c_z * w_local * w_local;
+    const Eigen::Array2d drag_per_flow = drag / flow;
+    const Eigen::Array2d w_pitch = w + x * q;
+    add_station(drag_per_flow(0), v_local(0), w_local(0), x(0), w_pitch(0));
+    add_station(drag_per_flow(1), v_local(1), w_local(1), x(1), w_pitch(1));
+  }
+  for (; i < count; ++i) {
+    const double x = stations_m_[i];
+    const double v_local = v + x * r;
+    const double w_local = w - x * q;
+    const double flow = std::sqrt(v_local * v_local + w_local * w_local) + kCrossFlowOffset;
+    const double drag = c_y * v_local * v_local + c_z * w_local * w_local;
+    add_station(drag / flow, v_local, w_local, x, w + x * q);
   }
   // The strip width dx is common to every station's weight.
+  const double dx = vehicle_.length_m / vehicle_.strip_count;
   cy *= dx;
   cz *= dx;
   cm *= dx;

@@ -17,6 +17,7 @@
 // with no ocean current; tests/sim checks it against 50 derivative vectors of that implementation.
 
 #include <Eigen/Dense>
+#include <vector>
 
 #include "sim/environment.h"
 #include "sim/vehicle_definition.h"
@@ -102,6 +103,11 @@ class NpsAuvModel {
   double r2_, r3_, r4_, r5_;  // rho/2 L^k
   Matrix6 mass_matrix_;
   Eigen::PartialPivLU<Matrix6> mass_lu_;
+  // The cross-flow integral's stations x_i = -L/2 + i L / strips [m] and its two drag
+  // coefficients Cd_y h and Cd_z b [m], fixed by the vehicle.
+  std::vector<double> stations_m_;
+  double cross_flow_y_coefficient_;
+  double cross_flow_z_coefficient_;
 };
 
 }  // namespace subfdc::sim

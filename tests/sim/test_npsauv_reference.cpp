@@ -60,5 +60,47 @@ TEST(NpsAuvReference, FullSurgeDerivativeMatchesEveryComponent) {
   RecordProperty("worst_relative_error", std::to_string(worst));
 }
 
+// The strip integral as the reference writes it, one station at a time.
+Vector6 CrossFlowDragStationByStation(const VehicleDefinition& b, const Vector6& nu) {
+  const double v = nu(1), w = nu(2), q = nu(4), r = nu(5);
+  const double dx = b.length_m / b.strip_count;
+  double cy = 0.0, cz = 0.0, cm = 0.0, cn = 0.0;
+  for (int i = 0; i <= b.strip_count; ++i) {
+    const double x = -b.length_m / 2.0 + i * dx;
+    const double v_local = v + x * r;
+    const double w_local = w - x * q;
+    const double flow = std::sqrt(v_local * v_local + w_local * w_local) + 1e-6;
+    const double drag = b.cd_y * b.mean_height_m * v_local * v_local +
+                        b.cd_z * b.mean_breadth_m * w_local * w_local;
+    cy += drag / flow * v_local;
+    cz += drag / flow * w_local;
+    cm += drag / flow * (w + x * q) * x;
+    cn += drag / flow * v_local * x;
+  }
+  const double half_rho = kSeaWaterDensity / 2.0;
+  Vector6 tau;
+  tau << 0.0, -half_rho * (cy * dx), -half_rho * (cz * dx), 0.0, -half_rho * (cm * dx),
+      -half_rho * (cn * dx);
+  return tau;
+}
+
+// The model takes the stations two at a time; with an even and an odd number of stations
+// (strip_count 10 and 7) its sums must be the station-by-station loop's, bit for bit.
+TEST(NpsAuvReference, CrossFlowDragEqualsTheStationByStationSumExactly) {
+  for (const int strips : {10, 7, 1}) {
+    VehicleDefinition vehicle = NpsAuv2Definition();
+    vehicle.strip_count = strips;
+    const NpsAuvModel model(vehicle);
+    for (const auto& row : LoadReferenceRows()) {
+      Vector6 nu = row.x.head<6>();
+      nu(4) += 0.01;  // Pitch and yaw rates make every station's flow different.
+      nu(5) -= 0.02;
+      const Vector6 expected = CrossFlowDragStationByStation(vehicle, nu);
+      const Vector6 got = model.CrossFlowDrag(nu);
+      for (int i = 0; i < 6; ++i) EXPECT_EQ(got(i), expected(i)) << strips << " strips, row " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace subfdc::sim
