@@ -40,6 +40,11 @@ TwinSimulation::TwinSimulation(const Scenario& scenario)
   if (recovery.enabled && recovery.speed_after_m_s) recovery_vehicle_.emplace(real_vehicle());
   real_ = std::make_unique<VehicleLoop>(recovery_vehicle_ ? *recovery_vehicle_ : real_vehicle(),
                                         autopilot_, scenario_, scenario_.faults, scenario_.noise);
+  if (scenario_.noise.empty() && !real_vehicle_ && !recovery_vehicle_) {
+    mirrored_ = true;
+    for (const Fault& fault : scenario_.faults)
+      first_fault_s_ = std::min(first_fault_s_, fault.time_s);
+  }
 }
 
 TwinSimulation::~TwinSimulation() = default;
@@ -50,6 +55,13 @@ Sample TwinSimulation::Step() {
   sample.index = next_index_;
   sample.t_s = static_cast<double>(next_index_) * scenario_.sample_time_s;
   sample.reference = scenario_.maneuver.At(sample.t_s);
+  // The real loop applies a fault at time f within the sample [t, t + dt) when f < t + dt (and
+  // those with f <= t at its start): until then it would compute what the basis loop computes.
+  if (mirrored_ &&
+      (pending_recovery_ || !(first_fault_s_ >= sample.t_s + scenario_.sample_time_s))) {
+    real_->Restore(basis_->Snapshot(), sample.t_s, scenario_.faults);
+    mirrored_ = false;
+  }
   if (pending_recovery_ && !recovery_ && sample.t_s >= pending_recovery_->t_s) {
     SwitchToRecovery(sample.t_s);
   }
@@ -57,7 +69,7 @@ Sample TwinSimulation::Step() {
     recovery_vehicle_->set_speed_m_s(RecoverySpeedAt(sample.t_s));
   }
   sample.basis = basis_->Step(sample.t_s, sample.reference);
-  sample.real = real_->Step(sample.t_s, sample.reference);
+  sample.real = mirrored_ ? sample.basis : real_->Step(sample.t_s, sample.reference);
   ++next_index_;
   return sample;
 }

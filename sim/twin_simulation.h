@@ -11,6 +11,7 @@
 // and every fault time inside a sample, is an integrator restart point.
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -91,6 +92,12 @@ class TwinSimulation {
   std::optional<double> recovery_switch_t_s_;
   std::unique_ptr<VehicleLoop> basis_;
   std::unique_ptr<VehicleLoop> real_;
+  /// Without noise, model mismatch or a recovery speed the real vehicle is the basis vehicle
+  /// until its first fault (see the file header): while `mirrored_`, the real loop is not stepped
+  /// and its samples are the basis loop's; it starts from the basis loop's state at the sample
+  /// whose interval holds the first fault, or at a pending recovery switch.
+  bool mirrored_ = false;
+  double first_fault_s_ = std::numeric_limits<double>::infinity();
 
   void SwitchToRecovery(double t_s);
   double RecoverySpeedAt(double t_s) const;

@@ -85,6 +85,37 @@ TEST_F(PaperRunTest, VehiclesAreBitIdenticalUntilTheFault) {
   EXPECT_NE(after.basis.eta(2), after.real.eta(2));
 }
 
+// Without noise the real loop is not stepped before its first fault: its samples are the basis
+// loop's, and it starts from the basis loop's state. A zero-amplitude sensor (which adds exactly
+// zero) keeps the real loop stepping from the start; every sample must be the same bit for bit,
+// for a fault between samples, on a sample, at 0 s, two faults and no fault.
+TEST(TwinSimulation, TheRealLoopFollowsTheBasisUntilTheFaultExactly) {
+  const std::vector<std::vector<Fault>> cases = {
+      {{FaultKind::kSternPlaneJam, 250.06, std::nullopt}},
+      {{FaultKind::kRudderJam, 125.0, std::nullopt}},
+      {{FaultKind::kSternPlaneJam, 0.0, 3.0 * kDeg}},
+      {{FaultKind::kBowPlaneJam, 90.0, std::nullopt}, {FaultKind::kRudderJam, 40.01, 2.0 * kDeg}},
+      {}};
+  for (const auto& faults : cases) {
+    Scenario mirrored = PaperScenario();
+    mirrored.maneuver.duration_s = 300.0;
+    mirrored.faults = faults;
+    Scenario stepped = mirrored;
+    stepped.noise = {{MeasuredVariable::kPitch, NoiseDistribution::kUniform, 0.0, 0.0, 0.0}};
+    const auto a = SimulateScenario(mirrored);
+    const auto b = SimulateScenario(stepped);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      const VehicleSample& x = a[k].real;
+      const VehicleSample& y = b[k].real;
+      ASSERT_TRUE(x.measured == y.measured && x.true_measured == y.true_measured && x.nu == y.nu &&
+                  x.eta == y.eta && x.commanded_rad == y.commanded_rad &&
+                  x.applied_rad == y.applied_rad)
+          << faults.size() << " faults, sample " << k;
+    }
+  }
+}
+
 TEST_F(PaperRunTest, JamHoldsTheSternPlaneAtItsAngleAtTheFaultTime) {
   const std::size_t fault_index = static_cast<std::size_t>(250.0 / 0.125);
   const double jammed = (*samples_)[fault_index - 1].real.applied_rad[Index(Surface::kSternPlane)];
