@@ -79,13 +79,12 @@ ConstantSpeedState ConstantSpeedVehicle::Derivative(const ConstantSpeedState& x,
 }
 
 Measurement ConstantSpeedVehicle::Measure(const ConstantSpeedState& x) const {
-  const Vector6 nu = BodyVelocity(x);
-  const Vector6 eta = x.segment<6>(kNorth);
-  const Vector6 eta_dot = NpsAuvModel::Kinematics(EulerTrigonometry(eta), nu);
+  // The depth rate is the one measured variable that is not a state; it needs no yaw.
+  const EulerTrigonometry roll_and_pitch(x(kRoll), x(kPitch), 0.0);
   Measurement y;
   y(Index(MeasuredVariable::kDepth)) = x(kDown);
   y(Index(MeasuredVariable::kPitch)) = x(kPitch);
-  y(Index(MeasuredVariable::kDepthRate)) = eta_dot(2);
+  y(Index(MeasuredVariable::kDepthRate)) = NpsAuvModel::DepthRate(roll_and_pitch, BodyVelocity(x));
   y(Index(MeasuredVariable::kPitchRate)) = x(kPitchRate);
   y(Index(MeasuredVariable::kRoll)) = x(kRoll);
   y(Index(MeasuredVariable::kYaw)) = x(kYaw);

@@ -242,20 +242,30 @@ Vector6 NpsAuvModel::TotalForce(const Vector6& nu, const EulerTrigonometry& angl
 }
 
 Vector6 NpsAuvModel::Kinematics(const EulerTrigonometry& angles, const Vector6& nu) {
+  // J(eta) nu row by row. Each row groups its three products as Eigen's 3 x 3 matrix-vector
+  // product did when this was one (SSE2: rows 0 and 1 (a + b) + c, row 2 a + (b + c)), so that
+  // writing it out moved no trajectory by a bit; the zero entries of the angular block are left
+  // out (0 p + y is y).
   const double cphi = angles.cos_roll, sphi = angles.sin_roll;
   const double cth = angles.cos_pitch, sth = angles.sin_pitch;
   const double cpsi = angles.cos_yaw, spsi = angles.sin_yaw;
-  Eigen::Matrix3d rotation;
-  rotation << cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth,
-      spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi,  //
-      -sth, cth * sphi, cth * cphi;
-  Eigen::Matrix3d angular;
-  angular << 1.0, sphi * sth / cth, cphi * sth / cth,  //
-      0.0, cphi, -sphi,                                //
-      0.0, sphi / cth, cphi / cth;
+  const double u = nu(0), v = nu(1), w = nu(2), p = nu(3), q = nu(4), r = nu(5);
   Vector6 eta_dot;
-  eta_dot << rotation * nu.head<3>(), angular * nu.tail<3>();
+  eta_dot(0) = (cpsi * cth * u + (-spsi * cphi + cpsi * sth * sphi) * v) +
+               (spsi * sphi + cpsi * cphi * sth) * w;
+  eta_dot(1) = (spsi * cth * u + (cpsi * cphi + sphi * sth * spsi) * v) +
+               (-cpsi * sphi + sth * spsi * cphi) * w;
+  eta_dot(2) = DepthRate(angles, nu);
+  eta_dot(3) = (p + sphi * sth / cth * q) + cphi * sth / cth * r;
+  eta_dot(4) = cphi * q + -sphi * r;
+  eta_dot(5) = sphi / cth * q + cphi / cth * r;
   return eta_dot;
+}
+
+double NpsAuvModel::DepthRate(const EulerTrigonometry& angles, const Vector6& nu) {
+  const double cth = angles.cos_pitch;
+  return -angles.sin_pitch * nu(0) +
+         (cth * angles.sin_roll * nu(1) + cth * angles.cos_roll * nu(2));
 }
 
 }  // namespace subfdc::sim

@@ -94,6 +94,9 @@ class NpsAuvModel {
 
   /// eta_dot = J(eta) nu: the zyx Euler-angle kinematics (Fossen 2021, Eq. 2.53).
   static Vector6 Kinematics(const EulerTrigonometry& angles, const Vector6& nu);
+  /// Row 2 of Kinematics, z_dot = -sin(theta) u + cos(theta) sin(phi) v + cos(theta) cos(phi) w
+  /// [m/s]; yaw is not used. The same bits as Kinematics(angles, nu)(2).
+  static double DepthRate(const EulerTrigonometry& angles, const Vector6& nu);
 
  private:
   VehicleDefinition vehicle_;
