@@ -20,12 +20,12 @@ import subprocess
 import sys
 
 
-def run_once(binary, benchmark_filter, repetitions):
+def run_once(binary, benchmark_filter, repetitions, min_time_s):
     """Median CPU time [ns] of each benchmark of one run of `binary`."""
     out = subprocess.run(
         [binary, f"--benchmark_filter={benchmark_filter}",
          f"--benchmark_repetitions={repetitions}", "--benchmark_report_aggregates_only=true",
-         "--benchmark_format=json"],
+         f"--benchmark_min_time={min_time_s}", "--benchmark_format=json"],
         check=True, capture_output=True, text=True).stdout
     medians = {}
     for b in json.loads(out)["benchmarks"]:
@@ -45,14 +45,16 @@ def main():
     parser.add_argument("--filter", default=".", help="--benchmark_filter of both programs")
     parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--repetitions", type=int, default=3, help="per program and round")
+    parser.add_argument("--min-time", type=float, default=0.5,
+                        help="--benchmark_min_time [s]: shorter rounds follow the machine closer")
     args = parser.parse_args()
-    if args.rounds < 1 or args.repetitions < 1:
-        parser.error("--rounds and --repetitions must be at least 1")
+    if args.rounds < 1 or args.repetitions < 1 or not args.min_time > 0:
+        parser.error("--rounds and --repetitions must be at least 1, --min-time positive")
 
     old, new, ratios = {}, {}, {}
     for _ in range(args.rounds):
-        a = run_once(args.baseline, args.filter, args.repetitions)
-        b = run_once(args.candidate, args.filter, args.repetitions)
+        a = run_once(args.baseline, args.filter, args.repetitions, args.min_time)
+        b = run_once(args.candidate, args.filter, args.repetitions, args.min_time)
         for name in a.keys() & b.keys():
             old.setdefault(name, []).append(a[name])
             new.setdefault(name, []).append(b[name])
@@ -64,7 +66,8 @@ def main():
         return f"{ns / 1e6:.2f} ms" if ns >= 1e6 else f"{ns / 1e3:.3f} us" if ns >= 1e3 \
             else f"{ns:.1f} ns"
 
-    print(f"{args.rounds} rounds x {args.repetitions} repetitions, CPU time, medians")
+    print(f"{args.rounds} rounds x {args.repetitions} repetitions of >= {args.min_time} s, "
+          "CPU time, medians")
     print(f"{'benchmark':45s} {'baseline':>12s} {'candidate':>12s} {'ratio':>7s} {'range':>13s}")
     for name in sorted(ratios):
         r = ratios[name]
