@@ -1,6 +1,7 @@
 #include "api/field_routes.h"
 
 #include <cstddef>
+#include <stdexcept>
 #include <variant>
 
 namespace subfdc::api {
@@ -130,7 +131,13 @@ std::string WirePointer(const FieldPath& path, const std::vector<FieldRoute>& ro
       out += c;
       continue;
     }
-    while (!std::holds_alternative<std::size_t>(*step)) ++step;  // the route has this many
+    // The path has at least as many indices as the route's domain pattern, and a route's
+    // pointer no more "#" than its pattern (FieldRoutes.EveryRoutesPointerHasItsPatternsIndices).
+    while (step != path.steps().end() && !std::holds_alternative<std::size_t>(*step)) ++step;
+    if (step == path.steps().end()) {
+      throw std::logic_error("field route '" + std::string(best->domain) + "' -> '" +
+                             std::string(best->pointer) + "' has more indices than its pattern");
+    }
     out += std::to_string(std::get<std::size_t>(*step++));
   }
   return out;

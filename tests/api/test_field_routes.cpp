@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "api/field_routes.h"
 #include "api/run_request_json.h"
 #include "experiment/residual_detection.h"
@@ -49,6 +51,25 @@ std::string DomainPointerOf(const Edit& edit, const std::string& base = "") {
   if (ValidateDomain(request, base, &problems)) return "";
   EXPECT_EQ(problems.size(), 1u);
   return problems.empty() ? "" : problems[0].pointer;
+}
+
+// WirePointer fills a pointer's "#" with the indices its domain pattern matched; a route with
+// more "#" in its pointer than in its pattern would have none to take.
+TEST(FieldRoutes, EveryRoutesPointerHasItsPatternsIndices) {
+  for (const auto* table :
+       {&RunRequestRoutes(), &CalibrationSettingsRoutes(), &EvaluationSettingsRoutes()}) {
+    ASSERT_FALSE(table->empty());
+    for (const FieldRoute& route : *table) {
+      EXPECT_EQ(std::count(route.pointer.begin(), route.pointer.end(), '#'),
+                std::count(route.domain.begin(), route.domain.end(), '#'))
+          << route.domain << " -> " << route.pointer;
+    }
+  }
+}
+
+TEST(FieldRoutes, ARouteWithMoreIndicesThanItsPatternIsALogicError) {
+  const std::vector<FieldRoute> broken = {{"faults", "/faults/#"}};
+  EXPECT_THROW(WirePointer({"faults"}, broken, ""), std::logic_error);
 }
 
 TEST(FieldRoutes, ScenarioRulesPointAtTheWireField) {
