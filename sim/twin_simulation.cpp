@@ -55,10 +55,15 @@ Sample TwinSimulation::Step() {
   sample.index = next_index_;
   sample.t_s = static_cast<double>(next_index_) * scenario_.sample_time_s;
   sample.reference = scenario_.maneuver.At(sample.t_s);
-  // The real loop applies a fault at time f within the sample [t, t + dt) when f < t + dt (and
-  // those with f <= t at its start): until then it would compute what the basis loop computes.
+  // The real loop applies a fault at time f in sample k when f < t_k + dt, and at its start when
+  // f <= t_k = k dt: until then it would compute what the basis loop computes. The two ends need
+  // not agree to the bit (t_{k-1} + dt can be an ulp below k dt for dt = 0.1), so the mirror also
+  // ends before f < t_{k+1}: the real loop is restored at a sample t_k <= f, and Restore, which
+  // takes the faults before t_k as applied, keeps it.
+  const double dt = scenario_.sample_time_s;
+  const double next_t_s = static_cast<double>(next_index_ + 1) * dt;
   if (mirrored_ &&
-      (pending_recovery_ || !(first_fault_s_ >= sample.t_s + scenario_.sample_time_s))) {
+      (pending_recovery_ || !(first_fault_s_ >= sample.t_s + dt && first_fault_s_ >= next_t_s))) {
     real_->Restore(basis_->Snapshot(), sample.t_s, scenario_.faults);
     mirrored_ = false;
   }

@@ -88,16 +88,22 @@ TEST_F(PaperRunTest, VehiclesAreBitIdenticalUntilTheFault) {
 // Without noise the real loop is not stepped before its first fault: its samples are the basis
 // loop's, and it starts from the basis loop's state. A zero-amplitude sensor (which adds exactly
 // zero) keeps the real loop stepping from the start; every sample must be the same bit for bit,
-// for a fault between samples, on a sample, at 0 s, two faults and no fault.
+// for a fault between samples, on a sample, at 0 s, two faults and no fault; and with a sample
+// time of 0.1 s, a fault at t_5 + dt, which is an ulp below t_6 = 6 dt (the previous sample's end
+// and the next sample's start disagree).
 TEST(TwinSimulation, TheRealLoopFollowsTheBasisUntilTheFaultExactly) {
-  const std::vector<std::vector<Fault>> cases = {
-      {{FaultKind::kSternPlaneJam, 250.06, std::nullopt}},
-      {{FaultKind::kRudderJam, 125.0, std::nullopt}},
-      {{FaultKind::kSternPlaneJam, 0.0, 3.0 * kDeg}},
-      {{FaultKind::kBowPlaneJam, 90.0, std::nullopt}, {FaultKind::kRudderJam, 40.01, 2.0 * kDeg}},
-      {}};
-  for (const auto& faults : cases) {
+  ASSERT_LT(5 * 0.1 + 0.1, 6 * 0.1);
+  const std::vector<std::pair<double, std::vector<Fault>>> cases = {
+      {0.125, {{FaultKind::kSternPlaneJam, 250.06, std::nullopt}}},
+      {0.125, {{FaultKind::kRudderJam, 125.0, std::nullopt}}},
+      {0.125, {{FaultKind::kSternPlaneJam, 0.0, 3.0 * kDeg}}},
+      {0.125,
+       {{FaultKind::kBowPlaneJam, 90.0, std::nullopt}, {FaultKind::kRudderJam, 40.01, 2.0 * kDeg}}},
+      {0.125, {}},
+      {0.1, {{FaultKind::kSternPlaneJam, 5 * 0.1 + 0.1, 3.0 * kDeg}}}};
+  for (const auto& [dt, faults] : cases) {
     Scenario mirrored = PaperScenario();
+    mirrored.sample_time_s = dt;
     mirrored.maneuver.duration_s = 300.0;
     mirrored.faults = faults;
     Scenario stepped = mirrored;
@@ -111,8 +117,36 @@ TEST(TwinSimulation, TheRealLoopFollowsTheBasisUntilTheFaultExactly) {
       ASSERT_TRUE(x.measured == y.measured && x.true_measured == y.true_measured && x.nu == y.nu &&
                   x.eta == y.eta && x.commanded_rad == y.commanded_rad &&
                   x.applied_rad == y.applied_rad)
-          << faults.size() << " faults, sample " << k;
+          << faults.size() << " faults, dt " << dt << " s, sample " << k;
     }
+  }
+}
+
+// A recovery switch before the first fault (here on a wrong diagnosis) also ends the mirror: the
+// reconfigured autopilot takes over a real loop that has the basis loop's state.
+TEST(TwinSimulation, ARecoveryScheduledBeforeTheFaultEndsTheMirrorExactly) {
+  const auto real_samples = [](bool zero_sensor) {
+    Scenario s = PaperScenario();
+    s.maneuver.duration_s = 200.0;
+    s.recovery.enabled = true;
+    s.faults = {{FaultKind::kSternPlaneJam, 150.0, std::nullopt}};
+    if (zero_sensor) {
+      s.noise = {{MeasuredVariable::kPitch, NoiseDistribution::kUniform, 0.0, 0.0, 0.0}};
+    }
+    TwinSimulation twin(s);
+    twin.ScheduleRecovery(FaultKind::kRudderJam, 100.0);
+    std::vector<VehicleSample> out;
+    while (!twin.done()) out.push_back(twin.Step().real);
+    EXPECT_TRUE(twin.recovery_switch_t_s().has_value());
+    return out;
+  };
+  const auto a = real_samples(false);
+  const auto b = real_samples(true);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_TRUE(a[k].measured == b[k].measured && a[k].eta == b[k].eta &&
+                a[k].commanded_rad == b[k].commanded_rad && a[k].applied_rad == b[k].applied_rad)
+        << "sample " << k;
   }
 }
 
