@@ -5,7 +5,8 @@ On a shared 2-core machine a benchmark's median moves by 20 % from one minute to
 ratio of two figures taken minutes apart says little. This runs the baseline and the candidate
 alternately, round after round, each round a few repetitions of every selected benchmark, and
 prints per benchmark the median CPU time of each and the median of the per-round ratios
-(candidate / baseline): both programs see the same machine within a round.
+(candidate / baseline): both programs see the same machine within a round, and which goes first
+alternates from round to round.
 
     python3 bench/ab_compare.py OLD/build/bin/campaign_bench build/bin/campaign_bench \\
         --filter 'BM_VehicleRhs$|Sample/method:3|FullRun/method:3' --rounds 5
@@ -52,9 +53,14 @@ def main():
         parser.error("--rounds and --repetitions must be at least 1, --min-time positive")
 
     old, new, ratios = {}, {}, {}
-    for _ in range(args.rounds):
-        a = run_once(args.baseline, args.filter, args.repetitions, args.min_time)
-        b = run_once(args.candidate, args.filter, args.repetitions, args.min_time)
+    for round_index in range(args.rounds):
+        # Which program goes first alternates, so that a drift within a round favours neither.
+        if round_index % 2 == 0:
+            a = run_once(args.baseline, args.filter, args.repetitions, args.min_time)
+            b = run_once(args.candidate, args.filter, args.repetitions, args.min_time)
+        else:
+            b = run_once(args.candidate, args.filter, args.repetitions, args.min_time)
+            a = run_once(args.baseline, args.filter, args.repetitions, args.min_time)
         for name in a.keys() & b.keys():
             old.setdefault(name, []).append(a[name])
             new.setdefault(name, []).append(b[name])

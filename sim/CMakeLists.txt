@@ -9,8 +9,9 @@ file(READ ${SUBFDC_VEHICLE_FILE} SUBFDC_VEHICLE_TEXT)
 configure_file(npsauv2_vehicle_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/npsauv2_vehicle_text.cpp @ONLY)
 
 add_library(subfdc_sim STATIC ${SIM_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/npsauv2_vehicle_text.cpp)
-# The vehicle's right-hand side and the integrator step are the simulation's hot path; -O3 (no
-# fast-math, so every floating-point operation is as at -O2) takes 5-7 % off a sample.
+# The vehicle's right-hand side and the integrator step are the simulation's hot path; -O3 takes
+# 5-7 % off a sample. No fast-math, and the x86-64 target has no FMA to contract a * b + c into,
+# so every floating-point operation is as at -O2.
 target_compile_options(subfdc_sim PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
 target_include_directories(subfdc_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(subfdc_sim

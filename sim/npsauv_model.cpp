@@ -151,7 +151,8 @@ Vector6 NpsAuvModel::PropulsionForces(const Vector6& nu, const SurfaceDeflection
   Vector6 tau;
   if (eps == 0.0 && propeller.surge_coefficient == 0.0) {
     // At the design advance ratio (the constant-speed model) every term but the propeller's
-    // torque and yaw moment is a product with zero; skipping them leaves every sum as it was.
+    // torque and yaw moment is a product with zero; skipping them leaves every sum of finite
+    // terms as it was (up to the sign of a zero sum).
     tau << 0.0, 0.0, 0.0, r3_ * uu * u * h.Kprop, 0.0, r3_ * uu * h.Nprop;
     return tau;
   }
@@ -245,7 +246,7 @@ Vector6 NpsAuvModel::Kinematics(const EulerTrigonometry& angles, const Vector6& 
   // J(eta) nu row by row. Each row groups its three products as Eigen's 3 x 3 matrix-vector
   // product did when this was one (SSE2: rows 0 and 1 (a + b) + c, row 2 a + (b + c)), so that
   // writing it out moved no trajectory by a bit; the zero entries of the angular block are left
-  // out (0 p + y is y).
+  // out (0 p + y is y for a finite p, up to the sign of a zero y).
   const double cphi = angles.cos_roll, sphi = angles.sin_roll;
   const double cth = angles.cos_pitch, sth = angles.sin_pitch;
   const double cpsi = angles.cos_yaw, spsi = angles.sin_yaw;

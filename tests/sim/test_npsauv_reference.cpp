@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -84,8 +85,36 @@ Vector6 CrossFlowDragStationByStation(const VehicleDefinition& b, const Vector6&
   return tau;
 }
 
-// The model takes the stations two at a time; with an even and an odd number of stations
-// (strip_count 10 and 7) its sums must be the station-by-station loop's, bit for bit.
+// The model takes the stations two at a time; with an odd and an even number of stations
+// (strip_count 10, 7 and 1) its sums must be the station-by-station loop's, bit for bit.
+// Kinematics is written out row by row with the grouping of Eigen's 3 x 3 matrix-vector product;
+// it must equal the matrix form it replaced, bit for bit, over random attitudes and velocities.
+TEST(NpsAuvReference, KinematicsEqualsTheMatrixFormExactly) {
+  std::mt19937_64 random(17);
+  std::uniform_real_distribution<double> angle(-1.2, 1.2), rate(-3.0, 3.0);
+  for (int n = 0; n < 20000; ++n) {
+    const double phi = angle(random), theta = angle(random), psi = 2.0 * angle(random);
+    Vector6 nu;
+    for (int i = 0; i < 6; ++i) nu(i) = rate(random);
+    const double cphi = std::cos(phi), sphi = std::sin(phi), cth = std::cos(theta),
+                 sth = std::sin(theta), cpsi = std::cos(psi), spsi = std::sin(psi);
+    Eigen::Matrix3d rotation;
+    rotation << cpsi * cth, -spsi * cphi + cpsi * sth * sphi, spsi * sphi + cpsi * cphi * sth,
+        spsi * cth, cpsi * cphi + sphi * sth * spsi, -cpsi * sphi + sth * spsi * cphi,  //
+        -sth, cth * sphi, cth * cphi;
+    Eigen::Matrix3d angular;
+    angular << 1.0, sphi * sth / cth, cphi * sth / cth,  //
+        0.0, cphi, -sphi,                                //
+        0.0, sphi / cth, cphi / cth;
+    Vector6 expected;
+    expected << rotation * nu.head<3>(), angular * nu.tail<3>();
+    const EulerTrigonometry angles(phi, theta, psi);
+    const Vector6 got = NpsAuvModel::Kinematics(angles, nu);
+    for (int i = 0; i < 6; ++i) ASSERT_EQ(got(i), expected(i)) << "draw " << n << ", row " << i;
+    ASSERT_EQ(NpsAuvModel::DepthRate(EulerTrigonometry(phi, theta, 0.0), nu), expected(2));
+  }
+}
+
 TEST(NpsAuvReference, CrossFlowDragEqualsTheStationByStationSumExactly) {
   for (const int strips : {10, 7, 1}) {
     VehicleDefinition vehicle = NpsAuv2Definition();
