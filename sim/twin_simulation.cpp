@@ -19,7 +19,7 @@ const Scenario& Validated(const Scenario& scenario) {
 
 }  // namespace
 
-TwinSimulation::TwinSimulation(const Scenario& scenario)
+TwinSimulation::TwinSimulation(const Scenario& scenario, std::shared_ptr<const BasisRecord> basis)
     : scenario_(Validated(scenario)),
       model_(ScaleToLength(NpsAuv2Definition(), scenario_.vehicle_length_m)),
       vehicle_(model_, scenario_.maneuver.speed_m_s, scenario_.BuoyancyError(),
@@ -34,8 +34,15 @@ TwinSimulation::TwinSimulation(const Scenario& scenario)
     real_vehicle_.emplace(*real_model_, scenario_.maneuver.speed_m_s, scenario_.BuoyancyError(),
                           scenario_.actuator_dynamics);
   }
-  basis_ = std::make_unique<VehicleLoop>(vehicle_, autopilot_, scenario_, std::vector<Fault>{},
-                                         std::vector<NoiseSpec>{});
+  if (basis) {
+    if (!(basis->scenario == BasisScenario(scenario_)) || basis->samples.size() != sample_count_) {
+      throw std::invalid_argument("TwinSimulation: the basis record is of another scenario");
+    }
+    record_ = std::move(basis);
+  } else {
+    basis_ = std::make_unique<VehicleLoop>(vehicle_, autopilot_, scenario_, std::vector<Fault>{},
+                                           std::vector<NoiseSpec>{});
+  }
   const auto& recovery = scenario_.recovery;
   if (recovery.enabled && recovery.speed_after_m_s) recovery_vehicle_.emplace(real_vehicle());
   real_ = std::make_unique<VehicleLoop>(recovery_vehicle_ ? *recovery_vehicle_ : real_vehicle(),
@@ -54,7 +61,7 @@ Sample TwinSimulation::Step() {
   Sample sample;
   sample.index = next_index_;
   sample.t_s = static_cast<double>(next_index_) * scenario_.sample_time_s;
-  sample.reference = scenario_.maneuver.At(sample.t_s);
+  sample.reference = record_ ? record_->references[next_index_] : scenario_.maneuver.At(sample.t_s);
   // The real loop applies a fault at time f in sample k when f < t_k + dt, and at its start when
   // f <= t_k = k dt: until then it would compute what the basis loop computes. The two ends need
   // not agree to the bit (t_{k-1} + dt can be an ulp below k dt for dt = 0.1), so the mirror also
@@ -64,7 +71,11 @@ Sample TwinSimulation::Step() {
   const double next_t_s = static_cast<double>(next_index_ + 1) * dt;
   if (mirrored_ &&
       (pending_recovery_ || !(first_fault_s_ >= sample.t_s + dt && first_fault_s_ >= next_t_s))) {
-    real_->Restore(basis_->Snapshot(), sample.t_s, scenario_.faults);
+    VehicleLoopState start = record_ ? record_->states[next_index_] : basis_->Snapshot();
+    // A record's noise stream is of its own noise seed; the real loop, which has drawn nothing
+    // yet, keeps the one of this scenario's (unused without noise, but the state is then the same).
+    if (record_) start.noise = real_->Snapshot().noise;
+    real_->Restore(start, sample.t_s, scenario_.faults);
     mirrored_ = false;
   }
   if (pending_recovery_ && !recovery_ && sample.t_s >= pending_recovery_->t_s) {
@@ -73,8 +84,18 @@ Sample TwinSimulation::Step() {
   if (recovery_vehicle_ && recovery_switch_t_s_) {
     recovery_vehicle_->set_speed_m_s(RecoverySpeedAt(sample.t_s));
   }
-  sample.basis = basis_->Step(sample.t_s, sample.reference);
-  sample.real = mirrored_ ? sample.basis : real_->Step(sample.t_s, sample.reference);
+  if (record_) {
+    sample.basis = record_->samples[next_index_];
+  } else {
+    sample.basis = basis_->Step(sample.t_s, sample.reference);
+    ++basis_samples_simulated_;
+  }
+  if (mirrored_) {
+    sample.real = sample.basis;
+  } else {
+    sample.real = real_->Step(sample.t_s, sample.reference);
+    ++real_samples_simulated_;
+  }
   ++next_index_;
   return sample;
 }

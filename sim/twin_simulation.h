@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "sim/autopilot.h"
+#include "sim/basis_record.h"
 #include "sim/constant_speed_vehicle.h"
 #include "sim/reconfigured_autopilot.h"
 #include "sim/scenario.h"
@@ -35,7 +36,10 @@ struct Sample {
 class TwinSimulation {
  public:
   /// Validates the scenario (std::invalid_argument naming the field) and designs the autopilot.
-  explicit TwinSimulation(const Scenario& scenario);
+  /// With `basis` (sim/basis_record.h), the basis samples are read from it instead of simulated;
+  /// std::invalid_argument unless basis->scenario == BasisScenario(scenario).
+  explicit TwinSimulation(const Scenario& scenario,
+                          std::shared_ptr<const BasisRecord> basis = nullptr);
   ~TwinSimulation();
   TwinSimulation(const TwinSimulation&) = delete;
   TwinSimulation& operator=(const TwinSimulation&) = delete;
@@ -67,6 +71,11 @@ class TwinSimulation {
   /// The time of the switch's sample, once it has happened.
   std::optional<double> recovery_switch_t_s() const { return recovery_switch_t_s_; }
 
+  /// How many samples each loop has simulated so far: fewer than Step() calls where the basis
+  /// comes from a record or the real vehicle repeats the basis (the mirror below).
+  std::size_t basis_samples_simulated() const { return basis_samples_simulated_; }
+  std::size_t real_samples_simulated() const { return real_samples_simulated_; }
+
   /// The next sample; afterwards both vehicles have been integrated to the following sample time.
   /// Throws std::logic_error when done, OdeIntegrationError or std::domain_error if a vehicle's
   /// motion leaves the model's domain.
@@ -90,13 +99,16 @@ class TwinSimulation {
   std::optional<PendingRecovery> pending_recovery_;
   std::optional<ReconfiguredAutopilot> recovery_;
   std::optional<double> recovery_switch_t_s_;
-  std::unique_ptr<VehicleLoop> basis_;
+  std::shared_ptr<const BasisRecord> record_;
+  std::unique_ptr<VehicleLoop> basis_;  ///< Only without record_.
   std::unique_ptr<VehicleLoop> real_;
   /// Without noise, model mismatch or a recovery speed the real vehicle is the basis vehicle
   /// until its first fault (see the file header): while `mirrored_`, the real loop is not stepped
   /// and its samples are the basis loop's; it starts from the basis loop's state at the sample
   /// whose interval holds the first fault, or at a pending recovery switch.
   bool mirrored_ = false;
+  std::size_t basis_samples_simulated_ = 0;
+  std::size_t real_samples_simulated_ = 0;
   double first_fault_s_ = std::numeric_limits<double>::infinity();
 
   void SwitchToRecovery(double t_s);

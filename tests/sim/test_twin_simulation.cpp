@@ -11,7 +11,7 @@ namespace subfdc::sim {
 namespace {
 
 constexpr double kFt = kFeetToMeters;
-constexpr double kDeg = kDegToRad;
+constexpr double kDegRad = kDegToRad;
 
 Scenario WithJam(FaultKind kind, double time_s) {
   Scenario s = PaperScenario();
@@ -38,15 +38,15 @@ TEST_F(PaperRunTest, BasisReachesTheManeuverTargets) {
   const Sample& last = samples_->back();
   // Depth: the cubic buoyancy error leaves a small steady offset (no integral action).
   EXPECT_NEAR(last.basis.eta(2), 600.0 * kFt, 2.0 * kFt);
-  EXPECT_NEAR(last.basis.eta(5), 120.0 * kDeg, 0.2 * kDeg);
-  EXPECT_NEAR(last.basis.eta(3), 0.0, 0.05 * kDeg);
+  EXPECT_NEAR(last.basis.eta(5), 120.0 * kDegRad, 0.2 * kDegRad);
+  EXPECT_NEAR(last.basis.eta(3), 0.0, 0.05 * kDegRad);
 }
 
 TEST_F(PaperRunTest, BasisTracksTheReferenceAndNeverSaturates) {
   const SurfaceLimits limits;
   for (const Sample& s : *samples_) {
     EXPECT_NEAR(s.basis.eta(2), s.reference(Index(MeasuredVariable::kDepth)), 3.0 * kFt) << s.t_s;
-    EXPECT_NEAR(s.basis.eta(5), s.reference(Index(MeasuredVariable::kYaw)), 1.0 * kDeg) << s.t_s;
+    EXPECT_NEAR(s.basis.eta(5), s.reference(Index(MeasuredVariable::kYaw)), 1.0 * kDegRad) << s.t_s;
     for (int k = 0; k < kSurfaceCount; ++k) {
       ASSERT_LT(std::abs(s.basis.applied_rad[k]), 0.5 * limits.max_deflection_rad[k]) << s.t_s;
     }
@@ -60,7 +60,7 @@ TEST_F(PaperRunTest, SurfacesMoveUntilAboutSixHundredSecondsThenSettle) {
     const auto& a = (*samples_)[k].basis.applied_rad;
     const auto& b = (*samples_)[k - 1].basis.applied_rad;
     for (int s = 0; s < kSurfaceCount; ++s) {
-      if (std::abs(a[s] - b[s]) > 1e-5 * kDeg) last_move_s = (*samples_)[k].t_s;
+      if (std::abs(a[s] - b[s]) > 1e-5 * kDegRad) last_move_s = (*samples_)[k].t_s;
     }
   }
   EXPECT_GT(last_move_s, 540.0);
@@ -96,11 +96,12 @@ TEST(TwinSimulation, TheRealLoopFollowsTheBasisUntilTheFaultExactly) {
   const std::vector<std::pair<double, std::vector<Fault>>> cases = {
       {0.125, {{FaultKind::kSternPlaneJam, 250.06, std::nullopt}}},
       {0.125, {{FaultKind::kRudderJam, 125.0, std::nullopt}}},
-      {0.125, {{FaultKind::kSternPlaneJam, 0.0, 3.0 * kDeg}}},
+      {0.125, {{FaultKind::kSternPlaneJam, 0.0, 3.0 * kDegRad}}},
       {0.125,
-       {{FaultKind::kBowPlaneJam, 90.0, std::nullopt}, {FaultKind::kRudderJam, 40.01, 2.0 * kDeg}}},
+       {{FaultKind::kBowPlaneJam, 90.0, std::nullopt},
+        {FaultKind::kRudderJam, 40.01, 2.0 * kDegRad}}},
       {0.125, {}},
-      {0.1, {{FaultKind::kSternPlaneJam, 5 * 0.1 + 0.1, 3.0 * kDeg}}}};
+      {0.1, {{FaultKind::kSternPlaneJam, 5 * 0.1 + 0.1, 3.0 * kDegRad}}}};
   for (const auto& [dt, faults] : cases) {
     Scenario mirrored = PaperScenario();
     mirrored.sample_time_s = dt;
@@ -164,12 +165,12 @@ TEST_F(PaperRunTest, JamHoldsTheSternPlaneAtItsAngleAtTheFaultTime) {
 TEST(TwinSimulation, JamAtAGivenAngleWithinASample) {
   Scenario s = PaperScenario();
   s.maneuver.duration_s = 120.0;
-  s.faults.push_back({FaultKind::kRudderJam, 100.0625, -2.0 * kDeg});
+  s.faults.push_back({FaultKind::kRudderJam, 100.0625, -2.0 * kDegRad});
   const auto samples = SimulateScenario(s);
   const std::size_t k = static_cast<std::size_t>(100.0 / 0.125);
-  EXPECT_NE(samples[k].real.applied_rad[0], -2.0 * kDeg);      // not yet at 100.0 s
-  EXPECT_EQ(samples[k + 1].real.applied_rad[0], -2.0 * kDeg);  // jammed by 100.125 s
-  EXPECT_EQ(samples.back().real.applied_rad[0], -2.0 * kDeg);
+  EXPECT_NE(samples[k].real.applied_rad[0], -2.0 * kDegRad);      // not yet at 100.0 s
+  EXPECT_EQ(samples[k + 1].real.applied_rad[0], -2.0 * kDegRad);  // jammed by 100.125 s
+  EXPECT_EQ(samples.back().real.applied_rad[0], -2.0 * kDegRad);
   EXPECT_EQ(samples[k].basis.eta, samples[k].real.eta);
   EXPECT_NE(samples[k + 1].basis.eta, samples[k + 1].real.eta);
 }
@@ -250,7 +251,7 @@ TEST(TwinSimulation, BadScenariosAreRejectedWithTheField) {
   s = WithJam(FaultKind::kSternPlaneJam, 2000.0);
   expect_rejected(s, "faults[0].time_s");
   s = PaperScenario();
-  s.faults.push_back({FaultKind::kSternPlaneJam, 10.0, 45.0 * kDeg});
+  s.faults.push_back({FaultKind::kSternPlaneJam, 10.0, 45.0 * kDegRad});
   expect_rejected(s, "faults[0].angle_rad");
   s = PaperScenario();
   s.noise.push_back({MeasuredVariable::kDepth, NoiseDistribution::kGaussian, -1.0});
