@@ -141,6 +141,35 @@ void BM_FullRun(benchmark::State& state) {
 }
 BENCHMARK(BM_FullRun)->ArgName("method")->Arg(0)->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 
+// BM_FullRun/method:3 with its basis run read from a warm cache (experiment/basis_cache.h), as
+// the server makes a run of a scenario it has run before: the same samples, bit for bit. Arg:
+// the real vehicle's sensors, 0 exact (it repeats the basis until the jam, so it is simulated
+// from 250 s on) or 1 the realistic preset's (simulated throughout).
+void BM_FullRunCachedBasis(benchmark::State& state) {
+  experiment::RunRequest request =
+      state.range(0) == 0 ? experiment::PaperRunRequest() : experiment::RealisticRunRequest();
+  request.scenario.faults = {{sim::FaultKind::kSternPlaneJam, 250.0, std::nullopt}};
+  experiment::BasisCache cache(64u << 20);
+  experiment::RunOptions options;
+  options.keep_samples = false;
+  options.basis_cache = &cache;
+  benchmark::DoNotOptimize(experiment::RunExperiment(request, options));  // Warms the cache.
+  for (auto _ : state) benchmark::DoNotOptimize(experiment::RunExperiment(request, options));
+  if (cache.statistics().misses != 1) state.SkipWithError("the basis was recorded again");
+}
+BENCHMARK(BM_FullRunCachedBasis)->ArgName("sensors")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// BM_FullRunCachedBasis/sensors:1's baseline: the realistic preset's run with both vehicles
+// simulated.
+void BM_FullRunRealistic(benchmark::State& state) {
+  experiment::RunRequest request = experiment::RealisticRunRequest();
+  request.scenario.faults = {{sim::FaultKind::kSternPlaneJam, 250.0, std::nullopt}};
+  experiment::RunOptions options;
+  options.keep_samples = false;
+  for (auto _ : state) benchmark::DoNotOptimize(experiment::RunExperiment(request, options));
+}
+BENCHMARK(BM_FullRunRealistic)->Unit(benchmark::kMillisecond);
+
 // What a server request costs before its first block and for a small run, HTTP aside: a run of
 // Arg samples of the paper scenario (17 = exactly the first block of n_obsv = 17; 481 = 60 s),
 // both vehicles and detection, including the scenario check and the autopilot design.

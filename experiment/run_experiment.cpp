@@ -28,7 +28,9 @@ std::optional<sim::Fault> FirstFault(const sim::Scenario& scenario) {
 
 RunResult RunExperiment(const RunRequest& request, const RunOptions& options) {
   request.Validate();
-  sim::TwinSimulation simulation(request.scenario);
+  sim::TwinSimulation simulation(request.scenario, options.basis_cache
+                                                       ? options.basis_cache->Find(request.scenario)
+                                                       : nullptr);
   detect::BlockDetector detector(request.detector.ToDetectorConfig(), sim::kMeasuredVariableCount);
   RunResult result;
   if (options.keep_samples) result.samples.reserve(simulation.sample_count());

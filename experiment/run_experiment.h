@@ -10,6 +10,7 @@
 
 #include "detect/block_detector.h"
 #include "detect/campaign_statistics.h"
+#include "experiment/basis_cache.h"
 #include "experiment/detector_settings.h"
 #include "experiment/recovery_outcome.h"
 #include "sim/twin_simulation.h"
@@ -40,6 +41,9 @@ struct RunOptions {
   std::function<void(const detect::BlockResult&)> on_block;
   /// Checked every sample; when it becomes true the run stops and is marked cancelled.
   const std::atomic<bool>* cancel = nullptr;
+  /// Where the basis run comes from when not null (experiment/basis_cache.h): the samples are the
+  /// same bits either way, but a scenario the cache has seen simulates only the real vehicle.
+  BasisCache* basis_cache = nullptr;
 };
 
 struct RunResult {
