@@ -1,12 +1,17 @@
 #!/usr/bin/env python3
-"""Latency of subfdc-server on loopback, with the jobs database on and off, in one command.
+"""Latency of subfdc-server on loopback in two configurations, in one command.
+
+--compare persist (the default): the jobs database off and on. --compare basis-cache: the cache
+of recorded basis runs off (--basis-cache-bytes 0) and on (its default); each repetition then
+jams the stern plane at another time (duration / 4 + 0.5 s per repetition), so the runs share
+their scenario's basis run but not their results.
 
 For each configuration a fresh server is started (its own data directory) and, per repetition,
 one run is posted and its block stream read: POST -> 201, POST -> first streamed block, POST ->
-end of the stream (the result). Medians over the repetitions, and the ratio persist on / off.
+end of the stream (the result). Medians over the repetitions, and the ratio on / off.
 
 usage: bench/server_latency.py [--server build/bin/subfdc-server] [--repetitions 21]
-                               [--duration-s 60]
+                               [--duration-s 60] [--compare persist|basis-cache]
 """
 import argparse
 import http.client
@@ -53,11 +58,11 @@ def one_run(port, body):
     return created, first, done
 
 
-def measure(server, persist, repetitions, body):
+def measure(server, options, repetitions, bodies):
     port = free_port()
     data_dir = tempfile.mkdtemp(prefix="subfdc-latency-")
-    proc = subprocess.Popen([server, "--port", str(port), "--data-dir", data_dir, "--persist",
-                             persist, "--max-retained-jobs", "1000"],
+    proc = subprocess.Popen([server, "--port", str(port), "--data-dir", data_dir,
+                             "--max-retained-jobs", "1000", *options],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         for _ in range(200):
@@ -66,8 +71,8 @@ def measure(server, persist, repetitions, body):
                 break
             except OSError:
                 time.sleep(0.05)
-        one_run(port, body)  # warm-up (first renderer-free run, caches)
-        samples = [one_run(port, body) for _ in range(repetitions)]
+        one_run(port, bodies(-1))  # warm-up (first renderer-free run, caches)
+        samples = [one_run(port, bodies(i)) for i in range(repetitions)]
     finally:
         proc.terminate()
         proc.wait()
@@ -80,16 +85,26 @@ def main():
     ap.add_argument("--server", default=os.path.join(ROOT, "build", "bin", "subfdc-server"))
     ap.add_argument("--repetitions", type=int, default=21)
     ap.add_argument("--duration-s", type=float, default=60)
+    ap.add_argument("--compare", choices=["persist", "basis-cache"], default="persist")
     a = ap.parse_args()
-    body = json.dumps({"scenario": {"maneuver": {"duration_s": a.duration_s},
-                                    "faults": [{"kind": "stern_plane_jam",
-                                                "time_s": a.duration_s / 2}]}})
-    off = measure(a.server, "off", a.repetitions, body)
-    on = measure(a.server, "on", a.repetitions, body)
+
+    def body(fault_s):
+        return json.dumps({"scenario": {"maneuver": {"duration_s": a.duration_s},
+                                        "faults": [{"kind": "stern_plane_jam",
+                                                    "time_s": fault_s}]}})
+
+    if a.compare == "persist":
+        configurations = (["--persist", "off"], ["--persist", "on"])
+        bodies = lambda i: body(a.duration_s / 2)
+    else:
+        configurations = (["--basis-cache-bytes", "0"], [])
+        bodies = lambda i: body(a.duration_s / 4 + 0.5 * (i + 1))
+    off = measure(a.server, configurations[0], a.repetitions, bodies)
+    on = measure(a.server, configurations[1], a.repetitions, bodies)
     print(f"{a.duration_s:g} s run, median of {a.repetitions} (ms)")
-    print(f"{'':28} {'persist off':>12} {'persist on':>12} {'on/off':>8}")
+    print(f"{'':28} {a.compare + ' off':>18} {a.compare + ' on':>18} {'on/off':>8}")
     for name, x, y in zip(["POST -> 201", "POST -> first block", "POST -> result"], off, on):
-        print(f"{name:28} {x:12.2f} {y:12.2f} {y / x:8.2f}")
+        print(f"{name:28} {x:18.2f} {y:18.2f} {y / x:8.2f}")
 
 
 if __name__ == "__main__":

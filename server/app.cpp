@@ -34,6 +34,7 @@ RetentionLimits Limits(const ServerOptions& o) {
 
 App::App(ServerOptions o)
     : options(std::move(o)),
+      basis_cache(options.basis_cache_bytes),
       database(OpenDatabase(options)),
       store(Limits(options), Listener(&metrics), database.get(),
             [this](const Job& job, const std::string& reason) {

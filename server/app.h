@@ -14,6 +14,7 @@
 #include <memory>
 #include <thread>
 
+#include "experiment/basis_cache.h"
 #include "server/artifacts.h"
 #include "server/jobs.h"
 #include "server/metrics.h"
@@ -35,6 +36,8 @@ struct App {
   App& operator=(const App&) = delete;
 
   ServerOptions options;
+  /// Basis runs recorded by earlier runs, which later runs of the same scenario read.
+  experiment::BasisCache basis_cache;
   Metrics metrics;
   std::unique_ptr<JobDatabase> database;  ///< Null with persist off.
   JobStore store;

@@ -58,13 +58,15 @@ Options ParallelOptions(Job& job, std::atomic<std::size_t>& done, WallClockLimit
 
 }  // namespace
 
-void ExecuteRun(RunJob& job, double max_wall_s, JobStore& store, Metrics& metrics) {
+void ExecuteRun(RunJob& job, double max_wall_s, experiment::BasisCache& basis_cache,
+                JobStore& store, Metrics& metrics) {
   // A job cancelled while it waited is final already.
   if (!store.TransitionFrom(job, JobState::kQueued, JobState::kRunning)) return;
   WallClockLimit limit{std::chrono::steady_clock::now(), max_wall_s};
   experiment::RunOptions options;
   options.keep_samples = true;
   options.cancel = &job.cancel;
+  options.basis_cache = &basis_cache;
   options.on_sample = [&job, &limit](const sim::Sample&) {
     ++job.samples_done;
     limit.Check(job);

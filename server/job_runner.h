@@ -10,7 +10,8 @@ namespace subfdc::server {
 
 /// Runs a queued run to its final state: succeeded, cancelled when job.cancel is set, failed on
 /// an error or when it takes more than `max_wall_s` seconds.
-void ExecuteRun(RunJob& job, double max_wall_s, JobStore& store, Metrics& metrics);
+void ExecuteRun(RunJob& job, double max_wall_s, experiment::BasisCache& basis_cache,
+                JobStore& store, Metrics& metrics);
 
 /// Runs a queued campaign on `threads` threads to its final state (the same rules).
 void ExecuteCampaign(CampaignJob& job, int threads, double max_wall_s, JobStore& store,

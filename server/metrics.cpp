@@ -51,6 +51,27 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                            .Help("Client connections open now")
                            .Register(*registry_)
                            .Add({});
+  basis_lookups_ = &prometheus::BuildCounter()
+                        .Name("subfdc_basis_cache_lookups_total")
+                        .Help(
+                            "Runs that looked up their basis run in the cache, by result (hit, "
+                            "miss: recorded, bypassed: too large to keep)")
+                        .Register(*registry_);
+  basis_evictions_ = &prometheus::BuildCounter()
+                          .Name("subfdc_basis_cache_evictions_total")
+                          .Help("Recorded basis runs dropped to stay within the cache's budget")
+                          .Register(*registry_)
+                          .Add({});
+  basis_records_ = &prometheus::BuildGauge()
+                        .Name("subfdc_basis_cache_records")
+                        .Help("Recorded basis runs kept now")
+                        .Register(*registry_)
+                        .Add({});
+  basis_bytes_ = &prometheus::BuildGauge()
+                      .Name("subfdc_basis_cache_bytes")
+                      .Help("Memory of the recorded basis runs kept now")
+                      .Register(*registry_)
+                      .Add({});
 }
 
 void Metrics::CountRequest(const std::string& method, const std::string& route, int status,
@@ -92,6 +113,20 @@ void Metrics::CountConnectionClosed(const std::string& reason) {
 }
 void Metrics::SetOpenConnections(double n) {
   open_connections_->Set(n);
+}
+
+void Metrics::ObserveBasisCache(const experiment::BasisCache::Statistics& now) {
+  const std::lock_guard<std::mutex> lock(basis_mutex_);
+  const auto advance = [](prometheus::Counter& counter, std::uint64_t to, std::uint64_t& seen) {
+    counter.Increment(static_cast<double>(to - seen));
+    seen = to;
+  };
+  advance(basis_lookups_->Add({{"result", "hit"}}), now.hits, basis_seen_.hits);
+  advance(basis_lookups_->Add({{"result", "miss"}}), now.misses, basis_seen_.misses);
+  advance(basis_lookups_->Add({{"result", "bypassed"}}), now.bypassed, basis_seen_.bypassed);
+  advance(*basis_evictions_, now.evictions, basis_seen_.evictions);
+  basis_records_->Set(static_cast<double>(now.records));
+  basis_bytes_->Set(static_cast<double>(now.bytes));
 }
 
 std::string Metrics::Serialize() const {

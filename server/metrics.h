@@ -9,7 +9,10 @@
 #include <prometheus/registry.h>
 
 #include <memory>
+#include <mutex>
 #include <string>
+
+#include "experiment/basis_cache.h"
 
 namespace subfdc::server {
 
@@ -34,6 +37,8 @@ class Metrics {
   /// to a new connection), refused_client_limit, refused_total_limit.
   void CountConnectionClosed(const std::string& reason);
   void SetOpenConnections(double n);
+  /// The basis cache's counts as of now (its lookups by result, evictions, records and bytes).
+  void ObserveBasisCache(const experiment::BasisCache::Statistics& now);
 
   /// The text exposition format.
   std::string Serialize() const;
@@ -50,6 +55,12 @@ class Metrics {
   prometheus::Gauge* open_streams_;
   prometheus::Family<prometheus::Counter>* connections_closed_;
   prometheus::Gauge* open_connections_;
+  prometheus::Family<prometheus::Counter>* basis_lookups_;
+  prometheus::Counter* basis_evictions_;
+  prometheus::Gauge* basis_records_;
+  prometheus::Gauge* basis_bytes_;
+  std::mutex basis_mutex_;
+  experiment::BasisCache::Statistics basis_seen_;  ///< What the counters hold.
 };
 
 }  // namespace subfdc::server

@@ -47,6 +47,9 @@ const Table& Options() {
                    "largest request body; larger gets 413")
           .Number("max-run-duration-s", &ServerOptions::max_run_duration_s, 1.0, 20000.0,
                   "longest simulated run, s")
+          .Integer("basis-cache-bytes", &ServerOptions::basis_cache_bytes, 0, 1LL << 40,
+                   "memory of recorded basis runs that later runs of their scenario read; 0 = "
+                   "none")
           .Integer("max-campaign-runs", &ServerOptions::max_campaign_runs, 1, 100000,
                    "most runs in one campaign")
           .Integer("max-calibration-runs", &ServerOptions::max_calibration_runs, 20, 100000,

@@ -61,7 +61,9 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
   }
   QueueJob(
       app, job,
-      [job, &app] { ExecuteRun(*job, app.options.max_job_wall_s, app.store, app.metrics); },
+      [job, &app] {
+        ExecuteRun(*job, app.options.max_job_wall_s, app.basis_cache, app.store, app.metrics);
+      },
       "/v1/runs", req, res);
 }
 

@@ -239,6 +239,40 @@ describe('runs', () => {
     await call(contract, S.base, 'GET', `/v1/runs/${run.id}/plots/nope.png`, { template: '/v1/runs/{id}/plots/{figure}', expect: 404 });
   });
 
+  test('a run of a scenario run before reads its basis from the cache: the same samples as a server without one', async () => {
+    const lookups = async (server) => {
+      const m = await call(contract, server.base, 'GET', '/metrics', { expect: 200 });
+      const count = (result) => Number((m.text.match(new RegExp(`subfdc_basis_cache_lookups_total\\{result="${result}"\\} (\\d+)`)) ?? [0, 0])[1]);
+      return { hit: count('hit'), miss: count('miss') };
+    };
+    const before = await lookups(S);
+    // The first run's scenario with a rudder jam and the paper's depth noise: only the real
+    // vehicle differs, so the basis comes from the first run's record.
+    const body = sternJamRun(400, 250);
+    body.scenario.faults = [{ kind: 'rudder_jam', time_s: 180 }];
+    body.scenario.noise = { seed: 5, variables: [{ variable: 'depth', distribution: 'uniform', amplitude_ft: 0.224 }] };
+    const samplesOf = async (server) => {
+      const r = await call(contract, server.base, 'POST', '/v1/runs', { body, expect: 201 });
+      const final = await waitFinal(server, 'run', r.json.id);
+      assert.equal(final.state, 'succeeded');
+      const sj = await call(contract, server.base, 'GET', `/v1/runs/${r.json.id}/samples`, { template: '/v1/runs/{id}/samples', expect: 200 });
+      return { status: final, rows: sj.json.rows };
+    };
+    const cached = await samplesOf(S);
+    const after = await lookups(S);
+    assert.equal(after.hit, before.hit + 1);
+    assert.equal(after.miss, before.miss);
+    const plain = await startServer(['--basis-cache-bytes', '0', '--persist', 'off', '--warm-renderers', 'off']);
+    try {
+      const uncached = await samplesOf(plain);
+      assert.deepEqual(cached.rows, uncached.rows);
+      assert.deepEqual(cached.status.summary, uncached.status.summary);
+      assert.deepEqual(await lookups(plain), { hit: 0, miss: 0 });
+    } finally {
+      await plain.stop();
+    }
+  });
+
   test('posting the paper document back reproduces its request', async () => {
     const paper = await call(contract, S.base, 'GET', '/v1/scenarios/paper', { expect: 200 });
     const doc = paper.json;
