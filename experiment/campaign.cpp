@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "experiment/basis_cache.h"
 #include "experiment/branching_sweep.h"
 #include "experiment/campaign_verdicts.h"
 #include "experiment/parallel_for.h"
@@ -258,12 +259,42 @@ CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOpti
   }
   for (const auto& p : plan) p.request.Validate();
 
-  return RunInParallel(plan, options, [&options]() -> CampaignWorker {
+  // Studies and noise studies run one scenario's basis many times. A record of it costs one whole
+  // basis run and saves each run the basis samples it would simulate, at least up to its first
+  // fault (a run stops at its detection): it is made when the runs sharing the first run's basis
+  // would simulate more than that before their faults. Their samples are the same bits either way.
+  const sim::Scenario first_basis = sim::BasisScenario(plan.front().request.scenario);
+  const double duration_s = first_basis.maneuver.duration_s;
+  const auto shares_first = [&first_basis](const PlannedRun& p) {
+    return sim::BasisScenario(p.request.scenario) == first_basis;
+  };
+  double basis_s_saved = 0.0;
+  const auto count = [&](const PlannedRun& p) {
+    if (!shares_first(p)) return;
+    const auto fault = FirstFault(p.request.scenario);
+    basis_s_saved += fault ? std::clamp(fault->time_s, 0.0, duration_s) : duration_s;
+  };
+  if (options.only_runs) {
+    for (const std::size_t i : *options.only_runs) {
+      if (i < plan.size()) count(plan[i]);
+    }
+  } else {
+    for (const auto& p : plan) count(p);
+  }
+  std::optional<BasisCache> basis_cache;
+  if (basis_s_saved > duration_s) {
+    basis_cache.emplace(4 * sim::BasisRecordBytes(first_basis));
+    basis_cache->Find(first_basis);  // Recorded once, before the threads start.
+  }
+
+  return RunInParallel(plan, options, [&]() -> CampaignWorker {
     RunOptions run_options;
     run_options.keep_samples = false;
     run_options.stop_at_detection = true;
     run_options.cancel = options.cancel;
-    return [run_options](const PlannedRun& planned, CampaignRun& run) {
+    return [run_options, &basis_cache, shares_first](const PlannedRun& planned,
+                                                     CampaignRun& run) mutable {
+      run_options.basis_cache = basis_cache && shares_first(planned) ? &*basis_cache : nullptr;
       const RunResult r = RunExperiment(planned.request, run_options);
       if (r.cancelled) return false;
       run.record = r.record;

@@ -135,8 +135,10 @@ CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& 
 /// Throws std::invalid_argument if a run index repeats or is not below planned_runs.
 CampaignResult MergeCampaignShares(std::vector<CampaignRun> runs, std::size_t planned_runs);
 
-/// The naive path -- every run re-simulates both vehicles from t = 0 -- kept
-/// callable for the benchmark and the equivalence test. Same contract as RunCampaign.
+/// The naive path -- every run simulates its own real vehicle from t = 0 to its detection, and
+/// its basis vehicle too unless the runs sharing the first run's basis are enough to pay for a
+/// recorded one (sim/basis_record.h) -- kept callable for the benchmark and the equivalence
+/// test. Same contract as RunCampaign.
 CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOptions& options = {});
 
 }  // namespace subfdc::experiment

@@ -82,6 +82,35 @@ TEST(Campaign, NoiseStudyNeedsNoiseAndVariesTheSeed) {
   EXPECT_THROW(PlanNoiseStudy(mismatched, {}), std::invalid_argument);
 }
 
+// A study and a noise study run one scenario's basis many times, so the naive path reads it
+// from one record; every run's record must be the run's made alone, which simulates its basis.
+TEST(Campaign, RunsSharingARecordedBasisAreTheRunsMadeAlone) {
+  RunRequest realistic = RealisticRunRequest();
+  realistic.scenario.maneuver.duration_s = 400.0;
+  ParameterStudy study;
+  study.n_obsv_minus_n_var = {10, 30};
+  std::vector<PlannedRun> plan = PlanParameterStudy(realistic, study);
+  for (auto& p : PlanNoiseStudy(realistic, {4, 11, 120.0})) plan.push_back(std::move(p));
+  for (std::size_t i = 0; i < plan.size(); ++i) plan[i].run.index = i;
+  CampaignOptions options;
+  options.threads = 2;
+  const CampaignResult campaign = RunCampaignNaive(plan, options);
+  ASSERT_EQ(campaign.runs.size(), plan.size());
+  RunOptions alone;
+  alone.keep_samples = false;
+  alone.stop_at_detection = true;
+  std::size_t detected = 0;
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    const detect::RunRecord r = RunExperiment(plan[i].request, alone).record;
+    const detect::RunRecord& c = campaign.runs[i].record;
+    EXPECT_EQ(c.detection_time_s, r.detection_time_s) << "run " << i;
+    EXPECT_EQ(c.detected_class, r.detected_class) << "run " << i;
+    EXPECT_EQ(c.run_end_s, r.run_end_s) << "run " << i;
+    detected += r.detection_time_s.has_value();
+  }
+  EXPECT_GT(detected, 0u);
+}
+
 TEST(Campaign, CancellationStopsEarlyAndKeepsFinishedRuns) {
   std::atomic<bool> cancel{false};
   CampaignOptions options;
