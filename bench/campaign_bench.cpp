@@ -156,6 +156,7 @@ void BM_FullRunCachedBasis(benchmark::State& state) {
   benchmark::DoNotOptimize(experiment::RunExperiment(request, options));  // Warms the cache.
   for (auto _ : state) benchmark::DoNotOptimize(experiment::RunExperiment(request, options));
   if (cache.statistics().misses != 1) state.SkipWithError("the basis was recorded again");
+  state.counters["record_MB"] = static_cast<double>(cache.statistics().bytes) / 1e6;
 }
 BENCHMARK(BM_FullRunCachedBasis)->ArgName("sensors")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 

@@ -21,7 +21,7 @@ struct ServerOptions {
   std::size_t max_body_bytes = 8u << 20;
   double max_run_duration_s = 2000.0;  ///< Simulated seconds per run (the paper's run is 1000 s).
   /// Memory of recorded basis runs kept for later runs of the same scenario
-  /// (experiment/basis_cache.h); about 3.9 MB per 1000 s scenario at 0.125 s. 0: none.
+  /// (experiment/basis_cache.h); about 4.1 MB per 1000 s scenario at 0.125 s. 0: none.
   std::size_t basis_cache_bytes = 64u << 20;
   std::size_t max_campaign_runs = 2500;  ///< The paper's sweep (50..600 s by 0.25 s) has 2201.
   /// Simulated runs of one calibration (model + threshold runs) or one evaluation (seeds +
