@@ -62,7 +62,9 @@ std::optional<double> ReadNumber(const nlohmann::json& value, const std::string&
     problems->push_back({pointer, ProblemValue(value), bounds.Rule()});
     return std::nullopt;
   }
-  return v;
+  // -0 and 0 are one quantity. Reading both as +0 makes requests that compare equal the same bits,
+  // which the recorded basis runs shared between such requests rely on (sim/basis_record.h).
+  return v == 0.0 ? 0.0 : v;
 }
 
 std::optional<long long> ReadInteger(const nlohmann::json& value, const std::string& pointer,

@@ -74,7 +74,8 @@ class FieldReader {
   std::set<std::string, std::less<>> known_;
 };
 
-/// Free-standing checks of one value at `pointer` (array items); they record problems.
+/// Free-standing checks of one value at `pointer` (array items); they record problems. A number
+/// written -0 is read as +0.
 std::optional<double> ReadNumber(const nlohmann::json& value, const std::string& pointer,
                                  const Bounds& bounds, std::vector<FieldProblem>* problems);
 std::optional<long long> ReadInteger(const nlohmann::json& value, const std::string& pointer,

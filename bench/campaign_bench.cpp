@@ -160,6 +160,21 @@ void BM_FullRunCachedBasis(benchmark::State& state) {
 }
 BENCHMARK(BM_FullRunCachedBasis)->ArgName("sensors")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// The first run of a scenario through a cache: it records the whole basis run (4.1 MB of fresh
+// memory), then runs as BM_FullRunCachedBasis/sensors:0.
+void BM_FullRunColdCache(benchmark::State& state) {
+  experiment::RunRequest request = experiment::PaperRunRequest();
+  request.scenario.faults = {{sim::FaultKind::kSternPlaneJam, 250.0, std::nullopt}};
+  experiment::RunOptions options;
+  options.keep_samples = false;
+  for (auto _ : state) {
+    experiment::BasisCache cache(64u << 20);
+    options.basis_cache = &cache;
+    benchmark::DoNotOptimize(experiment::RunExperiment(request, options));
+  }
+}
+BENCHMARK(BM_FullRunColdCache)->Unit(benchmark::kMillisecond);
+
 // BM_FullRunCachedBasis/sensors:1's baseline: the realistic preset's run with both vehicles
 // simulated.
 void BM_FullRunRealistic(benchmark::State& state) {

@@ -17,21 +17,26 @@ namespace subfdc::experiment {
 
 class BasisCache {
  public:
+  static constexpr std::size_t kFailuresKept = 16;
+
   /// At most `capacity_bytes` of records (sim::BasisRecord::bytes()); 0 keeps none.
   explicit BasisCache(std::size_t capacity_bytes);
 
   /// The record of scenario's basis run: the cached one, or one recorded now and kept. nullptr,
   /// and nothing recorded, when the record alone would take more than a quarter of the budget;
-  /// nullptr also when the recording throws (a scenario TwinSimulation rejects, a basis that
-  /// leaves the model's domain): a run without the record then meets the same error at the same
-  /// sample. Two threads that miss the same scenario at once may both record it; the first to
-  /// finish is kept.
+  /// nullptr also when the scenario is invalid or its basis leaves the model's domain
+  /// (std::invalid_argument, std::domain_error, sim::OdeIntegrationError from RecordBasis): a run
+  /// without the record then meets the same error at the same sample. Such a failure is
+  /// remembered (the last kFailuresKept), so the scenario is not recorded again. Two threads that
+  /// miss the same scenario at once may both record it; the first to finish is kept, so a miss
+  /// may briefly hold one record per thread beyond the budget.
   std::shared_ptr<const sim::BasisRecord> Find(const sim::Scenario& scenario);
 
   struct Statistics {
     std::uint64_t hits = 0;
     std::uint64_t misses = 0;     ///< Recorded (or tried to) because none was kept.
     std::uint64_t bypassed = 0;   ///< Too large for the budget: not recorded.
+    std::uint64_t failed = 0;     ///< Invalid, or the basis left the model's domain.
     std::uint64_t evictions = 0;  ///< Dropped to make room.
     std::size_t records = 0;
     std::size_t bytes = 0;
@@ -44,7 +49,11 @@ class BasisCache {
   mutable std::mutex mutex_;
   /// Most recently used first.
   std::list<std::shared_ptr<const sim::BasisRecord>> records_;
+  /// Keys whose recording failed, most recent first.
+  std::list<sim::Scenario> failed_;
   Statistics statistics_;
+
+  std::shared_ptr<const sim::BasisRecord> Failed(const sim::Scenario& key);
 };
 
 }  // namespace subfdc::experiment

@@ -282,12 +282,15 @@ CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOpti
     for (const auto& p : plan) count(p);
   }
   std::optional<BasisCache> basis_cache;
-  if (basis_s_saved > duration_s) {
+  if (basis_s_saved > duration_s &&
+      sim::BasisRecordBytes(first_basis) <= options.max_basis_record_bytes) {
     basis_cache.emplace(4 * sim::BasisRecordBytes(first_basis));
-    basis_cache->Find(first_basis);  // Recorded once, before the threads start.
+    // Recorded once, before the threads start; without a record (its basis fails) every run
+    // simulates its own and meets the failure itself.
+    if (!basis_cache->Find(first_basis)) basis_cache.reset();
   }
 
-  return RunInParallel(plan, options, [&]() -> CampaignWorker {
+  CampaignResult result = RunInParallel(plan, options, [&]() -> CampaignWorker {
     RunOptions run_options;
     run_options.keep_samples = false;
     run_options.stop_at_detection = true;
@@ -308,6 +311,8 @@ CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOpti
       return true;
     };
   });
+  result.basis_recorded = basis_cache.has_value();
+  return result;
 }
 
 }  // namespace subfdc::experiment

@@ -86,6 +86,8 @@ struct CampaignResult {
   /// When some run has a recovery section: their figures (SummarizeRecovery over the runs
   /// without error).
   std::optional<RecoverySummary> recovery;
+  /// The naive path read the runs' shared basis from one recorded run (RunCampaignNaive).
+  bool basis_recorded = false;
 };
 
 struct CampaignOptions {
@@ -106,6 +108,9 @@ struct CampaignOptions {
   /// MergeCampaignShares summarizes the whole. The plan is still checked and prepared whole,
   /// so a share's records equal those of the same runs in the whole campaign.
   std::optional<std::vector<std::size_t>> only_runs = std::nullopt;
+  /// The largest recorded basis run (sim/basis_record.h) the naive path may keep while it runs;
+  /// 0: none. 16 MB holds about 4,000 s at 0.125 s.
+  std::size_t max_basis_record_bytes = 16u << 20;
 };
 
 /// The requests a campaign runs, in index order, each with its CampaignRun parameters filled.

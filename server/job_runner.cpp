@@ -105,8 +105,8 @@ void ExecuteRun(RunJob& job, double max_wall_s, experiment::BasisCache& basis_ca
   }
 }
 
-void ExecuteCampaign(CampaignJob& job, int threads, double max_wall_s, JobStore& store,
-                     Metrics& metrics) {
+void ExecuteCampaign(CampaignJob& job, int threads, double max_wall_s,
+                     std::size_t max_basis_record_bytes, JobStore& store, Metrics& metrics) {
   // A job cancelled while it waited is final already.
   if (!store.TransitionFrom(job, JobState::kQueued, JobState::kRunning)) return;
   WallClockLimit limit{std::chrono::steady_clock::now(), max_wall_s};
@@ -119,6 +119,7 @@ void ExecuteCampaign(CampaignJob& job, int threads, double max_wall_s, JobStore&
   }
   auto options = ParallelOptions<experiment::CampaignOptions>(job, job.runs_done, limit, threads);
   options.calibration = calibration.get();
+  options.max_basis_record_bytes = max_basis_record_bytes;
   try {
     auto result = std::make_shared<experiment::CampaignResult>(
         experiment::RunCampaign(std::move(plan), options));

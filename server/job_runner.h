@@ -13,9 +13,10 @@ namespace subfdc::server {
 void ExecuteRun(RunJob& job, double max_wall_s, experiment::BasisCache& basis_cache,
                 JobStore& store, Metrics& metrics);
 
-/// Runs a queued campaign on `threads` threads to its final state (the same rules).
-void ExecuteCampaign(CampaignJob& job, int threads, double max_wall_s, JobStore& store,
-                     Metrics& metrics);
+/// Runs a queued campaign on `threads` threads to its final state (the same rules), keeping a
+/// recorded basis run of at most `max_basis_record_bytes` (CampaignOptions).
+void ExecuteCampaign(CampaignJob& job, int threads, double max_wall_s,
+                     std::size_t max_basis_record_bytes, JobStore& store, Metrics& metrics);
 
 /// Runs a queued calibration (experiment::Calibrate) on `threads` threads (the same rules).
 void ExecuteCalibration(CalibrationJob& job, int threads, double max_wall_s, JobStore& store,

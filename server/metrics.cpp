@@ -2,6 +2,8 @@
 
 #include <prometheus/text_serializer.h>
 
+#include <algorithm>
+
 namespace subfdc::server {
 
 Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
@@ -51,12 +53,14 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                            .Help("Client connections open now")
                            .Register(*registry_)
                            .Add({});
-  basis_lookups_ = &prometheus::BuildCounter()
-                        .Name("subfdc_basis_cache_lookups_total")
-                        .Help(
-                            "Runs that looked up their basis run in the cache, by result (hit, "
-                            "miss: recorded, bypassed: too large to keep)")
-                        .Register(*registry_);
+  basis_lookups_ =
+      &prometheus::BuildCounter()
+           .Name("subfdc_basis_cache_lookups_total")
+           .Help(
+               "Runs that looked up their basis run in the cache, by result (hit, "
+               "miss: recorded, bypassed: too large to keep, failed: the scenario's basis "
+               "fails)")
+           .Register(*registry_);
   basis_evictions_ = &prometheus::BuildCounter()
                           .Name("subfdc_basis_cache_evictions_total")
                           .Help("Recorded basis runs dropped to stay within the cache's budget")
@@ -115,15 +119,18 @@ void Metrics::SetOpenConnections(double n) {
   open_connections_->Set(n);
 }
 
-void Metrics::ObserveBasisCache(const experiment::BasisCache::Statistics& now) {
+void Metrics::ObserveBasisCache(const experiment::BasisCache& cache) {
+  // Read under the lock, so that two scrapes at once advance the counters in order.
   const std::lock_guard<std::mutex> lock(basis_mutex_);
+  const experiment::BasisCache::Statistics now = cache.statistics();
   const auto advance = [](prometheus::Counter& counter, std::uint64_t to, std::uint64_t& seen) {
-    counter.Increment(static_cast<double>(to - seen));
-    seen = to;
+    if (to > seen) counter.Increment(static_cast<double>(to - seen));
+    seen = std::max(seen, to);
   };
   advance(basis_lookups_->Add({{"result", "hit"}}), now.hits, basis_seen_.hits);
   advance(basis_lookups_->Add({{"result", "miss"}}), now.misses, basis_seen_.misses);
   advance(basis_lookups_->Add({{"result", "bypassed"}}), now.bypassed, basis_seen_.bypassed);
+  advance(basis_lookups_->Add({{"result", "failed"}}), now.failed, basis_seen_.failed);
   advance(*basis_evictions_, now.evictions, basis_seen_.evictions);
   basis_records_->Set(static_cast<double>(now.records));
   basis_bytes_->Set(static_cast<double>(now.bytes));

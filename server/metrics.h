@@ -38,7 +38,7 @@ class Metrics {
   void CountConnectionClosed(const std::string& reason);
   void SetOpenConnections(double n);
   /// The basis cache's counts as of now (its lookups by result, evictions, records and bytes).
-  void ObserveBasisCache(const experiment::BasisCache::Statistics& now);
+  void ObserveBasisCache(const experiment::BasisCache& cache);
 
   /// The text exposition format.
   std::string Serialize() const;

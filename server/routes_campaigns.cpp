@@ -65,7 +65,11 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
         }
         return job;
       },
-      ExecuteCampaign);
+      [&app](CampaignJob& job, int threads, double max_wall_s, JobStore& store, Metrics& metrics) {
+        // A campaign's record counts against the cache's budget as one of its records would.
+        ExecuteCampaign(job, threads, max_wall_s, app.options.basis_cache_bytes / 4, store,
+                        metrics);
+      });
 }
 
 }  // namespace

@@ -140,7 +140,7 @@ void RegisterServiceRoutes(httplib::Server& server, App& app) {
   });
   server.Get("/metrics", [&app](const httplib::Request&, httplib::Response& res) {
     app.metrics.SetQueueLength(static_cast<double>(app.pool.queued()));
-    app.metrics.ObserveBasisCache(app.basis_cache.statistics());
+    app.metrics.ObserveBasisCache(app.basis_cache);
     res.set_content(app.metrics.Serialize(), "text/plain; version=0.0.4; charset=utf-8");
   });
   server.Get(R"(/openapi\.json)", [](const httplib::Request&, httplib::Response& res) {

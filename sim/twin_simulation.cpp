@@ -35,7 +35,8 @@ TwinSimulation::TwinSimulation(const Scenario& scenario, std::shared_ptr<const B
                           scenario_.actuator_dynamics);
   }
   if (basis) {
-    if (!(basis->scenario == BasisScenario(scenario_)) || basis->samples.size() != sample_count_) {
+    if (!(basis->scenario == BasisScenario(scenario_)) || basis->samples.size() != sample_count_ ||
+        basis->references.size() != sample_count_ || basis->states.size() != sample_count_) {
       throw std::invalid_argument("TwinSimulation: the basis record is of another scenario");
     }
     record_ = std::move(basis);

@@ -84,6 +84,18 @@ TEST(RunRequestJson, EmptyDocumentIsThePaperRun) {
   ExpectSameScenario(parsed.scenario, sim::PaperScenario());
 }
 
+// A request written with -0 is the request written with 0, bit for bit: requests that compare
+// equal share recorded basis runs (sim/basis_record.h).
+TEST(RunRequestJson, MinusZeroIsReadAsZero) {
+  const auto parsed = ParseRunRequest(json::parse(
+      R"({"scenario": {"maneuver": {"heading": {"initial_deg": -0.0}}, "faults": [{"kind": )"
+      R"("rudder_jam", "time_s": -0.0}]}})"));
+  EXPECT_EQ(parsed.scenario.maneuver.heading_rad.initial, 0.0);
+  EXPECT_FALSE(std::signbit(parsed.scenario.maneuver.heading_rad.initial));
+  ASSERT_EQ(parsed.scenario.faults.size(), 1u);
+  EXPECT_FALSE(std::signbit(parsed.scenario.faults[0].time_s));
+}
+
 TEST(RunRequestJson, PaperDocumentSpellsOutTheDefaultsInWireUnits) {
   const json doc = ToJson(experiment::PaperRunRequest());
   // Section 3.A: 12 kn, 200 ft -> 600 ft, 120 deg starboard turn, 1000 s at 0.125 s.

@@ -245,9 +245,12 @@ describe('runs', () => {
       const count = (result) => Number((m.text.match(new RegExp(`subfdc_basis_cache_lookups_total\\{result="${result}"\\} (\\d+)`)) ?? [0, 0])[1]);
       return { hit: count('hit'), miss: count('miss') };
     };
+    // A first run of the scenario records its basis (if no earlier test did).
+    const first = await call(contract, S.base, 'POST', '/v1/runs', { body: sternJamRun(400, 250), expect: 201 });
+    assert.equal((await waitFinal(S, 'run', first.json.id)).state, 'succeeded');
     const before = await lookups(S);
-    // The first run's scenario with a rudder jam and the paper's depth noise: only the real
-    // vehicle differs, so the basis comes from the first run's record.
+    // The same scenario with a rudder jam and the paper's depth noise: only the real vehicle
+    // differs, so the basis comes from the record.
     const body = sternJamRun(400, 250);
     body.scenario.faults = [{ kind: 'rudder_jam', time_s: 180 }];
     body.scenario.noise = { seed: 5, variables: [{ variable: 'depth', distribution: 'uniform', amplitude_ft: 0.224 }] };

@@ -11,6 +11,11 @@
 namespace subfdc::experiment {
 namespace {
 
+bool SameBits(const sim::VehicleSample& a, const sim::VehicleSample& b) {
+  return a.measured == b.measured && a.true_measured == b.true_measured && a.nu == b.nu &&
+         a.eta == b.eta && a.commanded_rad == b.commanded_rad && a.applied_rad == b.applied_rad;
+}
+
 sim::Scenario ShortPaper(double final_depth_change_m = 0.0) {
   sim::Scenario s = sim::PaperScenario();
   s.maneuver.duration_s = 100.0;
@@ -56,30 +61,48 @@ TEST(BasisCache, DropsTheLeastRecentlyUsedToStayWithinItsBudget) {
   EXPECT_EQ(s.misses, 6u);
 }
 
-TEST(BasisCache, RecordsNothingTooLargeForItsBudgetOrThatFails) {
+TEST(BasisCache, RecordsNothingTooLargeForItsBudgetAndRemembersFailures) {
   BasisCache cache(3 * sim::BasisRecordBytes(ShortPaper()));  // A quarter is below one record.
   EXPECT_EQ(cache.Find(ShortPaper()), nullptr);
   EXPECT_EQ(cache.statistics().bypassed, 1u);
   EXPECT_EQ(cache.statistics().records, 0u);
+  EXPECT_EQ(BasisCache(0).Find(ShortPaper()), nullptr);
 
   BasisCache roomy(64u << 20);
   sim::Scenario bad = ShortPaper();
-  bad.sample_time_s = -1.0;
+  bad.vehicle_length_m = 0.0;  // The scenario check refuses it.
   EXPECT_EQ(roomy.Find(bad), nullptr);
-  EXPECT_EQ(roomy.statistics().records, 0u);
+  EXPECT_EQ(roomy.Find(bad), nullptr);
+  BasisCache::Statistics s = roomy.statistics();
+  EXPECT_EQ(s.failed, 2u);
+  EXPECT_EQ(s.misses, 0u);
+  EXPECT_EQ(s.bypassed, 0u);
+  EXPECT_EQ(s.records, 0u);
+  // A failure is remembered for its scenario only.
+  ASSERT_NE(roomy.Find(ShortPaper()), nullptr);
+  EXPECT_EQ(roomy.statistics().misses, 1u);
 }
 
 TEST(BasisCache, ThreadsShareOneRecord) {
-  BasisCache cache(64u << 20);
-  ASSERT_NE(cache.Find(ShortPaper()), nullptr);
-  std::vector<std::shared_ptr<const sim::BasisRecord>> found(4);
-  std::vector<std::thread> threads;
-  for (std::size_t i = 0; i < found.size(); ++i) {
-    threads.emplace_back([&, i] { found[i] = cache.Find(ShortPaper()); });
+  for (const bool warm : {true, false}) {
+    BasisCache cache(64u << 20);
+    if (warm) {
+      ASSERT_NE(cache.Find(ShortPaper()), nullptr);
+    }
+    std::vector<std::shared_ptr<const sim::BasisRecord>> found(4);
+    std::vector<std::thread> threads;
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      threads.emplace_back([&, i] { found[i] = cache.Find(ShortPaper()); });
+    }
+    for (auto& t : threads) t.join();
+    // Cold, several threads may record at once; all get the one that was kept.
+    ASSERT_NE(found[0], nullptr);
+    for (const auto& r : found) EXPECT_EQ(r, found[0]);
+    const BasisCache::Statistics s = cache.statistics();
+    EXPECT_EQ(s.records, 1u);
+    EXPECT_EQ(s.bytes, found[0]->bytes());
+    EXPECT_EQ(s.hits + s.misses, warm ? 5u : 4u);
   }
-  for (auto& t : threads) t.join();
-  for (const auto& r : found) EXPECT_EQ(r, found[0]);
-  EXPECT_EQ(cache.statistics().hits, 4u);
 }
 
 // The detector sees the same samples, so it decides the same at the same time.
@@ -96,8 +119,9 @@ TEST(BasisCache, ARunThroughTheCacheIsTheRunWithoutIt) {
       const RunResult b = RunExperiment(jam, cached);
       ASSERT_EQ(a.samples.size(), b.samples.size());
       for (std::size_t k = 0; k < a.samples.size(); ++k) {
-        ASSERT_TRUE(a.samples[k].real.measured == b.samples[k].real.measured &&
-                    a.samples[k].basis.measured == b.samples[k].basis.measured)
+        ASSERT_TRUE(a.samples[k].reference == b.samples[k].reference &&
+                    SameBits(a.samples[k].real, b.samples[k].real) &&
+                    SameBits(a.samples[k].basis, b.samples[k].basis))
             << "sample " << k;
       }
       ASSERT_EQ(a.blocks.size(), b.blocks.size());

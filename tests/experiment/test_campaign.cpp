@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "experiment/campaign.h"
+#include "experiment/parallel_runs.h"
+#include "experiment/run_experiment.h"
 #include "sim/environment.h"
 
 namespace subfdc::experiment {
@@ -84,31 +86,52 @@ TEST(Campaign, NoiseStudyNeedsNoiseAndVariesTheSeed) {
 
 // A study and a noise study run one scenario's basis many times, so the naive path reads it
 // from one record; every run's record must be the run's made alone, which simulates its basis.
+// The paper's scenario has exact sensors (its real vehicle starts from the recorded state at the
+// jam), the realistic preset noisy ones (its real vehicle flies from the start).
 TEST(Campaign, RunsSharingARecordedBasisAreTheRunsMadeAlone) {
-  RunRequest realistic = RealisticRunRequest();
-  realistic.scenario.maneuver.duration_s = 400.0;
-  ParameterStudy study;
-  study.n_obsv_minus_n_var = {10, 30};
-  std::vector<PlannedRun> plan = PlanParameterStudy(realistic, study);
-  for (auto& p : PlanNoiseStudy(realistic, {4, 11, 120.0})) plan.push_back(std::move(p));
-  for (std::size_t i = 0; i < plan.size(); ++i) plan[i].run.index = i;
-  CampaignOptions options;
-  options.threads = 2;
-  const CampaignResult campaign = RunCampaignNaive(plan, options);
-  ASSERT_EQ(campaign.runs.size(), plan.size());
-  RunOptions alone;
-  alone.keep_samples = false;
-  alone.stop_at_detection = true;
-  std::size_t detected = 0;
-  for (std::size_t i = 0; i < plan.size(); ++i) {
-    const detect::RunRecord r = RunExperiment(plan[i].request, alone).record;
-    const detect::RunRecord& c = campaign.runs[i].record;
-    EXPECT_EQ(c.detection_time_s, r.detection_time_s) << "run " << i;
-    EXPECT_EQ(c.detected_class, r.detected_class) << "run " << i;
-    EXPECT_EQ(c.run_end_s, r.run_end_s) << "run " << i;
-    detected += r.detection_time_s.has_value();
+  for (RunRequest base : {PaperRunRequest(), RealisticRunRequest()}) {
+    base.scenario.maneuver.duration_s = 400.0;
+    ParameterStudy study;
+    study.n_obsv_minus_n_var = {10, 30};
+    std::vector<PlannedRun> plan = PlanParameterStudy(base, study);
+    if (base.scenario.DependsOnNoiseSeed()) {
+      for (auto& p : PlanNoiseStudy(base, {4, 11, 120.0})) plan.push_back(std::move(p));
+    }
+    for (std::size_t i = 0; i < plan.size(); ++i) plan[i].run.index = i;
+    CampaignOptions options;
+    options.threads = 2;
+    const CampaignResult campaign = RunCampaignNaive(plan, options);
+    EXPECT_TRUE(campaign.basis_recorded);
+    ASSERT_EQ(campaign.runs.size(), plan.size());
+    RunOptions alone;
+    alone.keep_samples = false;
+    alone.stop_at_detection = true;
+    std::size_t detected = 0;
+    for (std::size_t i = 0; i < plan.size(); ++i) {
+      const RunResult r = RunExperiment(plan[i].request, alone);
+      const CampaignRun& c = campaign.runs[i];
+      EXPECT_EQ(c.record.detection_time_s, r.record.detection_time_s) << "run " << i;
+      EXPECT_EQ(c.record.detected_class, r.record.detected_class) << "run " << i;
+      EXPECT_EQ(c.record.run_end_s, r.record.run_end_s) << "run " << i;
+      if (r.detection) {
+        ++detected;
+        for (const auto& block : r.blocks) {
+          if (block.t_end_s == r.detection->t_s) {
+            EXPECT_EQ(c.deciding_margins, DecidingMargins(block.groups)) << "run " << i;
+          }
+        }
+      }
+    }
+    EXPECT_GT(detected, 0u);
+    // Without room for a record every run simulates its basis, with the same records.
+    options.max_basis_record_bytes = 0;
+    const CampaignResult unrecorded = RunCampaignNaive(plan, options);
+    EXPECT_FALSE(unrecorded.basis_recorded);
+    for (std::size_t i = 0; i < plan.size(); ++i) {
+      EXPECT_EQ(unrecorded.runs[i].record.detection_time_s,
+                campaign.runs[i].record.detection_time_s);
+    }
   }
-  EXPECT_GT(detected, 0u);
 }
 
 TEST(Campaign, CancellationStopsEarlyAndKeepsFinishedRuns) {

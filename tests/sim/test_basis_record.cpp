@@ -37,6 +37,8 @@ void ExpectTheSameRun(const Scenario& scenario, const std::shared_ptr<const Basi
     ASSERT_TRUE(SameBits(a.real, b.real)) << "sample " << a.index;
   }
   EXPECT_EQ(simulated.recovery_switch_t_s(), read.recovery_switch_t_s());
+  EXPECT_EQ(read.basis_samples_simulated(), 0u);  // Every basis sample came from the record.
+  EXPECT_EQ(simulated.basis_samples_simulated(), simulated.sample_count());
 }
 
 Scenario Short(Scenario s, double dt = 0.125) {
