@@ -1,8 +1,7 @@
 #include "experiment/basis_cache.h"
 
+#include <algorithm>
 #include <stdexcept>
-
-#include "sim/ode_integrator.h"
 
 namespace subfdc::experiment {
 
@@ -23,7 +22,7 @@ std::shared_ptr<const sim::BasisRecord> BasisCache::Find(const sim::Scenario& sc
     }
     for (const auto& failed : failed_) {
       if (failed == key) {
-        ++statistics_.failed;
+        ++statistics_.failed_before;
         return nullptr;
       }
     }
@@ -33,26 +32,26 @@ std::shared_ptr<const sim::BasisRecord> BasisCache::Find(const sim::Scenario& sc
   } catch (const std::invalid_argument&) {
     return Failed(key);
   }
-  {
+  if (sim::BasisRecordBytes(key) > capacity_bytes_ / 4) {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (sim::BasisRecordBytes(key) > capacity_bytes_ / 4) {
-      ++statistics_.bypassed;
-      return nullptr;
-    }
-    ++statistics_.misses;
+    ++statistics_.bypassed;
+    return nullptr;
   }
   std::shared_ptr<const sim::BasisRecord> record;
-  // What RecordBasis documents; anything else is a bug and propagates.
+  // What a run's simulation throws for a scenario (RecordBasis: a rejected scenario, an
+  // autopilot design that fails, a basis that leaves the model's domain); a logic error is a bug
+  // and propagates, as does std::bad_alloc.
   try {
     record = std::make_shared<const sim::BasisRecord>(sim::RecordBasis(key));
   } catch (const std::invalid_argument&) {
     return Failed(key);
   } catch (const std::domain_error&) {
     return Failed(key);
-  } catch (const sim::OdeIntegrationError&) {
+  } catch (const std::runtime_error&) {  // sim::OdeIntegrationError, sim::RiccatiError, ...
     return Failed(key);
   }
   const std::lock_guard<std::mutex> lock(mutex_);
+  ++statistics_.misses;
   for (auto it = records_.begin(); it != records_.end(); ++it) {
     if ((*it)->scenario == key) {  // Another thread recorded it meanwhile.
       records_.splice(records_.begin(), records_, it);
@@ -73,8 +72,10 @@ std::shared_ptr<const sim::BasisRecord> BasisCache::Find(const sim::Scenario& sc
 std::shared_ptr<const sim::BasisRecord> BasisCache::Failed(const sim::Scenario& key) {
   const std::lock_guard<std::mutex> lock(mutex_);
   ++statistics_.failed;
-  failed_.push_front(key);
-  if (failed_.size() > kFailuresKept) failed_.pop_back();
+  if (std::find(failed_.begin(), failed_.end(), key) == failed_.end()) {
+    failed_.push_front(key);
+    if (failed_.size() > kFailuresKept) failed_.pop_back();
+  }
   return nullptr;
 }
 

@@ -24,20 +24,22 @@ class BasisCache {
 
   /// The record of scenario's basis run: the cached one, or one recorded now and kept. nullptr,
   /// and nothing recorded, when the record alone would take more than a quarter of the budget;
-  /// nullptr also when the scenario is invalid or its basis leaves the model's domain
-  /// (std::invalid_argument, std::domain_error, sim::OdeIntegrationError from RecordBasis): a run
-  /// without the record then meets the same error at the same sample. Such a failure is
-  /// remembered (the last kFailuresKept), so the scenario is not recorded again. Two threads that
+  /// nullptr also when the scenario is invalid, its autopilot cannot be designed or its basis
+  /// leaves the model's domain (std::invalid_argument, std::domain_error or a std::runtime_error
+  /// such as sim::RiccatiError or sim::OdeIntegrationError from RecordBasis): a run without the
+  /// record then meets the same error. The last kFailuresKept failed scenarios are remembered and
+  /// not recorded again. Two threads that
   /// miss the same scenario at once may both record it; the first to finish is kept, so a miss
   /// may briefly hold one record per thread beyond the budget.
   std::shared_ptr<const sim::BasisRecord> Find(const sim::Scenario& scenario);
 
   struct Statistics {
     std::uint64_t hits = 0;
-    std::uint64_t misses = 0;     ///< Recorded (or tried to) because none was kept.
-    std::uint64_t bypassed = 0;   ///< Too large for the budget: not recorded.
-    std::uint64_t failed = 0;     ///< Invalid, or the basis left the model's domain.
-    std::uint64_t evictions = 0;  ///< Dropped to make room.
+    std::uint64_t misses = 0;         ///< Recorded because none was kept.
+    std::uint64_t bypassed = 0;       ///< Too large for the budget: not recorded.
+    std::uint64_t failed = 0;         ///< The recording failed.
+    std::uint64_t failed_before = 0;  ///< Not recorded: the scenario's recording failed before.
+    std::uint64_t evictions = 0;      ///< Dropped to make room.
     std::size_t records = 0;
     std::size_t bytes = 0;
     std::size_t capacity_bytes = 0;

@@ -285,9 +285,13 @@ CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOpti
   if (basis_s_saved > duration_s &&
       sim::BasisRecordBytes(first_basis) <= options.max_basis_record_bytes) {
     basis_cache.emplace(4 * sim::BasisRecordBytes(first_basis));
-    // Recorded once, before the threads start; without a record (its basis fails) every run
-    // simulates its own and meets the failure itself.
-    if (!basis_cache->Find(first_basis)) basis_cache.reset();
+    // Recorded once, before the threads start; without a record (its basis fails, or memory
+    // does) every run simulates its own and meets any failure itself, as its error.
+    try {
+      if (!basis_cache->Find(first_basis)) basis_cache.reset();
+    } catch (const std::exception&) {
+      basis_cache.reset();
+    }
   }
 
   CampaignResult result = RunInParallel(plan, options, [&]() -> CampaignWorker {

@@ -67,7 +67,7 @@ PlotResult RunPlot(RunJob& job, const std::string& figure, RendererPool& rendere
 }
 
 PlotResult CampaignPlot(CampaignJob& job, const std::string& figure, RendererPool& renderers,
-                        JobDatabase* files, int threads) {
+                        JobDatabase* files, int threads, std::size_t max_basis_record_bytes) {
   const bool is_sweep = std::holds_alternative<experiment::FaultTimeSweep>(job.spec.kind);
   const bool sweep = is_sweep && figure == "sweep.png";
   const bool study =
@@ -81,7 +81,7 @@ PlotResult CampaignPlot(CampaignJob& job, const std::string& figure, RendererPoo
   if (!Succeeded(job)) return {PlotError::kNotFinished, nullptr};
   const render::RenderOptions options;
   return Cached(job, figure, files, [&] {
-    const auto result = CampaignResultOf(job, threads);
+    const auto result = CampaignResultOf(job, threads, max_basis_record_bytes);
     std::vector<std::uint8_t> png;
     renderers.With([&](render::Renderer& r) {
       if (sweep) {

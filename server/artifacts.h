@@ -31,8 +31,9 @@ PlotResult RunPlot(RunJob& job, const std::string& figure, RendererPool& rendere
 /// sweep.png of a sweep, study.png of a parameter study (a noise study has none), and of a sweep
 /// flown with recovery also recovery_depth.png and recovery_heading.png
 /// (experiment::RecoveryFigure); a restored
-/// campaign is regenerated on `threads` threads when its plot was not stored.
+/// campaign is regenerated on `threads` threads when its plot was not stored, keeping a recorded
+/// basis run of at most `max_basis_record_bytes` (experiment::CampaignOptions).
 PlotResult CampaignPlot(CampaignJob& job, const std::string& figure, RendererPool& renderers,
-                        JobDatabase* files, int threads);
+                        JobDatabase* files, int threads, std::size_t max_basis_record_bytes);
 
 }  // namespace subfdc::server

@@ -59,7 +59,7 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
            .Help(
                "Runs that looked up their basis run in the cache, by result (hit, "
                "miss: recorded, bypassed: too large to keep, failed: the scenario's basis "
-               "fails)")
+               "fails or failed before)")
            .Register(*registry_);
   basis_evictions_ = &prometheus::BuildCounter()
                           .Name("subfdc_basis_cache_evictions_total")
@@ -130,7 +130,8 @@ void Metrics::ObserveBasisCache(const experiment::BasisCache& cache) {
   advance(basis_lookups_->Add({{"result", "hit"}}), now.hits, basis_seen_.hits);
   advance(basis_lookups_->Add({{"result", "miss"}}), now.misses, basis_seen_.misses);
   advance(basis_lookups_->Add({{"result", "bypassed"}}), now.bypassed, basis_seen_.bypassed);
-  advance(basis_lookups_->Add({{"result", "failed"}}), now.failed, basis_seen_.failed);
+  advance(basis_lookups_->Add({{"result", "failed"}}), now.failed + now.failed_before,
+          basis_seen_.failed);
   advance(*basis_evictions_, now.evictions, basis_seen_.evictions);
   basis_records_->Set(static_cast<double>(now.records));
   basis_bytes_->Set(static_cast<double>(now.bytes));

@@ -65,7 +65,8 @@ std::shared_ptr<const experiment::Calibration> CalibrationOf(CalibrationJob& job
   return job.calibration;
 }
 
-std::shared_ptr<const experiment::CampaignResult> CampaignResultOf(CampaignJob& job, int threads) {
+std::shared_ptr<const experiment::CampaignResult> CampaignResultOf(
+    CampaignJob& job, int threads, std::size_t max_basis_record_bytes) {
   std::lock_guard<std::mutex> once(job.regeneration);
   std::string stored;
   {
@@ -76,6 +77,7 @@ std::shared_ptr<const experiment::CampaignResult> CampaignResultOf(CampaignJob& 
   }
   experiment::CampaignOptions options;
   options.threads = threads;
+  options.max_basis_record_bytes = max_basis_record_bytes;
   auto result = std::make_shared<experiment::CampaignResult>(experiment::RunCampaign(
       api::PlanCampaign(job.spec, std::numeric_limits<std::size_t>::max()), options));
   if (RecordsJson(result->runs) != stored) {

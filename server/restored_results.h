@@ -29,6 +29,7 @@ std::shared_ptr<const experiment::Calibration> CalibrationOf(CalibrationJob& job
 
 /// The result of a succeeded campaign, regenerated on `threads` threads if need be; nullptr
 /// before (or without) success. Throws RegenerationError.
-std::shared_ptr<const experiment::CampaignResult> CampaignResultOf(CampaignJob& job, int threads);
+std::shared_ptr<const experiment::CampaignResult> CampaignResultOf(
+    CampaignJob& job, int threads, std::size_t max_basis_record_bytes);
 
 }  // namespace subfdc::server

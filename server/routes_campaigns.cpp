@@ -66,7 +66,8 @@ void CreateCampaign(const httplib::Request& req, httplib::Response& res, App& ap
         return job;
       },
       [&app](CampaignJob& job, int threads, double max_wall_s, JobStore& store, Metrics& metrics) {
-        // A campaign's record counts against the cache's budget as one of its records would.
+        // A campaign's own record is bounded as one of the runs' cache's records is (a quarter of
+        // its budget), beside that cache.
         ExecuteCampaign(job, threads, max_wall_s, app.options.basis_cache_bytes / 4, store,
                         metrics);
       });
@@ -126,15 +127,15 @@ void RegisterCampaignRoutes(httplib::Server& server, App& app) {
                }
                SendJson(res, 200, summary);
              });
-  server.Get(R"(/v1/campaigns/([^/]+)/plots/([^/]+))",
-             [&app](const httplib::Request& req, httplib::Response& res) {
-               if (auto job = FindCampaign(app, req, res)) {
-                 ServePlot(req, res, app, [&] {
-                   return CampaignPlot(*job, req.matches[2], app.renderers, app.store.database(),
-                                       app.options.campaign_threads);
-                 });
-               }
-             });
+  server.Get(R"(/v1/campaigns/([^/]+)/plots/([^/]+))", [&app](const httplib::Request& req,
+                                                              httplib::Response& res) {
+    if (auto job = FindCampaign(app, req, res)) {
+      ServePlot(req, res, app, [&] {
+        return CampaignPlot(*job, req.matches[2], app.renderers, app.store.database(),
+                            app.options.campaign_threads, app.options.basis_cache_bytes / 4);
+      });
+    }
+  });
 }
 
 }  // namespace subfdc::server

@@ -41,7 +41,8 @@ std::size_t BasisRecordBytes(const Scenario& scenario);
 
 /// Simulates the basis vehicle of `scenario` over the whole maneuver, as TwinSimulation's basis
 /// loop does. Throws what TwinSimulation throws: std::invalid_argument for a bad scenario,
-/// OdeIntegrationError or std::domain_error if the basis leaves the model's domain.
+/// RiccatiError when the autopilot cannot be designed, OdeIntegrationError or std::domain_error
+/// if the basis leaves the model's domain.
 BasisRecord RecordBasis(const Scenario& scenario);
 
 }  // namespace subfdc::sim

@@ -74,10 +74,27 @@ TEST(BasisCache, RecordsNothingTooLargeForItsBudgetAndRemembersFailures) {
   EXPECT_EQ(roomy.Find(bad), nullptr);
   EXPECT_EQ(roomy.Find(bad), nullptr);
   BasisCache::Statistics s = roomy.statistics();
-  EXPECT_EQ(s.failed, 2u);
+  EXPECT_EQ(s.failed, 1u);
+  EXPECT_EQ(s.failed_before, 1u);
   EXPECT_EQ(s.misses, 0u);
   EXPECT_EQ(s.bypassed, 0u);
   EXPECT_EQ(s.records, 0u);
+  // A valid scenario whose basis leaves the model's domain (the strongest buoyancy error the
+  // scenario check allows sinks it until v^2 + w^2 reaches U^2): RecordBasis throws
+  // std::domain_error, the lookup fails, and the next one does not record again.
+  sim::Scenario sinking = ShortPaper();
+  sinking.maneuver.duration_s = 300.0;
+  sinking.buoyancy_k1_per_m = 1e-2;
+  sinking.buoyancy_k2_per_m2 = 1e-4;
+  sinking.buoyancy_k3_per_m3 = 1e-6;
+  ASSERT_NO_THROW(sinking.Validate());
+  EXPECT_THROW(sim::RecordBasis(sinking), std::domain_error);
+  EXPECT_EQ(roomy.Find(sinking), nullptr);
+  EXPECT_EQ(roomy.Find(sinking), nullptr);
+  s = roomy.statistics();
+  EXPECT_EQ(s.failed, 2u);
+  EXPECT_EQ(s.failed_before, 2u);
+  EXPECT_EQ(s.misses, 0u);
   // A failure is remembered for its scenario only.
   ASSERT_NE(roomy.Find(ShortPaper()), nullptr);
   EXPECT_EQ(roomy.statistics().misses, 1u);

@@ -128,8 +128,12 @@ TEST(Campaign, RunsSharingARecordedBasisAreTheRunsMadeAlone) {
     const CampaignResult unrecorded = RunCampaignNaive(plan, options);
     EXPECT_FALSE(unrecorded.basis_recorded);
     for (std::size_t i = 0; i < plan.size(); ++i) {
-      EXPECT_EQ(unrecorded.runs[i].record.detection_time_s,
-                campaign.runs[i].record.detection_time_s);
+      const CampaignRun& u = unrecorded.runs[i];
+      const CampaignRun& c = campaign.runs[i];
+      EXPECT_EQ(u.record.detection_time_s, c.record.detection_time_s) << "run " << i;
+      EXPECT_EQ(u.record.detected_class, c.record.detected_class) << "run " << i;
+      EXPECT_EQ(u.record.run_end_s, c.record.run_end_s) << "run " << i;
+      EXPECT_EQ(u.deciding_margins, c.deciding_margins) << "run " << i;
     }
   }
 }
