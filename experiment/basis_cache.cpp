@@ -39,8 +39,8 @@ std::shared_ptr<const sim::BasisRecord> BasisCache::Find(const sim::Scenario& sc
   }
   std::shared_ptr<const sim::BasisRecord> record;
   // What a run's simulation throws for a scenario (RecordBasis: a rejected scenario, an
-  // autopilot design that fails, a basis that leaves the model's domain); a logic error is a bug
-  // and propagates, as does std::bad_alloc.
+  // autopilot design that fails, a basis that leaves the model's domain); any other logic error
+  // is a bug and propagates, as does std::bad_alloc.
   try {
     record = std::make_shared<const sim::BasisRecord>(sim::RecordBasis(key));
   } catch (const std::invalid_argument&) {
