@@ -65,7 +65,6 @@ std::shared_ptr<const sim::BasisRecord> BasisCache::Find(const sim::Scenario& sc
   }
   records_.push_front(record);
   statistics_.bytes += record->bytes();
-  statistics_.records = records_.size();
   return record;
 }
 
