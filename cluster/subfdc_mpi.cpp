@@ -138,11 +138,14 @@ void Broadcast(std::string& bytes) {
 }
 
 /// Names the rank and the reason, then ends the whole job (exit status 1): there is no partial
-/// result.
+/// result. The line goes out in one write: std::cerr is unbuffered, so streaming its pieces would
+/// be one write each, and mpirun's own abort notice could land between them.
 [[noreturn]] void FailTheJob(int rank, int processes, const std::exception& e) {
-  std::cerr << "subfdc-mpi: rank " << rank << " of " << processes << ": failed: " << e.what()
-            << "; ending the job\n"
-            << std::flush;
+  const std::string line = "subfdc-mpi: rank " + std::to_string(rank) + " of " +
+                           std::to_string(processes) + ": failed: " + e.what() +
+                           "; ending the job\n";
+  std::fwrite(line.data(), 1, line.size(), stderr);
+  std::fflush(stderr);
   MPI_Abort(MPI_COMM_WORLD, 1);
   std::abort();  // MPI_Abort does not return.
 }
