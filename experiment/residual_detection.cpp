@@ -1,11 +1,13 @@
 #include "experiment/residual_detection.h"
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "experiment/command_following_twin.h"
 #include "experiment/parallel_for.h"
@@ -146,7 +148,7 @@ bool CalibrationSettings::RemovesRunEffects(ResidualSource source) const {
   return false;
 }
 
-std::size_t CalibrationSettings::SimulatedRuns() const {
+std::size_t CalibrationSettings::PassRuns() const {
   const bool corrects = RemovesRunEffects(ResidualSource::kClosedLoopTwin) ||
                         RemovesRunEffects(ResidualSource::kCommandFollowingTwin);
   return static_cast<std::size_t>(model_runs) * (corrects ? 2 : 1) +
@@ -215,6 +217,11 @@ Eigen::MatrixXd CorrectRunEffects(const detect::RunEffectModel& model, const Eig
   return out;
 }
 
+bool IsKept(const std::array<Eigen::MatrixXd, kResidualSourceCount>& residuals) {
+  return std::any_of(residuals.begin(), residuals.end(),
+                     [](const Eigen::MatrixXd& e) { return e.size() > 0; });
+}
+
 }  // namespace
 
 CalibrationPasses::CalibrationPasses(const sim::Scenario& scenario,
@@ -236,6 +243,9 @@ CalibrationPasses::CalibrationPasses(const sim::Scenario& scenario,
   corrected_moments_ = moments_;
   maxima_.assign(settings.methods.size(),
                  std::vector<double>(static_cast<std::size_t>(settings.threshold_runs), 0.0));
+  if (corrects_[0] || corrects_[1]) {
+    kept_residuals_.resize(static_cast<std::size_t>(settings.model_runs));
+  }
 }
 
 std::vector<CalibrationPass> CalibrationPasses::Passes() const {
@@ -283,9 +293,14 @@ void CalibrationPasses::Adopt(const Calibration& fitted) {
   }
 }
 
+std::size_t CalibrationPasses::KeptRuns() const {
+  return static_cast<std::size_t>(
+      std::count_if(kept_residuals_.begin(), kept_residuals_.end(), IsKept));
+}
+
 void CalibrationPasses::RunShare(
     CalibrationPass pass, const std::vector<std::size_t>& runs, const CalibrationOptions& options,
-    const std::function<void(std::size_t, CalibrationRunData&&)>& on_run) const {
+    const std::function<void(std::size_t, CalibrationRunData&&)>& on_run) {
   const std::size_t total = Runs(pass);
   for (std::size_t t = 0; t < runs.size(); ++t) {
     if (runs[t] >= total || (t > 0 && runs[t] <= runs[t - 1])) {
@@ -297,6 +312,19 @@ void CalibrationPasses::RunShare(
   const CalibrationSettings& settings = calibration_.settings;
   const sim::Scenario& scenario = calibration_.scenario;
   const auto model_runs = static_cast<std::uint64_t>(settings.model_runs);
+  // The first `keep` runs of a model share keep the residuals the corrected pass corrects.
+  std::size_t keep = 0;
+  if (pass == CalibrationPass::kModel && !kept_residuals_.empty()) {
+    const std::size_t sources = (corrects_[0] ? 1 : 0) + (corrects_[1] ? 1 : 0);
+    const std::size_t run_bytes =
+        basis_.t_s.size() * settings.channels.size() * sizeof(double) * sources;
+    keep = run_bytes == 0 ? runs.size()
+                          : std::min(runs.size(), options.max_kept_residual_bytes / run_bytes);
+  }
+  // Whatever a corrected share did not read is no longer needed.
+  if (pass == CalibrationPass::kThreshold) {
+    for (auto& kept : kept_residuals_) kept = {};
+  }
   // Runs finish in any order; they are handed on in index order.
   std::vector<std::optional<CalibrationRunData>> waiting(runs.size());
   std::size_t next = 0;
@@ -304,13 +332,36 @@ void CalibrationPasses::RunShare(
   auto progress = [&](std::size_t done) {
     if (options.on_progress) options.on_progress(done, runs.size());
   };
+  auto hand_on = [&](std::size_t t, CalibrationRunData&& d) {
+    const std::lock_guard lock(merge);
+    waiting[t] = std::move(d);
+    for (; next < runs.size() && waiting[next]; ++next) {
+      on_run(runs[next], std::move(*waiting[next]));
+      waiting[next].reset();
+    }
+  };
   ParallelFor(runs.size(), options.threads, options.cancel, progress, [&](std::size_t t) {
     const std::size_t i = runs[t];
     const std::uint64_t seed =
         settings.first_seed + (pass == CalibrationPass::kThreshold ? model_runs : 0) + i;
+    CalibrationRunData d;
+    if (pass == CalibrationPass::kCorrectedModel && IsKept(kept_residuals_[i])) {
+      // A task touches only its own run's slot, so the slots need no lock.
+      for (int r = 0; r < kResidualSourceCount; ++r) {
+        if (!corrects_[r]) continue;
+        const Eigen::MatrixXd kept = std::exchange(kept_residuals_[i][r], Eigen::MatrixXd());
+        d.residual[r] = CorrectRunEffects(*calibration_.run_effects[r], kept);
+      }
+      hand_on(t, std::move(d));
+      return;
+    }
     const RealTrajectory real = SimulateReal(*twin_, scenario, seed, basis_, 0, {}, {});
     RunResiduals e = ComputeResiduals(twin_->vehicle(), scenario, basis_, real, settings.channels);
-    CalibrationRunData d;
+    if (pass == CalibrationPass::kModel && t < keep) {
+      for (int r = 0; r < kResidualSourceCount; ++r) {
+        if (corrects_[r]) kept_residuals_[i][r] = e.rows[r];
+      }
+    }
     if (pass == CalibrationPass::kModel) {
       for (std::size_t k = 0; k < real.commanded_rad.size(); ++k) {
         for (int s = 0; s < sim::kSurfaceCount; ++s) {
@@ -338,12 +389,7 @@ void CalibrationPasses::RunShare(
         }
       }
     }
-    const std::lock_guard lock(merge);
-    waiting[t] = std::move(d);
-    for (; next < runs.size() && waiting[next]; ++next) {
-      on_run(runs[next], std::move(*waiting[next]));
-      waiting[next].reset();
-    }
+    hand_on(t, std::move(d));
   });
 }
 
@@ -395,8 +441,9 @@ void CalibrationPasses::Finish(CalibrationPass pass) {
     for (int s = 0; s < sim::kSurfaceCount; ++s) {
       out.noise_equivalent_angle_rad[s] = 2.0 * std::sqrt(jitter_sum_sq_[s] / jitter_count_);
     }
-    // The run effects are fitted on the model runs' segment means; the corrected pass simulates
-    // the same seeds again (runs are deterministic from their seed) rather than keep them.
+    // The run effects are fitted on the model runs' segment means; the corrected pass reads the
+    // residuals the model pass kept and simulates the other seeds again (a run is deterministic
+    // from its seed).
     for (int r = 0; r < kResidualSourceCount; ++r) {
       if (!corrects_[r]) continue;
       out.run_effects[r] = detect::FitRunEffects(segment_means_[r], settings.segment_samples,
@@ -421,7 +468,7 @@ void CalibrationPasses::Finish(CalibrationPass pass) {
 Calibration Calibrate(const sim::Scenario& scenario, const CalibrationSettings& settings,
                       const CalibrationOptions& options) {
   CalibrationPasses passes(scenario, settings);
-  const std::size_t total = settings.SimulatedRuns();
+  const std::size_t total = settings.PassRuns();
   for (CalibrationPass pass : passes.Passes()) {
     std::vector<std::size_t> runs(passes.Runs(pass));
     std::iota(runs.begin(), runs.end(), std::size_t{0});

@@ -112,9 +112,10 @@ struct CalibrationSettings {
   void Validate() const;
   /// Whether a method removes the run effects of `source`.
   bool RemovesRunEffects(ResidualSource source) const;
-  /// Runs Calibrate simulates: model runs (twice when a method removes run effects: once for
-  /// the run-effect model, once for the whitening of the corrected residual) and threshold runs.
-  std::size_t SimulatedRuns() const;
+  /// Runs of Calibrate's passes, its progress total: model runs (twice when a method removes run
+  /// effects: once for the run-effect model, once for the whitening of the corrected residual,
+  /// that time read from memory where the model pass kept them) and threshold runs.
+  std::size_t PassRuns() const;
 };
 
 struct MethodCalibration {
@@ -181,6 +182,12 @@ struct CalibrationOptions {
   /// Called after each calibration run with (finished, total), serialized.
   std::function<void(std::size_t, std::size_t)> on_progress;
   const std::atomic<bool>* cancel = nullptr;
+  /// The model pass keeps the residuals of the sources whose run effects are removed, for as
+  /// many of its runs as fit in this many bytes (the first of each share; 1 MiB a run for the
+  /// paper's 1000 s and both sources), and the corrected pass reads them instead of simulating
+  /// those runs again; they are released as it reads them. 0 simulates every run twice. A run
+  /// is the same bits either way: it depends only on its seed.
+  std::size_t max_kept_residual_bytes = std::size_t{1} << 30;
 };
 
 /// Calibrate's Monte Carlo passes, in the order they run: the model seeds (the whitening, the
@@ -230,10 +237,14 @@ class CalibrationPasses {
 
   /// Simulates the runs `runs` (ascending indices below Runs(pass)) on options.threads threads
   /// and hands each run's data to on_run(index, data) in index order, serialized;
-  /// options.on_progress(done, runs.size()) after each run. Throws as Calibrate does.
+  /// options.on_progress(done, runs.size()) after each run. Throws as Calibrate does. The model
+  /// pass keeps residuals for the corrected pass within options.max_kept_residual_bytes, and
+  /// the corrected pass reads the kept runs of its share instead of simulating them.
   void RunShare(CalibrationPass pass, const std::vector<std::size_t>& runs,
                 const CalibrationOptions& options,
-                const std::function<void(std::size_t, CalibrationRunData&&)>& on_run) const;
+                const std::function<void(std::size_t, CalibrationRunData&&)>& on_run);
+  /// Model runs whose residuals are kept for the corrected pass and not yet read by it.
+  std::size_t KeptRuns() const;
   /// Adds run `index` of `pass` to the pass's fit. Throws std::invalid_argument unless the runs
   /// of a pass come in index order, each once, or when the data's sizes are not the pass's.
   void Add(CalibrationPass pass, std::size_t index, CalibrationRunData data);
@@ -248,6 +259,8 @@ class CalibrationPasses {
   std::array<std::size_t, 3> added_{};  ///< Per pass: runs added so far.
   std::vector<detect::ResidualMomentAccumulator> moments_, corrected_moments_;
   std::array<std::vector<Eigen::MatrixXd>, kResidualSourceCount> segment_means_;
+  /// Per model run: the residual of each source whose run effects are removed, when kept.
+  std::vector<std::array<Eigen::MatrixXd, kResidualSourceCount>> kept_residuals_;
   std::array<double, sim::kSurfaceCount> jitter_sum_sq_{};
   double jitter_count_ = 0.0;
   std::vector<std::vector<double>> maxima_;  ///< Per method, per threshold run.

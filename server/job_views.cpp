@@ -186,7 +186,7 @@ CalibrationJob::CalibrationJob(std::string id, api::CalibrationRequest r, std::s
       request(std::move(r)),
       request_json(api::CalibrationRequestToJson(request.scenario, request.settings)),
       scenario_hash(api::ScenarioHash(request.scenario)),
-      runs_total(request.settings.SimulatedRuns()) {}
+      runs_total(request.settings.PassRuns()) {}
 
 json CalibrationJob::StatusJson() const {
   const std::string self = "/v1/calibrations/" + id;

@@ -104,6 +104,64 @@ TEST(CalibrationShares, SharesAddedInOrderGiveTheWholeCalibrationBitForBit) {
   }
 }
 
+/// Every fitted quantity of two calibrations equal, bit for bit.
+void ExpectSameCalibration(const Calibration& a, const Calibration& b) {
+  for (int r = 0; r < kResidualSourceCount; ++r) {
+    ExpectSameWhitening(a.whitening[r], b.whitening[r]);
+    ExpectSameWhitening(a.corrected_whitening[r], b.corrected_whitening[r]);
+    ASSERT_EQ(a.run_effects[r].has_value(), b.run_effects[r].has_value());
+    if (a.run_effects[r]) {
+      EXPECT_TRUE(Same(a.run_effects[r]->directions, b.run_effects[r]->directions));
+      EXPECT_TRUE(Same(a.run_effects[r]->variances, b.run_effects[r]->variances));
+    }
+  }
+  EXPECT_EQ(a.noise_equivalent_angle_rad, b.noise_equivalent_angle_rad);
+  ASSERT_EQ(a.methods.size(), b.methods.size());
+  for (std::size_t j = 0; j < a.methods.size(); ++j) {
+    EXPECT_EQ(a.methods[j].maxima, b.methods[j].maxima) << a.methods[j].method.name;
+    EXPECT_EQ(a.methods[j].threshold, b.methods[j].threshold);
+  }
+}
+
+TEST(CalibrationShares, ResidualsKeptForTheCorrectedPassGiveTheCalibrationOfRunsSimulatedTwice) {
+  const CalibrationSettings settings = SmallSettings();
+  // Both sources' residuals of one run: samples x channels x 8 bytes each.
+  const std::size_t run_bytes = ShortScenario().SampleCount() * settings.channels.size() * 8 * 2;
+  CalibrationOptions none;
+  none.max_kept_residual_bytes = 0;
+  CalibrationOptions seven;  // Seven runs' worth and a little: the first seven of each share.
+  seven.max_kept_residual_bytes = 7 * run_bytes + run_bytes / 2;
+  CalibrationOptions all;
+  all.max_kept_residual_bytes = 100 * run_bytes;
+
+  // What is kept, run through the passes by hand in two shares of 10 runs each.
+  CalibrationPasses fit(ShortScenario(), settings);
+  const std::vector<std::size_t> first = Block(fit.Runs(CalibrationPass::kModel), 2, 0);
+  const std::vector<std::size_t> second = Block(fit.Runs(CalibrationPass::kModel), 2, 1);
+  auto add = [&](CalibrationPass pass) {
+    return [&fit, pass](std::size_t i, CalibrationRunData&& d) { fit.Add(pass, i, std::move(d)); };
+  };
+  fit.RunShare(CalibrationPass::kModel, first, seven, add(CalibrationPass::kModel));
+  EXPECT_EQ(fit.KeptRuns(), 7u);
+  fit.RunShare(CalibrationPass::kModel, second, none, add(CalibrationPass::kModel));
+  EXPECT_EQ(fit.KeptRuns(), 7u);
+  fit.Finish(CalibrationPass::kModel);
+  fit.RunShare(CalibrationPass::kCorrectedModel, first, none,
+               add(CalibrationPass::kCorrectedModel));
+  EXPECT_EQ(fit.KeptRuns(), 0u);  // Read and released.
+  fit.RunShare(CalibrationPass::kCorrectedModel, second, none,
+               add(CalibrationPass::kCorrectedModel));
+  fit.Finish(CalibrationPass::kCorrectedModel);
+  fit.RunShare(CalibrationPass::kThreshold, Block(fit.Runs(CalibrationPass::kThreshold), 1, 0),
+               none, add(CalibrationPass::kThreshold));
+  fit.Finish(CalibrationPass::kThreshold);
+
+  const Calibration twice = Calibrate(ShortScenario(), settings, none);
+  ExpectSameCalibration(twice, fit.calibration());
+  ExpectSameCalibration(twice, Calibrate(ShortScenario(), settings, seven));
+  ExpectSameCalibration(twice, Calibrate(ShortScenario(), settings, all));
+}
+
 TEST(CalibrationShares, RunsMustBeAddedInOrderAndEveryRunBeforeTheFit) {
   CalibrationPasses fit(ShortScenario(), SmallSettings());
   std::vector<std::pair<std::size_t, CalibrationRunData>> runs;
