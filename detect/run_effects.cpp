@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "validation/field_error.h"
 
@@ -112,46 +113,64 @@ RunEffectModel FitRunEffects(const std::vector<Eigen::MatrixXd>& segment_means, 
   return out;
 }
 
-RunEffectCorrection::RunEffectCorrection(const RunEffectModel& model) : model_(model) {
+RunEffectPosterior::RunEffectPosterior(const RunEffectModel& model) : model_(model) {
   model_.Validate();
+  const Eigen::Index m = model_.channels;
+  // H_j accumulated as the correction once accumulated it at each segment's close, in the same
+  // operations, so that a run's estimate is the same bits.
+  Eigen::MatrixXd information = model_.variances.cwiseInverse().asDiagonal();
+  information_.reserve(static_cast<std::size_t>(model_.segments()));
+  for (Eigen::Index j = 0; j < model_.segments(); ++j) {
+    const auto phi = model_.directions.middleRows(j * m, m);
+    const Eigen::VectorXd inverse_d = model_.leftover.segment(j * m, m).cwiseInverse();
+    information.noalias() += phi.transpose() * inverse_d.asDiagonal() * phi;
+    information_.emplace_back(information);
+  }
+}
+
+RunEffectCorrection::RunEffectCorrection(const RunEffectModel& model)
+    : RunEffectCorrection(std::make_shared<const RunEffectPosterior>(model)) {}
+
+RunEffectCorrection::RunEffectCorrection(std::shared_ptr<const RunEffectPosterior> posterior)
+    : posterior_(std::move(posterior)) {
+  if (!posterior_) throw std::invalid_argument("RunEffectCorrection: no posterior");
+  model_ = &posterior_->model();
   Reset();
 }
 
 void RunEffectCorrection::Reset() {
-  const int r = model_.modes();
-  information_ = model_.variances.cwiseInverse().asDiagonal();
+  const int r = model_->modes();
   weighted_ = Eigen::VectorXd::Zero(r);
   estimate_ = Eigen::VectorXd::Zero(r);
-  segment_sum_ = Eigen::VectorXd::Zero(model_.channels);
+  segment_sum_ = Eigen::VectorXd::Zero(model_->channels);
   segment_count_ = 0;
   samples_ = 0;
 }
 
 void RunEffectCorrection::CloseSegment() {
-  const long j = (samples_ - 1) / model_.segment_samples;
-  if (j >= model_.segments()) return;
-  const Eigen::Index m = model_.channels;
-  const auto phi = model_.directions.middleRows(j * m, m);
-  const Eigen::VectorXd inverse_d = model_.leftover.segment(j * m, m).cwiseInverse();
-  const Eigen::VectorXd y = ((segment_sum_ / segment_count_).transpose() - model_.mean.row(j))
-                                .cwiseQuotient(model_.scale.row(j))
+  const long j = (samples_ - 1) / model_->segment_samples;
+  if (j >= model_->segments()) return;
+  const Eigen::Index m = model_->channels;
+  const auto phi = model_->directions.middleRows(j * m, m);
+  const Eigen::VectorXd inverse_d = model_->leftover.segment(j * m, m).cwiseInverse();
+  const Eigen::VectorXd y = ((segment_sum_ / segment_count_).transpose() - model_->mean.row(j))
+                                .cwiseQuotient(model_->scale.row(j))
                                 .transpose();
-  information_.noalias() += phi.transpose() * inverse_d.asDiagonal() * phi;
   weighted_.noalias() += phi.transpose() * inverse_d.cwiseProduct(y);
-  estimate_ = information_.llt().solve(weighted_);
+  estimate_ = posterior_->Information(static_cast<int>(j)).solve(weighted_);
   segment_sum_.setZero();
   segment_count_ = 0;
 }
 
 void RunEffectCorrection::Correct(const Eigen::VectorXd& e, Eigen::VectorXd& corrected) {
-  const Eigen::Index m = model_.channels;
-  const long j = std::min<long>(samples_ / model_.segment_samples, model_.segments() - 1);
-  corrected = e - model_.scale.row(j).transpose().cwiseProduct(
-                      model_.directions.middleRows(j * m, m) * estimate_);
+  const Eigen::Index m = model_->channels;
+  const long j = std::min<long>(samples_ / model_->segment_samples, model_->segments() - 1);
+  corrected = e - model_->scale.row(j).transpose().cwiseProduct(
+                      model_->directions.middleRows(j * m, m) * estimate_);
   segment_sum_ += e;
   ++segment_count_;
   ++samples_;
-  if (samples_ % model_.segment_samples == 0) CloseSegment();
+  if (samples_ % model_->segment_samples == 0) CloseSegment();
 }
 
 }  // namespace subfdc::detect

@@ -30,6 +30,7 @@
 // partly absorbed by the estimate as the run goes on; the prior keeps that slow.
 
 #include <Eigen/Dense>
+#include <memory>
 #include <vector>
 
 namespace subfdc::detect {
@@ -64,11 +65,33 @@ Eigen::MatrixXd SegmentMeans(const Eigen::MatrixXd& residual, int segment_sample
 RunEffectModel FitRunEffects(const std::vector<Eigen::MatrixXd>& segment_means, int segment_samples,
                              int modes);
 
+/// What the correction of every run of one model shares. The information matrices H_j above
+/// depend on the model alone, not on a run's data, so their Cholesky factors are computed once
+/// here rather than at every segment of every run. Sizes: J factors of r x r. Immutable: one
+/// posterior may serve many threads.
+class RunEffectPosterior {
+ public:
+  /// Copies the model; throws FieldError as RunEffectModel::Validate does.
+  explicit RunEffectPosterior(const RunEffectModel& model);
+  const RunEffectModel& model() const { return model_; }
+  /// The Cholesky factorization of H_j, 0 <= j < J.
+  const Eigen::LLT<Eigen::MatrixXd>& Information(int j) const {
+    return information_[static_cast<std::size_t>(j)];
+  }
+
+ private:
+  RunEffectModel model_;
+  std::vector<Eigen::LLT<Eigen::MatrixXd>> information_;
+};
+
 /// The online correction of one run, sample by sample from k = 0.
 class RunEffectCorrection {
  public:
-  /// `model` must outlive the correction.
+  /// Factors the model's information matrices for this correction alone (a RunEffectPosterior
+  /// of its own).
   explicit RunEffectCorrection(const RunEffectModel& model);
+  /// Shares `posterior` (not null: std::invalid_argument) with other corrections of its model.
+  explicit RunEffectCorrection(std::shared_ptr<const RunEffectPosterior> posterior);
 
   /// Back to no sample seen (c_hat = 0).
   void Reset();
@@ -82,10 +105,10 @@ class RunEffectCorrection {
  private:
   void CloseSegment();
 
-  const RunEffectModel& model_;
-  Eigen::MatrixXd information_;  ///< H.
-  Eigen::VectorXd weighted_;     ///< b.
-  Eigen::VectorXd estimate_;     ///< c_hat.
+  std::shared_ptr<const RunEffectPosterior> posterior_;
+  const RunEffectModel* model_ = nullptr;  ///< The posterior's.
+  Eigen::VectorXd weighted_;               ///< b.
+  Eigen::VectorXd estimate_;               ///< c_hat.
   Eigen::VectorXd segment_sum_;
   int segment_count_ = 0;  ///< Samples of the open segment so far.
   long samples_ = 0;

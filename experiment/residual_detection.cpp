@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <numeric>
 #include <optional>
@@ -205,8 +206,9 @@ sim::Scenario WithoutFaults(sim::Scenario scenario) {
 }
 
 /// The residual of one run, samples x m, corrected sample by sample as a monitor corrects it.
-Eigen::MatrixXd CorrectRunEffects(const detect::RunEffectModel& model, const Eigen::MatrixXd& e) {
-  detect::RunEffectCorrection correction(model);
+Eigen::MatrixXd CorrectRunEffects(std::shared_ptr<const detect::RunEffectPosterior> posterior,
+                                  const Eigen::MatrixXd& e) {
+  detect::RunEffectCorrection correction(std::move(posterior));
   Eigen::MatrixXd out(e.rows(), e.cols());
   Eigen::VectorXd row, corrected;
   for (Eigen::Index k = 0; k < e.rows(); ++k) {
@@ -286,6 +288,7 @@ void CalibrationPasses::Adopt(const Calibration& fitted) {
   calibration_.run_effects = fitted.run_effects;
   calibration_.corrected_whitening = fitted.corrected_whitening;
   calibration_.noise_equivalent_angle_rad = fitted.noise_equivalent_angle_rad;
+  posteriors_ = MakeRunEffectPosteriors(calibration_);
   for (std::size_t j = 0; j < fitted.methods.size(); ++j) {
     calibration_.methods[j].maxima = fitted.methods[j].maxima;
     calibration_.methods[j].fit = fitted.methods[j].fit;
@@ -350,7 +353,7 @@ void CalibrationPasses::RunShare(
       for (int r = 0; r < kResidualSourceCount; ++r) {
         if (!corrects_[r]) continue;
         const Eigen::MatrixXd kept = std::exchange(kept_residuals_[i][r], Eigen::MatrixXd());
-        d.residual[r] = CorrectRunEffects(*calibration_.run_effects[r], kept);
+        d.residual[r] = CorrectRunEffects(posteriors_[r], kept);
       }
       hand_on(t, std::move(d));
       return;
@@ -373,11 +376,10 @@ void CalibrationPasses::RunShare(
       d.residual = std::move(e.rows);
     } else if (pass == CalibrationPass::kCorrectedModel) {
       for (int r = 0; r < kResidualSourceCount; ++r) {
-        if (corrects_[r])
-          d.residual[r] = CorrectRunEffects(*calibration_.run_effects[r], e.rows[r]);
+        if (corrects_[r]) d.residual[r] = CorrectRunEffects(posteriors_[r], e.rows[r]);
       }
     } else {
-      ResidualMonitor monitor(calibration_);
+      ResidualMonitor monitor(calibration_, posteriors_);
       std::vector<double> statistics;
       d.maxima.assign(settings.methods.size(), 0.0);
       std::array<Eigen::VectorXd, kResidualSourceCount> row;
@@ -450,6 +452,7 @@ void CalibrationPasses::Finish(CalibrationPass pass) {
                                                  settings.run_effect_modes);
       segment_means_[r].clear();
     }
+    posteriors_ = MakeRunEffectPosteriors(out);
   } else if (pass == CalibrationPass::kCorrectedModel) {
     for (int r = 0; r < kResidualSourceCount; ++r) {
       if (corrects_[r])
@@ -485,13 +488,33 @@ Calibration Calibrate(const sim::Scenario& scenario, const CalibrationSettings& 
   return passes.calibration();
 }
 
-ResidualMonitor::ResidualMonitor(const Calibration& calibration) : calibration_(calibration) {
+RunEffectPosteriors MakeRunEffectPosteriors(const Calibration& calibration) {
+  RunEffectPosteriors out;
+  for (int r = 0; r < kResidualSourceCount; ++r) {
+    if (calibration.run_effects[r]) {
+      out[r] = std::make_shared<const detect::RunEffectPosterior>(*calibration.run_effects[r]);
+    }
+  }
+  return out;
+}
+
+ResidualMonitor::ResidualMonitor(const Calibration& calibration)
+    : ResidualMonitor(calibration, MakeRunEffectPosteriors(calibration)) {}
+
+ResidualMonitor::ResidualMonitor(const Calibration& calibration,
+                                 const RunEffectPosteriors& posteriors)
+    : calibration_(calibration) {
   const int m = calibration.whitening[0].channels();
   for (const auto& method : calibration.methods) charts_.emplace_back(method.method.chart, m);
   for (int r = 0; r < kResidualSourceCount; ++r) {
     previous_[r] = z_static_[r] = z_innovation_[r] = Eigen::VectorXd::Zero(m);
     corrected_[r] = previous_corrected_[r] = z_corrected_[r] = Eigen::VectorXd::Zero(m);
-    if (calibration.run_effects[r]) correction_[r].emplace(*calibration.run_effects[r]);
+    if (!calibration.run_effects[r]) continue;
+    if (!posteriors[r]) {
+      throw std::invalid_argument("ResidualMonitor: residual " + std::to_string(r) +
+                                  " has run effects and no posterior");
+    }
+    correction_[r].emplace(posteriors[r]);
   }
 }
 

@@ -177,6 +177,13 @@ RunResiduals ComputeResiduals(const sim::ConstantSpeedVehicle& vehicle,
                               const RealTrajectory& real,
                               const std::vector<sim::MeasuredVariable>& channels);
 
+/// Per ResidualSource whose run effects a calibration removes, the posterior its monitors'
+/// corrections share (detect/run_effects.h); null for the other sources.
+using RunEffectPosteriors =
+    std::array<std::shared_ptr<const detect::RunEffectPosterior>, kResidualSourceCount>;
+/// The posteriors of `calibration.run_effects`, for the monitors of many runs.
+RunEffectPosteriors MakeRunEffectPosteriors(const Calibration& calibration);
+
 struct CalibrationOptions {
   int threads = 2;
   /// Called after each calibration run with (finished, total), serialized.
@@ -261,6 +268,7 @@ class CalibrationPasses {
   std::array<std::vector<Eigen::MatrixXd>, kResidualSourceCount> segment_means_;
   /// Per model run: the residual of each source whose run effects are removed, when kept.
   std::vector<std::array<Eigen::MatrixXd, kResidualSourceCount>> kept_residuals_;
+  RunEffectPosteriors posteriors_;  ///< Of calibration_.run_effects, once they are fitted.
   std::array<double, sim::kSurfaceCount> jitter_sum_sq_{};
   double jitter_count_ = 0.0;
   std::vector<std::vector<double>> maxima_;  ///< Per method, per threshold run.
@@ -276,7 +284,11 @@ Calibration Calibrate(const sim::Scenario& scenario, const CalibrationSettings& 
 /// Every calibrated method's chart over both residuals, sample by sample.
 class ResidualMonitor {
  public:
+  /// Factors the run-effect posteriors for this monitor alone.
   explicit ResidualMonitor(const Calibration& calibration);
+  /// Shares `posteriors`, which must be MakeRunEffectPosteriors(calibration) (a source with run
+  /// effects and no posterior: std::invalid_argument).
+  ResidualMonitor(const Calibration& calibration, const RunEffectPosteriors& posteriors);
 
   /// Back to sample 0 (before any residual).
   void Reset();

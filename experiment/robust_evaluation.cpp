@@ -99,11 +99,12 @@ struct CurveThresholds {
 /// Every method's judgement of one run so far, fed sample by sample; copied at a fault sample to
 /// judge the faulted branch from there.
 struct RunJudge {
-  RunJudge(const Calibration& c, const DetectorSettings& paper_settings,
-           const CurveThresholds& curves, std::size_t samples)
+  RunJudge(const Calibration& c, const RunEffectPosteriors& posteriors,
+           const DetectorSettings& paper_settings, const CurveThresholds& curves,
+           std::size_t samples)
       : calibration(&c),
         thresholds(&curves),
-        monitor(c),
+        monitor(c, posteriors),
         paper(paper_settings.ToDetectorConfig(), sim::kMeasuredVariableCount),
         alarm(c.methods.size()),
         curve_alarm(c.methods.size() + 1) {
@@ -271,6 +272,7 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
     }
     seeds = *options.only_seeds;
   }
+  const RunEffectPosteriors posteriors = MakeRunEffectPosteriors(calibration);
   ParallelFor(
       seeds.size(), options.threads, options.cancel,
       [&](std::size_t done) {
@@ -297,7 +299,7 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
 
         // The no-fault run, kept whole: the faulted runs branch from it.
         CommandFollowingTwin follower(twin.vehicle(), calibration.scenario);
-        RunJudge judge(calibration, settings.paper, curves, n);
+        RunJudge judge(calibration, posteriors, settings.paper, curves, n);
         // Its residuals, for the faulted runs' signatures.
         std::array<Eigen::MatrixXd, kResidualSourceCount> healthy_rows;
         if (kinds > 0) {
@@ -448,7 +450,7 @@ std::vector<MethodVerdict> JudgeRun(const Calibration& calibration, const Detect
   SignatureClassifier classifier(twin, basis.t_s, calibration);
   CommandFollowingTwin follower(twin.vehicle(), calibration.scenario);
   const CurveThresholds curves(calibration, paper);
-  RunJudge judge(calibration, paper, curves, n);
+  RunJudge judge(calibration, MakeRunEffectPosteriors(calibration), paper, curves, n);
   if (statistics) statistics->assign(calibration.methods.size(), std::vector<double>(n, 0.0));
   SimulateReal(twin, calibration.scenario, seed, basis, 0, nullptr, faults, false, n,
                [&](std::size_t k, const sim::VehicleSample& y) {
@@ -489,7 +491,7 @@ std::vector<MethodVerdict> JudgeMeasurements(const Calibration& calibration,
   SignatureClassifier classifier(twin, basis.t_s, calibration);
   CommandFollowingTwin follower(twin.vehicle(), calibration.scenario);
   const CurveThresholds curves(calibration, paper);
-  RunJudge judge(calibration, paper, curves, n);
+  RunJudge judge(calibration, MakeRunEffectPosteriors(calibration), paper, curves, n);
   sim::VehicleSample y;
   for (std::size_t k = 0; k < measured.size(); ++k) {
     y.measured = measured[k];

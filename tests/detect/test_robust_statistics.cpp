@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <vector>
 
@@ -203,6 +204,44 @@ TEST(RunEffects, TheCorrectionRemovesMostOfAPersistentEffect) {
     }
   }
   EXPECT_LT(left, 0.25 * raw);
+}
+
+TEST(RunEffects, CorrectionsSharingOnePosteriorAreEachCorrectionAlone) {
+  const EffectRuns data = LoadEffectRuns();
+  const Eigen::Index n = data.n;
+  const RunEffectModel model = FitRunEffects(data.model_means, data.segment, 2);
+  const auto posterior = std::make_shared<const RunEffectPosterior>(model);
+  // The posterior's factors are the information matrices H_j of the model.
+  Eigen::MatrixXd h = model.variances.cwiseInverse().asDiagonal();
+  const Eigen::Index m = model.channels;
+  for (int j = 0; j < model.segments(); ++j) {
+    const Eigen::MatrixXd phi = model.directions.middleRows(j * m, m);
+    h += phi.transpose() * model.leftover.segment(j * m, m).cwiseInverse().asDiagonal() * phi;
+    const Eigen::MatrixXd l = posterior->Information(j).matrixL();
+    EXPECT_LT((l * l.transpose() - h).cwiseAbs().maxCoeff(), 1e-9 * h.cwiseAbs().maxCoeff());
+  }
+  // Two runs corrected at once through the posterior, then the first again after a Reset, each
+  // against a correction with a posterior of its own.
+  RunEffectCorrection first(posterior), second(posterior);
+  Eigen::VectorXd a, b, alone_a, alone_b;
+  for (int pass = 0; pass < 2; ++pass) {
+    RunEffectCorrection alone_first(model), alone_second(model);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      const Eigen::VectorXd e0 = data.stacked.row(k).transpose();
+      const Eigen::VectorXd e1 = data.stacked.row(n + k).transpose();
+      first.Correct(e0, a);
+      second.Correct(e1, b);
+      alone_first.Correct(e0, alone_a);
+      alone_second.Correct(e1, alone_b);
+      ASSERT_TRUE((a.array() == alone_a.array()).all()) << "pass " << pass << " sample " << k;
+      ASSERT_TRUE((b.array() == alone_b.array()).all()) << "pass " << pass << " sample " << k;
+    }
+    EXPECT_TRUE((first.estimate().array() != 0.0).any());
+    first.Reset();
+    second.Reset();
+  }
+  EXPECT_THROW(RunEffectCorrection(std::shared_ptr<const RunEffectPosterior>()),
+               std::invalid_argument);
 }
 
 TEST(RunEffects, BadInputIsAnError) {
