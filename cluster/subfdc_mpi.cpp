@@ -239,22 +239,22 @@ std::optional<Calibration> CalibrateShares(const subfdc::sim::Scenario& scenario
         };
       }
       if (rank == 0) {
-        passes.RunShare(pass, runs, share, [&](std::size_t i, CalibrationRunData&& d) {
-          passes.Add(pass, i, std::move(d));
+        passes.RunShare(pass, runs, share, [&](std::size_t i, const CalibrationRunData& d) {
+          passes.Add(pass, i, d);
         });
         FailForTestIfAsked(rank);
         for (int p = 1; p < processes; ++p) {
           const std::string bytes = ReceiveFrom(p);
           traffic.gathered += bytes.size();
           subfdc::cluster::ForEachCalibrationRun(bytes, [&](std::size_t i, CalibrationRunData&& d) {
-            passes.Add(pass, i, std::move(d));
+            passes.Add(pass, i, d);
             ++traffic.gathered_runs;
           });
         }
         passes.Finish(pass);
       } else {
         std::string bytes;
-        passes.RunShare(pass, runs, share, [&](std::size_t i, CalibrationRunData&& d) {
+        passes.RunShare(pass, runs, share, [&](std::size_t i, const CalibrationRunData& d) {
           subfdc::cluster::AppendCalibrationRun(bytes, i, d);
         });
         FailForTestIfAsked(rank);

@@ -303,7 +303,7 @@ std::size_t CalibrationPasses::KeptRuns() const {
 
 void CalibrationPasses::RunShare(
     CalibrationPass pass, const std::vector<std::size_t>& runs, const CalibrationOptions& options,
-    const std::function<void(std::size_t, CalibrationRunData&&)>& on_run) {
+    const std::function<void(std::size_t, const CalibrationRunData&)>& on_run) {
   const std::size_t total = Runs(pass);
   for (std::size_t t = 0; t < runs.size(); ++t) {
     if (runs[t] >= total || (t > 0 && runs[t] <= runs[t - 1])) {
@@ -339,7 +339,11 @@ void CalibrationPasses::RunShare(
     const std::lock_guard lock(merge);
     waiting[t] = std::move(d);
     for (; next < runs.size() && waiting[next]; ++next) {
-      on_run(runs[next], std::move(*waiting[next]));
+      on_run(runs[next], *waiting[next]);
+      // on_run has read the model run's residuals: the corrected pass takes them from here.
+      for (int r = 0; r < kResidualSourceCount && next < keep; ++r) {
+        if (corrects_[r]) kept_residuals_[runs[next]][r] = std::move(waiting[next]->residual[r]);
+      }
       waiting[next].reset();
     }
   };
@@ -360,11 +364,6 @@ void CalibrationPasses::RunShare(
     }
     const RealTrajectory real = SimulateReal(*twin_, scenario, seed, basis_, 0, {}, {});
     RunResiduals e = ComputeResiduals(twin_->vehicle(), scenario, basis_, real, settings.channels);
-    if (pass == CalibrationPass::kModel && t < keep) {
-      for (int r = 0; r < kResidualSourceCount; ++r) {
-        if (corrects_[r]) kept_residuals_[i][r] = e.rows[r];
-      }
-    }
     if (pass == CalibrationPass::kModel) {
       for (std::size_t k = 0; k < real.commanded_rad.size(); ++k) {
         for (int s = 0; s < sim::kSurfaceCount; ++s) {
@@ -395,7 +394,8 @@ void CalibrationPasses::RunShare(
   });
 }
 
-void CalibrationPasses::Add(CalibrationPass pass, std::size_t index, CalibrationRunData data) {
+void CalibrationPasses::Add(CalibrationPass pass, std::size_t index,
+                            const CalibrationRunData& data) {
   const auto p = static_cast<std::size_t>(pass);
   if (index != added_[p] || index >= Runs(pass)) {
     throw std::invalid_argument("CalibrationPasses::Add: run " + std::to_string(index) +
@@ -480,9 +480,8 @@ Calibration Calibrate(const sim::Scenario& scenario, const CalibrationSettings& 
     share.on_progress = [&](std::size_t done, std::size_t) {
       if (options.on_progress) options.on_progress(before + done, total);
     };
-    passes.RunShare(pass, runs, share, [&](std::size_t i, CalibrationRunData&& d) {
-      passes.Add(pass, i, std::move(d));
-    });
+    passes.RunShare(pass, runs, share,
+                    [&](std::size_t i, const CalibrationRunData& d) { passes.Add(pass, i, d); });
     passes.Finish(pass);
   }
   return passes.calibration();

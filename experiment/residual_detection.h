@@ -249,12 +249,12 @@ class CalibrationPasses {
   /// the corrected pass reads the kept runs of its share instead of simulating them.
   void RunShare(CalibrationPass pass, const std::vector<std::size_t>& runs,
                 const CalibrationOptions& options,
-                const std::function<void(std::size_t, CalibrationRunData&&)>& on_run);
+                const std::function<void(std::size_t, const CalibrationRunData&)>& on_run);
   /// Model runs whose residuals are kept for the corrected pass and not yet read by it.
   std::size_t KeptRuns() const;
   /// Adds run `index` of `pass` to the pass's fit. Throws std::invalid_argument unless the runs
   /// of a pass come in index order, each once, or when the data's sizes are not the pass's.
-  void Add(CalibrationPass pass, std::size_t index, CalibrationRunData data);
+  void Add(CalibrationPass pass, std::size_t index, const CalibrationRunData& data);
   /// Fits the pass from its runs. Throws std::invalid_argument unless every run was added.
   void Finish(CalibrationPass pass);
 

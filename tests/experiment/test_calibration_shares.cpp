@@ -73,7 +73,7 @@ TEST(CalibrationShares, SharesAddedInOrderGiveTheWholeCalibrationBitForBit) {
       if (p > 0) runner.Adopt(fit.calibration());
       runner.RunShare(
           pass, Block(fit.Runs(pass), 3, p), p == 1 ? two : one,
-          [&](std::size_t i, CalibrationRunData&& d) { parts[p].emplace_back(i, std::move(d)); });
+          [&](std::size_t i, const CalibrationRunData& d) { parts[p].emplace_back(i, d); });
     }
     for (auto& part : parts) {
       for (auto& [i, d] : part) fit.Add(pass, i, std::move(d));
@@ -139,7 +139,7 @@ TEST(CalibrationShares, ResidualsKeptForTheCorrectedPassGiveTheCalibrationOfRuns
   const std::vector<std::size_t> first = Block(fit.Runs(CalibrationPass::kModel), 2, 0);
   const std::vector<std::size_t> second = Block(fit.Runs(CalibrationPass::kModel), 2, 1);
   auto add = [&](CalibrationPass pass) {
-    return [&fit, pass](std::size_t i, CalibrationRunData&& d) { fit.Add(pass, i, std::move(d)); };
+    return [&fit, pass](std::size_t i, const CalibrationRunData& d) { fit.Add(pass, i, d); };
   };
   fit.RunShare(CalibrationPass::kModel, first, seven, add(CalibrationPass::kModel));
   EXPECT_EQ(fit.KeptRuns(), 7u);
@@ -166,7 +166,7 @@ TEST(CalibrationShares, RunsMustBeAddedInOrderAndEveryRunBeforeTheFit) {
   CalibrationPasses fit(ShortScenario(), SmallSettings());
   std::vector<std::pair<std::size_t, CalibrationRunData>> runs;
   fit.RunShare(CalibrationPass::kModel, {0, 1}, {},
-               [&](std::size_t i, CalibrationRunData&& d) { runs.emplace_back(i, std::move(d)); });
+               [&](std::size_t i, const CalibrationRunData& d) { runs.emplace_back(i, d); });
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[1].first, 1u);
   EXPECT_THROW(fit.Add(CalibrationPass::kModel, 1, runs[1].second), std::invalid_argument);
