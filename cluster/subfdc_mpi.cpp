@@ -251,7 +251,7 @@ std::optional<Calibration> CalibrateShares(const subfdc::sim::Scenario& scenario
             ++traffic.gathered_runs;
           });
         }
-        passes.Finish(pass);
+        passes.Finish(pass, options.threads);
       } else {
         std::string bytes;
         passes.RunShare(pass, runs, share, [&](std::size_t i, const CalibrationRunData& d) {

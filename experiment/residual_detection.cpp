@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <numeric>
@@ -219,6 +221,22 @@ Eigen::MatrixXd CorrectRunEffects(std::shared_ptr<const detect::RunEffectPosteri
   return out;
 }
 
+/// body(r) for each residual source on up to `threads` threads; the first source's exception,
+/// if any, is rethrown as it was thrown, as a loop over the sources would throw it.
+void ForEachSource(int threads, const std::function<void(int)>& body) {
+  std::array<std::exception_ptr, kResidualSourceCount> failed;
+  ParallelFor(kResidualSourceCount, threads, nullptr, nullptr, [&](std::size_t r) {
+    try {
+      body(static_cast<int>(r));
+    } catch (...) {
+      failed[r] = std::current_exception();
+    }
+  });
+  for (const auto& f : failed) {
+    if (f) std::rethrow_exception(f);
+  }
+}
+
 bool IsKept(const std::array<Eigen::MatrixXd, kResidualSourceCount>& residuals) {
   return std::any_of(residuals.begin(), residuals.end(),
                      [](const Eigen::MatrixXd& e) { return e.size() > 0; });
@@ -428,7 +446,7 @@ void CalibrationPasses::Add(CalibrationPass pass, std::size_t index,
   ++added_[p];
 }
 
-void CalibrationPasses::Finish(CalibrationPass pass) {
+void CalibrationPasses::Finish(CalibrationPass pass, int threads) {
   const auto p = static_cast<std::size_t>(pass);
   if (added_[p] != Runs(pass)) {
     throw std::invalid_argument("CalibrationPasses::Finish: " + std::to_string(added_[p]) +
@@ -437,27 +455,26 @@ void CalibrationPasses::Finish(CalibrationPass pass) {
   const CalibrationSettings& settings = calibration_.settings;
   Calibration& out = calibration_;
   if (pass == CalibrationPass::kModel) {
-    for (int r = 0; r < kResidualSourceCount; ++r) {
-      out.whitening[r] = detect::ResidualWhitening(moments_[r]);
-    }
     for (int s = 0; s < sim::kSurfaceCount; ++s) {
       out.noise_equivalent_angle_rad[s] = 2.0 * std::sqrt(jitter_sum_sq_[s] / jitter_count_);
     }
     // The run effects are fitted on the model runs' segment means; the corrected pass reads the
     // residuals the model pass kept and simulates the other seeds again (a run is deterministic
-    // from its seed).
-    for (int r = 0; r < kResidualSourceCount; ++r) {
-      if (!corrects_[r]) continue;
+    // from its seed). With thousands of runs the fit's Gram matrix and eigen decomposition take
+    // seconds, so the sources are fitted side by side.
+    ForEachSource(threads, [&](int r) {
+      out.whitening[r] = detect::ResidualWhitening(moments_[r]);
+      if (!corrects_[r]) return;
       out.run_effects[r] = detect::FitRunEffects(segment_means_[r], settings.segment_samples,
                                                  settings.run_effect_modes);
       segment_means_[r].clear();
-    }
-    posteriors_ = MakeRunEffectPosteriors(out);
+      posteriors_[r] = std::make_shared<const detect::RunEffectPosterior>(*out.run_effects[r]);
+    });
   } else if (pass == CalibrationPass::kCorrectedModel) {
-    for (int r = 0; r < kResidualSourceCount; ++r) {
+    ForEachSource(threads, [&](int r) {
       if (corrects_[r])
         out.corrected_whitening[r] = detect::ResidualWhitening(corrected_moments_[r]);
-    }
+    });
   } else {
     for (std::size_t j = 0; j < out.methods.size(); ++j) {
       out.methods[j].maxima = maxima_[j];
@@ -482,7 +499,7 @@ Calibration Calibrate(const sim::Scenario& scenario, const CalibrationSettings& 
     };
     passes.RunShare(pass, runs, share,
                     [&](std::size_t i, const CalibrationRunData& d) { passes.Add(pass, i, d); });
-    passes.Finish(pass);
+    passes.Finish(pass, options.threads);
   }
   return passes.calibration();
 }

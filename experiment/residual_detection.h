@@ -255,8 +255,10 @@ class CalibrationPasses {
   /// Adds run `index` of `pass` to the pass's fit. Throws std::invalid_argument unless the runs
   /// of a pass come in index order, each once, or when the data's sizes are not the pass's.
   void Add(CalibrationPass pass, std::size_t index, const CalibrationRunData& data);
-  /// Fits the pass from its runs. Throws std::invalid_argument unless every run was added.
-  void Finish(CalibrationPass pass);
+  /// Fits the pass from its runs, the residual sources on up to `threads` threads (each source's
+  /// fit is its own, so the fit does not depend on the thread count). Throws
+  /// std::invalid_argument unless every run was added.
+  void Finish(CalibrationPass pass, int threads = 1);
 
  private:
   Calibration calibration_;
