@@ -134,27 +134,26 @@ RunEffectCorrection::RunEffectCorrection(const RunEffectModel& model)
 RunEffectCorrection::RunEffectCorrection(std::shared_ptr<const RunEffectPosterior> posterior)
     : posterior_(std::move(posterior)) {
   if (!posterior_) throw std::invalid_argument("RunEffectCorrection: no posterior");
-  model_ = &posterior_->model();
   Reset();
 }
 
 void RunEffectCorrection::Reset() {
-  const int r = model_->modes();
+  const int r = model().modes();
   weighted_ = Eigen::VectorXd::Zero(r);
   estimate_ = Eigen::VectorXd::Zero(r);
-  segment_sum_ = Eigen::VectorXd::Zero(model_->channels);
+  segment_sum_ = Eigen::VectorXd::Zero(model().channels);
   segment_count_ = 0;
   samples_ = 0;
 }
 
 void RunEffectCorrection::CloseSegment() {
-  const long j = (samples_ - 1) / model_->segment_samples;
-  if (j >= model_->segments()) return;
-  const Eigen::Index m = model_->channels;
-  const auto phi = model_->directions.middleRows(j * m, m);
-  const Eigen::VectorXd inverse_d = model_->leftover.segment(j * m, m).cwiseInverse();
-  const Eigen::VectorXd y = ((segment_sum_ / segment_count_).transpose() - model_->mean.row(j))
-                                .cwiseQuotient(model_->scale.row(j))
+  const long j = (samples_ - 1) / model().segment_samples;
+  if (j >= model().segments()) return;
+  const Eigen::Index m = model().channels;
+  const auto phi = model().directions.middleRows(j * m, m);
+  const Eigen::VectorXd inverse_d = model().leftover.segment(j * m, m).cwiseInverse();
+  const Eigen::VectorXd y = ((segment_sum_ / segment_count_).transpose() - model().mean.row(j))
+                                .cwiseQuotient(model().scale.row(j))
                                 .transpose();
   weighted_.noalias() += phi.transpose() * inverse_d.cwiseProduct(y);
   estimate_ = posterior_->Information(static_cast<int>(j)).solve(weighted_);
@@ -163,14 +162,14 @@ void RunEffectCorrection::CloseSegment() {
 }
 
 void RunEffectCorrection::Correct(const Eigen::VectorXd& e, Eigen::VectorXd& corrected) {
-  const Eigen::Index m = model_->channels;
-  const long j = std::min<long>(samples_ / model_->segment_samples, model_->segments() - 1);
-  corrected = e - model_->scale.row(j).transpose().cwiseProduct(
-                      model_->directions.middleRows(j * m, m) * estimate_);
+  const Eigen::Index m = model().channels;
+  const long j = std::min<long>(samples_ / model().segment_samples, model().segments() - 1);
+  corrected = e - model().scale.row(j).transpose().cwiseProduct(
+                      model().directions.middleRows(j * m, m) * estimate_);
   segment_sum_ += e;
   ++segment_count_;
   ++samples_;
-  if (samples_ % model_->segment_samples == 0) CloseSegment();
+  if (samples_ % model().segment_samples == 0) CloseSegment();
 }
 
 }  // namespace subfdc::detect

@@ -105,10 +105,11 @@ class RunEffectCorrection {
  private:
   void CloseSegment();
 
+  const RunEffectModel& model() const { return posterior_->model(); }
+
   std::shared_ptr<const RunEffectPosterior> posterior_;
-  const RunEffectModel* model_ = nullptr;  ///< The posterior's.
-  Eigen::VectorXd weighted_;               ///< b.
-  Eigen::VectorXd estimate_;               ///< c_hat.
+  Eigen::VectorXd weighted_;  ///< b.
+  Eigen::VectorXd estimate_;  ///< c_hat.
   Eigen::VectorXd segment_sum_;
   int segment_count_ = 0;  ///< Samples of the open segment so far.
   long samples_ = 0;

@@ -221,8 +221,8 @@ Eigen::MatrixXd CorrectRunEffects(std::shared_ptr<const detect::RunEffectPosteri
   return out;
 }
 
-/// body(r) for each residual source on up to `threads` threads; the first source's exception,
-/// if any, is rethrown as it was thrown, as a loop over the sources would throw it.
+/// body(r) for each residual source on up to `threads` threads; the exception of the first
+/// source whose body threw, if any, is rethrown as it was thrown.
 void ForEachSource(int threads, const std::function<void(int)>& body) {
   std::array<std::exception_ptr, kResidualSourceCount> failed;
   ParallelFor(kResidualSourceCount, threads, nullptr, nullptr, [&](std::size_t r) {
@@ -339,12 +339,15 @@ void CalibrationPasses::RunShare(
     const std::size_t sources = (corrects_[0] ? 1 : 0) + (corrects_[1] ? 1 : 0);
     const std::size_t run_bytes =
         basis_.t_s.size() * settings.channels.size() * sizeof(double) * sources;
-    keep = run_bytes == 0 ? runs.size()
-                          : std::min(runs.size(), options.max_kept_residual_bytes / run_bytes);
+    const std::size_t room =
+        options.max_kept_residual_bytes - std::min(options.max_kept_residual_bytes, kept_bytes_);
+    keep = run_bytes == 0 ? runs.size() : std::min(runs.size(), room / run_bytes);
+    kept_bytes_ += keep * run_bytes;
   }
   // Whatever a corrected share did not read is no longer needed.
   if (pass == CalibrationPass::kThreshold) {
     for (auto& kept : kept_residuals_) kept = {};
+    kept_bytes_ = 0;
   }
   // Runs finish in any order; they are handed on in index order.
   std::vector<std::optional<CalibrationRunData>> waiting(runs.size());

@@ -190,10 +190,11 @@ struct CalibrationOptions {
   std::function<void(std::size_t, std::size_t)> on_progress;
   const std::atomic<bool>* cancel = nullptr;
   /// The model pass keeps the residuals of the sources whose run effects are removed, for as
-  /// many of its runs as fit in this many bytes (the first of each share; 1 MiB a run for the
-  /// paper's 1000 s and both sources), and the corrected pass reads them instead of simulating
-  /// those runs again; they are released as it reads them. 0 simulates every run twice. A run
-  /// is the same bits either way: it depends only on its seed.
+  /// many of its runs as fit in this many bytes (the first runs of a share, and in all the
+  /// shares one CalibrationPasses runs together; 1 MiB a run for the paper's 1000 s and both
+  /// sources), and the corrected pass reads them instead of simulating those runs again; they
+  /// are released as it reads them. 0 simulates every run twice. A run is the same bits either
+  /// way: it depends only on its seed.
   std::size_t max_kept_residual_bytes = std::size_t{1} << 30;
 };
 
@@ -270,6 +271,7 @@ class CalibrationPasses {
   std::array<std::vector<Eigen::MatrixXd>, kResidualSourceCount> segment_means_;
   /// Per model run: the residual of each source whose run effects are removed, when kept.
   std::vector<std::array<Eigen::MatrixXd, kResidualSourceCount>> kept_residuals_;
+  std::size_t kept_bytes_ = 0;      ///< Budgeted by the model shares so far.
   RunEffectPosteriors posteriors_;  ///< Of calibration_.run_effects, once they are fitted.
   std::array<double, sim::kSurfaceCount> jitter_sum_sq_{};
   double jitter_count_ = 0.0;

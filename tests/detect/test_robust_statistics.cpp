@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <sstream>
@@ -206,35 +207,67 @@ TEST(RunEffects, TheCorrectionRemovesMostOfAPersistentEffect) {
   EXPECT_LT(left, 0.25 * raw);
 }
 
-TEST(RunEffects, CorrectionsSharingOnePosteriorAreEachCorrectionAlone) {
+/// The correction as written before the posterior was shared: H_j accumulated and factored at
+/// every segment's close of every run. Kept as the reference the shared posterior must equal bit
+/// for bit.
+class CorrectionFactoringEachSegment {
+ public:
+  explicit CorrectionFactoringEachSegment(const RunEffectModel& model) : model_(model) {
+    information_ = model_.variances.cwiseInverse().asDiagonal();
+    weighted_ = estimate_ = Eigen::VectorXd::Zero(model_.modes());
+    segment_sum_ = Eigen::VectorXd::Zero(model_.channels);
+  }
+  void Correct(const Eigen::VectorXd& e, Eigen::VectorXd& corrected) {
+    const Eigen::Index m = model_.channels;
+    const long j = std::min<long>(samples_ / model_.segment_samples, model_.segments() - 1);
+    corrected = e - model_.scale.row(j).transpose().cwiseProduct(
+                        model_.directions.middleRows(j * m, m) * estimate_);
+    segment_sum_ += e;
+    ++segment_count_;
+    ++samples_;
+    if (samples_ % model_.segment_samples != 0) return;
+    const long s = (samples_ - 1) / model_.segment_samples;
+    if (s >= model_.segments()) return;
+    const auto phi = model_.directions.middleRows(s * m, m);
+    const Eigen::VectorXd inverse_d = model_.leftover.segment(s * m, m).cwiseInverse();
+    const Eigen::VectorXd y = ((segment_sum_ / segment_count_).transpose() - model_.mean.row(s))
+                                  .cwiseQuotient(model_.scale.row(s))
+                                  .transpose();
+    information_.noalias() += phi.transpose() * inverse_d.asDiagonal() * phi;
+    weighted_.noalias() += phi.transpose() * inverse_d.cwiseProduct(y);
+    estimate_ = information_.llt().solve(weighted_);
+    segment_sum_.setZero();
+    segment_count_ = 0;
+  }
+
+ private:
+  const RunEffectModel& model_;
+  Eigen::MatrixXd information_;
+  Eigen::VectorXd weighted_, estimate_, segment_sum_;
+  int segment_count_ = 0;
+  long samples_ = 0;
+};
+
+TEST(RunEffects, CorrectionsSharingOnePosteriorAreEachCorrectionFactoringItsOwn) {
   const EffectRuns data = LoadEffectRuns();
   const Eigen::Index n = data.n;
   const RunEffectModel model = FitRunEffects(data.model_means, data.segment, 2);
   const auto posterior = std::make_shared<const RunEffectPosterior>(model);
-  // The posterior's factors are the information matrices H_j of the model.
-  Eigen::MatrixXd h = model.variances.cwiseInverse().asDiagonal();
-  const Eigen::Index m = model.channels;
-  for (int j = 0; j < model.segments(); ++j) {
-    const Eigen::MatrixXd phi = model.directions.middleRows(j * m, m);
-    h += phi.transpose() * model.leftover.segment(j * m, m).cwiseInverse().asDiagonal() * phi;
-    const Eigen::MatrixXd l = posterior->Information(j).matrixL();
-    EXPECT_LT((l * l.transpose() - h).cwiseAbs().maxCoeff(), 1e-9 * h.cwiseAbs().maxCoeff());
-  }
-  // Two runs corrected at once through the posterior, then the first again after a Reset, each
-  // against a correction with a posterior of its own.
+  // Two runs corrected at once through the posterior, then again after a Reset, each against
+  // the correction that factors H_j itself at every segment.
   RunEffectCorrection first(posterior), second(posterior);
-  Eigen::VectorXd a, b, alone_a, alone_b;
+  Eigen::VectorXd a, b, reference_a, reference_b;
   for (int pass = 0; pass < 2; ++pass) {
-    RunEffectCorrection alone_first(model), alone_second(model);
+    CorrectionFactoringEachSegment reference_first(model), reference_second(model);
     for (Eigen::Index k = 0; k < n; ++k) {
       const Eigen::VectorXd e0 = data.stacked.row(k).transpose();
       const Eigen::VectorXd e1 = data.stacked.row(n + k).transpose();
       first.Correct(e0, a);
       second.Correct(e1, b);
-      alone_first.Correct(e0, alone_a);
-      alone_second.Correct(e1, alone_b);
-      ASSERT_TRUE((a.array() == alone_a.array()).all()) << "pass " << pass << " sample " << k;
-      ASSERT_TRUE((b.array() == alone_b.array()).all()) << "pass " << pass << " sample " << k;
+      reference_first.Correct(e0, reference_a);
+      reference_second.Correct(e1, reference_b);
+      ASSERT_TRUE((a.array() == reference_a.array()).all()) << "pass " << pass << " sample " << k;
+      ASSERT_TRUE((b.array() == reference_b.array()).all()) << "pass " << pass << " sample " << k;
     }
     EXPECT_TRUE((first.estimate().array() != 0.0).any());
     first.Reset();

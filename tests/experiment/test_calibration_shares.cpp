@@ -111,14 +111,19 @@ void ExpectSameCalibration(const Calibration& a, const Calibration& b) {
     ExpectSameWhitening(a.corrected_whitening[r], b.corrected_whitening[r]);
     ASSERT_EQ(a.run_effects[r].has_value(), b.run_effects[r].has_value());
     if (a.run_effects[r]) {
+      EXPECT_TRUE(Same(a.run_effects[r]->mean, b.run_effects[r]->mean));
+      EXPECT_TRUE(Same(a.run_effects[r]->scale, b.run_effects[r]->scale));
       EXPECT_TRUE(Same(a.run_effects[r]->directions, b.run_effects[r]->directions));
       EXPECT_TRUE(Same(a.run_effects[r]->variances, b.run_effects[r]->variances));
+      EXPECT_TRUE(Same(a.run_effects[r]->leftover, b.run_effects[r]->leftover));
     }
   }
   EXPECT_EQ(a.noise_equivalent_angle_rad, b.noise_equivalent_angle_rad);
   ASSERT_EQ(a.methods.size(), b.methods.size());
   for (std::size_t j = 0; j < a.methods.size(); ++j) {
     EXPECT_EQ(a.methods[j].maxima, b.methods[j].maxima) << a.methods[j].method.name;
+    EXPECT_EQ(a.methods[j].fit.location, b.methods[j].fit.location);
+    EXPECT_EQ(a.methods[j].fit.scale, b.methods[j].fit.scale);
     EXPECT_EQ(a.methods[j].threshold, b.methods[j].threshold);
   }
 }
@@ -129,28 +134,34 @@ TEST(CalibrationShares, ResidualsKeptForTheCorrectedPassGiveTheCalibrationOfRuns
   const std::size_t run_bytes = ShortScenario().SampleCount() * settings.channels.size() * 8 * 2;
   CalibrationOptions none;
   none.max_kept_residual_bytes = 0;
-  CalibrationOptions seven;  // Seven runs' worth and a little: the first seven of each share.
+  CalibrationOptions seven;  // Seven runs' worth and a little: the first seven runs kept.
   seven.max_kept_residual_bytes = 7 * run_bytes + run_bytes / 2;
   CalibrationOptions all;
   all.max_kept_residual_bytes = 100 * run_bytes;
 
-  // What is kept, run through the passes by hand in two shares of 10 runs each.
+  // What is kept, run through the passes by hand in three shares: 5 runs kept of the second
+  // (runs 6 to 10 of 6 to 12), after which the third (runs 13 to 19) finds room for 2 more.
   CalibrationPasses fit(ShortScenario(), settings);
-  const std::vector<std::size_t> first = Block(fit.Runs(CalibrationPass::kModel), 2, 0);
-  const std::vector<std::size_t> second = Block(fit.Runs(CalibrationPass::kModel), 2, 1);
+  const std::vector<std::size_t> first = Block(fit.Runs(CalibrationPass::kModel), 3, 0);
+  const std::vector<std::size_t> second = Block(fit.Runs(CalibrationPass::kModel), 3, 1);
+  const std::vector<std::size_t> third = Block(fit.Runs(CalibrationPass::kModel), 3, 2);
+  CalibrationOptions five;
+  five.max_kept_residual_bytes = 5 * run_bytes;
   auto add = [&](CalibrationPass pass) {
     return [&fit, pass](std::size_t i, const CalibrationRunData& d) { fit.Add(pass, i, d); };
   };
-  fit.RunShare(CalibrationPass::kModel, first, seven, add(CalibrationPass::kModel));
-  EXPECT_EQ(fit.KeptRuns(), 7u);
-  fit.RunShare(CalibrationPass::kModel, second, none, add(CalibrationPass::kModel));
+  fit.RunShare(CalibrationPass::kModel, first, none, add(CalibrationPass::kModel));
+  EXPECT_EQ(fit.KeptRuns(), 0u);
+  fit.RunShare(CalibrationPass::kModel, second, five, add(CalibrationPass::kModel));
+  EXPECT_EQ(fit.KeptRuns(), 5u);
+  fit.RunShare(CalibrationPass::kModel, third, seven, add(CalibrationPass::kModel));
   EXPECT_EQ(fit.KeptRuns(), 7u);
   fit.Finish(CalibrationPass::kModel);
-  fit.RunShare(CalibrationPass::kCorrectedModel, first, none,
-               add(CalibrationPass::kCorrectedModel));
+  for (const auto* share : {&first, &second, &third}) {
+    fit.RunShare(CalibrationPass::kCorrectedModel, *share, none,
+                 add(CalibrationPass::kCorrectedModel));
+  }
   EXPECT_EQ(fit.KeptRuns(), 0u);  // Read and released.
-  fit.RunShare(CalibrationPass::kCorrectedModel, second, none,
-               add(CalibrationPass::kCorrectedModel));
   fit.Finish(CalibrationPass::kCorrectedModel);
   fit.RunShare(CalibrationPass::kThreshold, Block(fit.Runs(CalibrationPass::kThreshold), 1, 0),
                none, add(CalibrationPass::kThreshold));
