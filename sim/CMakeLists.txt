@@ -11,8 +11,12 @@ configure_file(npsauv2_vehicle_text.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/npsauv2_v
 add_library(subfdc_sim STATIC ${SIM_SOURCES} ${CMAKE_CURRENT_BINARY_DIR}/npsauv2_vehicle_text.cpp)
 # The vehicle's right-hand side and the integrator step are the simulation's hot path; -O3 takes
 # 5-7 % off a sample. No fast-math, and the x86-64 target has no FMA to contract a * b + c into,
-# so every floating-point operation is as at -O2.
-target_compile_options(subfdc_sim PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
+# so every floating-point operation is as at -O2. The libraries are position-independent
+# (CMAKE_POSITION_INDEPENDENT_CODE) but only ever linked into executables, so no symbol of theirs
+# can be interposed: -fno-semantic-interposition lets GCC inline a public function into its
+# callers in the same file, as the flattened right-hand sides need.
+target_compile_options(subfdc_sim PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O3>
+                       -fno-semantic-interposition)
 target_include_directories(subfdc_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(subfdc_sim
   PUBLIC Eigen3::Eigen subfdc_rng subfdc_validation

@@ -27,13 +27,21 @@ void ConstantSpeedVehicle::set_speed_m_s(double speed_m_s) {
   speed_ = speed_m_s;
 }
 
+namespace {
+
+// Out of line, so that the right-hand side that inlines Surge does not carry the message's
+// string building.
+[[noreturn, gnu::noinline, gnu::cold]] void ThrowConstraintBroken(double cross_m2_s2) {
+  throw std::domain_error("constant-speed constraint broken: v^2 + w^2 = " +
+                          std::to_string(cross_m2_s2) + " m^2/s^2 reaches U^2");
+}
+
+}  // namespace
+
 double ConstantSpeedVehicle::Surge(const ConstantSpeedState& x) const {
   const double cross = x(kSway) * x(kSway) + x(kHeave) * x(kHeave);
   const double u_squared = speed_ * speed_ - cross;
-  if (!(u_squared > 0.0)) {
-    throw std::domain_error("constant-speed constraint broken: v^2 + w^2 = " +
-                            std::to_string(cross) + " m^2/s^2 reaches U^2");
-  }
+  if (!(u_squared > 0.0)) ThrowConstraintBroken(cross);
   return std::sqrt(u_squared);
 }
 
@@ -43,8 +51,11 @@ Vector6 ConstantSpeedVehicle::BodyVelocity(const ConstantSpeedState& x) const {
   return nu;
 }
 
-ConstantSpeedState ConstantSpeedVehicle::Derivative(const ConstantSpeedState& x,
-                                                    const ActuatorInput& input) const {
+// Flattened: the model's force terms, the kinematics and the trigonometry are inlined into this
+// one function (npsauv_model_inline.h), each with its operations in its order, so the bits are
+// those of the out-of-line calls.
+[[gnu::flatten]] ConstantSpeedState ConstantSpeedVehicle::Derivative(
+    const ConstantSpeedState& x, const ActuatorInput& input) const {
   const Vector6 nu = BodyVelocity(x);
   const Vector6 eta = x.segment<6>(kNorth);
   const double bow = x(kBowPlaneState);

@@ -2,9 +2,12 @@
 
 namespace subfdc::sim {
 
-FullSurgeState FullSurgeDerivative(const NpsAuvModel& model, const FullSurgeState& x,
-                                   const FullSurgeInput& ui, const FullSurgeActuators& actuators,
-                                   const BuoyancyErrorModel& buoyancy_error) {
+// Flattened as ConstantSpeedVehicle::Derivative is: one function, the same operations.
+[[gnu::flatten]] FullSurgeState FullSurgeDerivative(const NpsAuvModel& model,
+                                                    const FullSurgeState& x,
+                                                    const FullSurgeInput& ui,
+                                                    const FullSurgeActuators& actuators,
+                                                    const BuoyancyErrorModel& buoyancy_error) {
   const FullSurgeInput applied = x.tail<5>().cwiseMax(-actuators.limits).cwiseMin(actuators.limits);
   const SurfaceDeflections delta{applied(0), applied(1), applied(2), applied(3)};
   const double n_rad_s = applied(4) / 60.0 * 2.0 * kPi;

@@ -114,3 +114,6 @@ class NpsAuvModel {
 };
 
 }  // namespace subfdc::sim
+
+// The definitions of the force terms, the kinematics and EulerTrigonometry's constructor.
+#include "sim/npsauv_model_inline.h"
