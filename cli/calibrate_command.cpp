@@ -18,6 +18,7 @@ struct CalibrateOptions {
   experiment::RunRequest request = experiment::PaperRunRequest();
   experiment::CalibrationSettings calibration;
   std::string out;
+  std::size_t calibration_memory_bytes = experiment::CalibrationOptions{}.max_kept_residual_bytes;
   RunControl control;
   bool help = false;
 };
@@ -44,7 +45,8 @@ CalibrateOptions Parse(const std::vector<std::string>& args) {
       o.help = true;
     } else if (f == "--out") {
       o.out = r.Value();
-    } else if (ApplyCalibrationFlag(r, o.calibration)) {
+    } else if (ApplyCalibrationFlag(r, o.calibration) ||
+               ApplyCalibrationMemoryFlag(r, o.calibration_memory_bytes)) {
     } else if (ApplyRunControlFlag(r, o.control)) {
     } else if (!ApplyRequestFlag(r, o.request)) {
       r.Unknown();
@@ -73,6 +75,7 @@ int RunCalibrateCommand(const std::vector<std::string>& args, std::ostream& out,
   {
     ProgressLine progress(err, "calibration runs", !o.control.quiet);
     auto options = ReportingTo<experiment::CalibrationOptions>(progress, o.control.threads);
+    options.max_kept_residual_bytes = o.calibration_memory_bytes;
     if (!execution) {
       calibration = experiment::Calibrate(request.scenario, request.settings, options);
     } else if (auto mine =

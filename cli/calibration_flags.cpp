@@ -23,6 +23,14 @@ bool ApplyCalibrationFlag(flags::FlagReader& r, experiment::CalibrationSettings&
   return true;
 }
 
+bool ApplyCalibrationMemoryFlag(flags::FlagReader& r, std::size_t& bytes) {
+  const std::string& f = r.flag();
+  if (f != "--calibration-memory-bytes") return false;
+  // The server's bound on its option of the same name.
+  bytes = flags::ParseInRange<std::uint64_t>(f, r.Value(), 0, std::uint64_t{1} << 40);
+  return true;
+}
+
 std::string CalibrationFlagsUsage(const experiment::CalibrationSettings& defaults) {
   return "  --calibration-seed N     first calibration seed (default " +
          std::to_string(defaults.first_seed) +
@@ -34,7 +42,13 @@ std::string CalibrationFlagsUsage(const experiment::CalibrationSettings& default
          std::to_string(defaults.threshold_runs) +
          ")\n"
          "  --false-alarm P          target false-alarm probability per run (default " +
-         experiment::FormatNumber(defaults.false_alarm_per_run) + ")\n";
+         experiment::FormatNumber(defaults.false_alarm_per_run) +
+         ")\n"
+         "  --calibration-memory-bytes N\n"
+         "                           memory for the model runs' residuals, which the second pass\n"
+         "                           reads instead of simulating those runs again (1 MiB a run of\n"
+         "                           1000 s; 0: none; the result is the same; default " +
+         std::to_string(experiment::CalibrationOptions{}.max_kept_residual_bytes) + ")\n";
 }
 
 bool ApplyEvaluationFlag(flags::FlagReader& r, experiment::EvaluationSettings& settings) {

@@ -15,7 +15,13 @@ namespace subfdc::cli {
 /// value.
 bool ApplyCalibrationFlag(flags::FlagReader& reader, experiment::CalibrationSettings& settings);
 
-/// Help text for those flags, each default printed from `defaults`.
+/// If the reader's current flag is --calibration-memory-bytes, applies it to `bytes` (for
+/// experiment::CalibrationOptions::max_kept_residual_bytes) and returns true. Not a setting: it
+/// changes how much a calibration simulates twice, never its result.
+bool ApplyCalibrationMemoryFlag(flags::FlagReader& reader, std::size_t& bytes);
+
+/// Help text for the calibration flags and --calibration-memory-bytes, each default printed from
+/// `defaults` and experiment::CalibrationOptions{}.
 std::string CalibrationFlagsUsage(
     const experiment::CalibrationSettings& defaults = experiment::CalibrationSettings{});
 

@@ -24,6 +24,7 @@ struct EvaluateOptions {
   experiment::EvaluationSettings evaluation;
   std::string report;
   std::string calibration_file;  ///< --calibration: reuse a stored calibration.
+  std::size_t calibration_memory_bytes = experiment::CalibrationOptions{}.max_kept_residual_bytes;
   RunControl control;
   bool help = false;
 };
@@ -56,7 +57,8 @@ EvaluateOptions Parse(const std::vector<std::string>& args) {
       o.help = true;
     } else if (f == "--calibration") {
       o.calibration_file = r.Value();
-    } else if (ApplyCalibrationFlag(r, o.calibration)) {
+    } else if (ApplyCalibrationFlag(r, o.calibration) ||
+               ApplyCalibrationMemoryFlag(r, o.calibration_memory_bytes)) {
     } else if (ApplyEvaluationFlag(r, o.evaluation)) {
     } else if (f == "--report") {
       o.report = r.Value();
@@ -86,6 +88,7 @@ int RunEvaluateCommand(const std::vector<std::string>& args, std::ostream& out, 
   {
     ProgressLine progress(err, "calibration runs", !o.control.quiet);
     auto options = ReportingTo<experiment::CalibrationOptions>(progress, o.control.threads);
+    options.max_kept_residual_bytes = o.calibration_memory_bytes;
     if (!o.calibration_file.empty()) {
       calibration = ReadCalibrationFile(o.calibration_file);
     } else if (!execution) {

@@ -26,6 +26,7 @@ struct ReportOptions {
   std::string figures_dir = "docs/figures";
   experiment::CalibrationSettings calibration;
   experiment::EvaluationSettings evaluation;
+  std::size_t calibration_memory_bytes = experiment::CalibrationOptions{}.max_kept_residual_bytes;
   RunControl control;
   bool help = false;
   ReportOptions() {
@@ -59,8 +60,9 @@ ReportOptions Parse(const std::vector<std::string>& args) {
       o.out = r.Value();
     } else if (f == "--figures-dir") {
       o.figures_dir = r.Value();
-    } else if (ApplyCalibrationFlag(r, o.calibration) || ApplyEvaluationFlag(r, o.evaluation) ||
-               ApplyRunControlFlag(r, o.control)) {
+    } else if (ApplyCalibrationFlag(r, o.calibration) ||
+               ApplyCalibrationMemoryFlag(r, o.calibration_memory_bytes) ||
+               ApplyEvaluationFlag(r, o.evaluation) || ApplyRunControlFlag(r, o.control)) {
     } else {
       r.Unknown();
     }
@@ -116,6 +118,7 @@ int RunRobustReportCommand(const std::vector<std::string>& args, std::ostream& o
     {
       ProgressLine progress(err, c.title + ": calibration runs", !o.control.quiet);
       auto options = ReportingTo<experiment::CalibrationOptions>(progress, o.control.threads);
+      options.max_kept_residual_bytes = o.calibration_memory_bytes;
       result.calibration = experiment::Calibrate(c.scenario, settings, options);
     }
     {

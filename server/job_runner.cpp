@@ -153,12 +153,13 @@ void RunCancellable(Job& job, const WallClockLimit& limit, JobStore& store, Metr
 
 }  // namespace
 
-void ExecuteCalibration(CalibrationJob& job, int threads, double max_wall_s, JobStore& store,
-                        Metrics& metrics) {
+void ExecuteCalibration(CalibrationJob& job, int threads, double max_wall_s,
+                        std::size_t max_kept_residual_bytes, JobStore& store, Metrics& metrics) {
   if (!store.TransitionFrom(job, JobState::kQueued, JobState::kRunning)) return;
   WallClockLimit limit{std::chrono::steady_clock::now(), max_wall_s};
-  const auto options =
+  auto options =
       ParallelOptions<experiment::CalibrationOptions>(job, job.runs_done, limit, threads);
+  options.max_kept_residual_bytes = max_kept_residual_bytes;
   RunCancellable(job, limit, store, metrics, [&] {
     auto calibration = std::make_shared<const experiment::Calibration>(
         experiment::Calibrate(job.request.scenario, job.request.settings, options));

@@ -18,9 +18,10 @@ void ExecuteRun(RunJob& job, double max_wall_s, experiment::BasisCache& basis_ca
 void ExecuteCampaign(CampaignJob& job, int threads, double max_wall_s,
                      std::size_t max_basis_record_bytes, JobStore& store, Metrics& metrics);
 
-/// Runs a queued calibration (experiment::Calibrate) on `threads` threads (the same rules).
-void ExecuteCalibration(CalibrationJob& job, int threads, double max_wall_s, JobStore& store,
-                        Metrics& metrics);
+/// Runs a queued calibration (experiment::Calibrate) on `threads` threads (the same rules),
+/// keeping at most `max_kept_residual_bytes` of its model runs' residuals for its second pass.
+void ExecuteCalibration(CalibrationJob& job, int threads, double max_wall_s,
+                        std::size_t max_kept_residual_bytes, JobStore& store, Metrics& metrics);
 
 /// Runs a queued evaluation (experiment::Evaluate) on `threads` threads (the same rules).
 void ExecuteEvaluation(EvaluationJob& job, int threads, double max_wall_s, JobStore& store,

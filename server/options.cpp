@@ -54,6 +54,10 @@ const Table& Options() {
                    "most runs in one campaign")
           .Integer("max-calibration-runs", &ServerOptions::max_calibration_runs, 20, 100000,
                    "most runs in one calibration or evaluation")
+          .Integer("calibration-memory-bytes", &ServerOptions::calibration_memory_bytes, 0,
+                   1LL << 40,
+                   "memory of one calibration's model-run residuals, read back instead of "
+                   "simulating those runs again; 0 = none")
           .Integer("max-queued-jobs", &ServerOptions::max_queued_jobs, 0, 100000,
                    "jobs waiting for a worker; more gets 429")
           .Integer("max-retained-jobs", &ServerOptions::max_retained_jobs, 1, 1000000,

@@ -27,6 +27,10 @@ struct ServerOptions {
   /// Simulated runs of one calibration (model + threshold runs) or one evaluation (seeds +
   /// fault seeds x kinds); the full evaluation (1,000 + 3 x 1,000) is 4,000.
   std::size_t max_calibration_runs = 10000;
+  /// Memory one calibration keeps of its model runs' residuals, so that its corrected pass reads
+  /// them instead of simulating those runs again (experiment::CalibrationOptions); 1 MiB a run
+  /// of 1000 s. 0: every run is simulated twice. The result is the same bits either way.
+  std::size_t calibration_memory_bytes = std::size_t{1} << 30;
   std::size_t max_queued_jobs = 16;
   std::size_t max_retained_jobs = 64;            ///< Finished jobs kept; the oldest go first.
   std::size_t max_retained_bytes = 1024u << 20;  ///< Estimated memory of the finished jobs kept.

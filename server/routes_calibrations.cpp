@@ -77,7 +77,11 @@ void CreateCalibration(const httplib::Request& req, httplib::Response& res, App&
   SubmitManyRunJob(
       app, req, res, "/v1/calibrations",
       [&] { return app.store.AddCalibration(std::move(request), body->dump()); },
-      ExecuteCalibration);
+      [&app](CalibrationJob& job, int threads, double max_wall_s, JobStore& store,
+             Metrics& metrics) {
+        ExecuteCalibration(job, threads, max_wall_s, app.options.calibration_memory_bytes, store,
+                           metrics);
+      });
 }
 
 void CreateEvaluation(const httplib::Request& req, httplib::Response& res, App& app) {

@@ -227,6 +227,12 @@ class CalibrateAndEvaluate(unittest.TestCase):
         self.assertEqual(stored["scenario_hash"], summary["scenario_hash"])
         self.assertEqual([m["threshold"] for m in stored["methods"]],
                          [m["threshold"] for m in summary["methods"]])
+        # Without memory for the model runs' residuals every run is simulated twice: the same model.
+        twice = os.path.join(folder, "twice.json")
+        run("calibrate", *flags, "--model-runs", "20", "--threshold-runs", "10", "--false-alarm",
+            "0.01", "--calibration-memory-bytes", "0", "--out", twice)
+        with open(twice) as f:
+            self.assertEqual(json.load(f), stored)
         evaluate = ("evaluate", "--quiet", "--threads", "2", "--first-seed", "5001", "--seeds", "2",
                     "--fault-seeds", "1")
         reused = run(*evaluate, "--calibration", model).stdout
@@ -291,6 +297,10 @@ class BadInput(unittest.TestCase):
             (("plot", "trajectory"), "--out"),
             (("calibrate",), "--out"),
             (("calibrate", "--model-runs", "3", "--out", "/tmp/x.json"), "/calibration/model_runs"),
+            (("calibrate", "--calibration-memory-bytes", "1099511627777", "--out", "/tmp/x.json"),
+             "--calibration-memory-bytes", "must lie in [0, 1099511627776]"),
+            (("calibrate", "--calibration-memory-bytes", "-1", "--out", "/tmp/x.json"),
+             "--calibration-memory-bytes", "not a valid integer"),
             (("frobnicate",), "unknown command"),
         ]
         for args, *fragments in cases:

@@ -98,7 +98,7 @@ TEST(Options, HelpPrintsEachDefaultOfServerOptions) {
     shown.push_back(option);
   }
   // Every option with a value but those whose default is "unset" (token, origins, data folder).
-  EXPECT_EQ(shown.size(), 29u);
+  EXPECT_EQ(shown.size(), 30u);
   EXPECT_NE(std::find(shown.begin(), shown.end(), "--port"), shown.end());
   EXPECT_NE(std::find(shown.begin(), shown.end(), "--max-retained-age-s"), shown.end());
   EXPECT_NE(Usage().find("--port N"), std::string::npos);
