@@ -199,7 +199,10 @@ async function walk(t, browser, S) {
   await setField(page, '/scenario/faults/0/kind', 'rudder_jam');
   await page.click('#run-submit');
   await page.waitForFunction((first) => document.querySelector('#chart').dataset.run !== first && document.querySelector('#decision').dataset.state !== undefined, { timeout: 30000 }, runId);
-  await page.click('#runs-refresh');
+  // Clicked from within the page: on a loaded CI machine Firefox's clickable-point lookup once
+  // failed for this button ("Node is either not clickable or not an Element") while the new
+  // run's figures above it may still have been loading and moving it.
+  await page.evaluate(() => document.querySelector('#runs-refresh').click());
   await page.waitForFunction(() => document.querySelectorAll('#runs-table tbody input[type=checkbox]').length === 2);
   // In one task: the list may be redrawn between two clicks.
   await page.evaluate(() => {
