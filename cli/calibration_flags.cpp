@@ -26,8 +26,8 @@ bool ApplyCalibrationFlag(flags::FlagReader& r, experiment::CalibrationSettings&
 bool ApplyCalibrationMemoryFlag(flags::FlagReader& r, std::size_t& bytes) {
   const std::string& f = r.flag();
   if (f != "--calibration-memory-bytes") return false;
-  // The server's bound on its option of the same name.
-  bytes = flags::ParseInRange<std::uint64_t>(f, r.Value(), 0, std::uint64_t{1} << 40);
+  // The bound and the parse of the server's option of the same name (flags::OptionTable).
+  bytes = static_cast<std::size_t>(flags::ParseInRange<long long>(f, r.Value(), 0, 1LL << 40));
   return true;
 }
 

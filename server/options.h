@@ -29,7 +29,8 @@ struct ServerOptions {
   std::size_t max_calibration_runs = 10000;
   /// Memory one calibration keeps of its model runs' residuals, so that its corrected pass reads
   /// them instead of simulating those runs again (experiment::CalibrationOptions); 1 MiB a run
-  /// of 1000 s. 0: every run is simulated twice. The result is the same bits either way.
+  /// of 1000 s. 0: the model runs are simulated again for the second pass. The result is the
+  /// same bits either way. Equal to experiment::CalibrationOptions' default (a test holds it).
   std::size_t calibration_memory_bytes = std::size_t{1} << 30;
   std::size_t max_queued_jobs = 16;
   std::size_t max_retained_jobs = 64;            ///< Finished jobs kept; the oldest go first.

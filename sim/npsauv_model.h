@@ -99,6 +99,10 @@ class NpsAuvModel {
   static double DepthRate(const EulerTrigonometry& angles, const Vector6& nu);
 
  private:
+  // Keeps the cross-flow direction finite in still water (npsauv.m).
+  static constexpr double kCrossFlowOffset = 1e-6;
+  static double Sign(double x) { return (x > 0.0) - (x < 0.0); }
+
   VehicleDefinition vehicle_;
   double rho_;
   double gravity_;

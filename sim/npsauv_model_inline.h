@@ -4,22 +4,15 @@
 // side, which calls every one of them, compiles into one function: out of line, each term was a
 // call that returned its six forces through memory, 10-15 % of a right-hand side
 // (docs/performance.md#one-function-for-the-right-hand-side-2026-12-21). Inlining keeps every
-// operation and its order (no fast-math), so the bits are those of the calls.
+// operation and its order (no fast-math, and no FMA to contract into on the x86-64 target:
+// sim/CMakeLists.txt), so the bits are those of the calls. It includes sim/npsauv_model.h itself
+// only so that it reads alone.
 
 #include <cmath>
 
+#include "sim/npsauv_model.h"
+
 namespace subfdc::sim {
-
-namespace npsauv_detail {
-
-inline double Sign(double x) {
-  return (x > 0.0) - (x < 0.0);
-}
-
-// Keeps the cross-flow direction finite in still water (npsauv.m).
-inline constexpr double kCrossFlowOffset = 1e-6;
-
-}  // namespace npsauv_detail
 
 inline EulerTrigonometry::EulerTrigonometry(double roll_rad, double pitch_rad, double yaw_rad)
     : cos_roll(std::cos(roll_rad)),
@@ -99,8 +92,7 @@ inline PropellerState NpsAuvModel::Propeller(double u, double n_rad_s) const {
   const double ct_design = b.prop_thrust_coefficient * L * L / 2.0;
   PropellerState state;
   state.surge_coefficient = b.cd0 * (std::abs(eta) * eta - 1.0);
-  state.epsilon = -1.0 + npsauv_detail::Sign(n_rad_s) / npsauv_detail::Sign(u + kSpeedOffset) *
-                             (std::sqrt(ct + 1.0) - 1.0) /
+  state.epsilon = -1.0 + Sign(n_rad_s) / Sign(u + kSpeedOffset) * (std::sqrt(ct + 1.0) - 1.0) /
                              (std::sqrt(ct_design + 1.0) - 1.0 + kSpeedOffset);
   return state;
 }
@@ -153,8 +145,7 @@ inline Vector6 NpsAuvModel::CrossFlowDrag(const Vector6& nu) const {
     const Eigen::Array2d x = Eigen::Map<const Eigen::Array2d>(&stations_m_[i]);
     const Eigen::Array2d v_local = v + x * r;
     const Eigen::Array2d w_local = w - x * q;
-    const Eigen::Array2d flow =
-        (v_local * v_local + w_local * w_local).sqrt() + npsauv_detail::kCrossFlowOffset;
+    const Eigen::Array2d flow = (v_local * v_local + w_local * w_local).sqrt() + kCrossFlowOffset;
     const Eigen::Array2d drag = c_y * v_local * v_local + c_z * w_local * w_local;
     const Eigen::Array2d drag_per_flow = drag / flow;
     const Eigen::Array2d w_pitch = w + x * q;
@@ -165,8 +156,7 @@ inline Vector6 NpsAuvModel::CrossFlowDrag(const Vector6& nu) const {
     const double x = stations_m_[i];
     const double v_local = v + x * r;
     const double w_local = w - x * q;
-    const double flow =
-        std::sqrt(v_local * v_local + w_local * w_local) + npsauv_detail::kCrossFlowOffset;
+    const double flow = std::sqrt(v_local * v_local + w_local * w_local) + kCrossFlowOffset;
     const double drag = c_y * v_local * v_local + c_z * w_local * w_local;
     add_station(drag / flow, v_local, w_local, x, w + x * q);
   }

@@ -227,7 +227,8 @@ class CalibrateAndEvaluate(unittest.TestCase):
         self.assertEqual(stored["scenario_hash"], summary["scenario_hash"])
         self.assertEqual([m["threshold"] for m in stored["methods"]],
                          [m["threshold"] for m in summary["methods"]])
-        # Without memory for the model runs' residuals every run is simulated twice: the same model.
+        # Without memory for the model runs' residuals, the model runs are simulated again for the
+        # second pass (two default methods remove run effects): the same model.
         twice = os.path.join(folder, "twice.json")
         run("calibrate", *flags, "--model-runs", "20", "--threshold-runs", "10", "--false-alarm",
             "0.01", "--calibration-memory-bytes", "0", "--out", twice)
@@ -238,7 +239,7 @@ class CalibrateAndEvaluate(unittest.TestCase):
         reused = run(*evaluate, "--calibration", model).stdout
         # The same calibration made again in the same command gives the same tables.
         fresh = run(*evaluate, *flags, "--model-runs", "20", "--threshold-runs", "10",
-                    "--false-alarm", "0.01").stdout
+                    "--false-alarm", "0.01", "--calibration-memory-bytes", "0").stdout
         self.assertEqual(reused.split("\ncalibration ")[0], fresh.split("\ncalibration ")[0])
         broken = os.path.join(folder, "broken.json")
         with open(broken, "w") as f:
@@ -300,7 +301,7 @@ class BadInput(unittest.TestCase):
             (("calibrate", "--calibration-memory-bytes", "1099511627777", "--out", "/tmp/x.json"),
              "--calibration-memory-bytes", "must lie in [0, 1099511627776]"),
             (("calibrate", "--calibration-memory-bytes", "-1", "--out", "/tmp/x.json"),
-             "--calibration-memory-bytes", "not a valid integer"),
+             "--calibration-memory-bytes", "must lie in [0, 1099511627776]"),
             (("frobnicate",), "unknown command"),
         ]
         for args, *fragments in cases:

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "experiment/residual_detection.h"
 #include "server/jobs.h"
 #include "server/options.h"
 #include "server/worker_pool.h"
@@ -103,6 +104,15 @@ TEST(Options, HelpPrintsEachDefaultOfServerOptions) {
   EXPECT_NE(std::find(shown.begin(), shown.end(), "--max-retained-age-s"), shown.end());
   EXPECT_NE(Usage().find("--port N"), std::string::npos);
   EXPECT_NE(Usage().find("TCP port, in [1, 65535] (default 8080)"), std::string::npos);
+}
+
+TEST(Options, CalibrationMemoryDefaultsToTheLibrarysBudget) {
+  EXPECT_EQ(ServerOptions{}.calibration_memory_bytes,
+            experiment::CalibrationOptions{}.max_kept_residual_bytes);
+  EXPECT_EQ(ParseOptions({"--calibration-memory-bytes", "0"}).calibration_memory_bytes, 0u);
+  EXPECT_NE(OptionsMessage({"--calibration-memory-bytes", "1099511627777"})
+                .find("must lie in [0, 1099511627776]"),
+            std::string::npos);
 }
 
 TEST(WorkerPool, RefusesBeyondItsQueueAndDropsQueuedTasksOnShutdown) {
