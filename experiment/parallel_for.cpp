@@ -9,14 +9,30 @@
 
 namespace subfdc::experiment {
 
+namespace {
+
+[[noreturn]] void RethrowNamingTheItem(std::size_t item, const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("item " + std::to_string(item) + ": " + e.what());
+  } catch (...) {
+    throw std::runtime_error("item " + std::to_string(item) +
+                             ": an exception not derived from std::exception");
+  }
+}
+
+}  // namespace
+
 void ParallelFor(std::size_t n, int threads, const std::atomic<bool>* cancel,
                  const std::function<void(std::size_t)>& on_done,
-                 const std::function<void(std::size_t)>& body) {
+                 const std::function<void(std::size_t)>& body, ItemFailure failure) {
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::mutex mutex;
   std::size_t done = 0;
-  std::string error;
+  std::size_t failed_item = n;
+  std::exception_ptr error;
   auto cancelled = [&] { return cancel && cancel->load(std::memory_order_relaxed); };
   auto work = [&] {
     for (;;) {
@@ -25,14 +41,18 @@ void ParallelFor(std::size_t n, int threads, const std::atomic<bool>* cancel,
       if (i >= n) return;
       try {
         body(i);
-      } catch (const std::exception& e) {
         const std::lock_guard lock(mutex);
-        if (!failed.exchange(true)) error = "item " + std::to_string(i) + ": " + e.what();
+        ++done;
+        if (on_done) on_done(done);
+      } catch (...) {
+        const std::lock_guard lock(mutex);
+        failed.store(true);
+        if (i < failed_item) {
+          failed_item = i;
+          error = std::current_exception();
+        }
         return;
       }
-      const std::lock_guard lock(mutex);
-      ++done;
-      if (on_done) on_done(done);
     }
   };
   const auto count = static_cast<std::size_t>(std::max(1, threads));
@@ -42,7 +62,10 @@ void ParallelFor(std::size_t n, int threads, const std::atomic<bool>* cancel,
   }
   work();
   for (auto& thread : pool) thread.join();
-  if (failed.load()) throw std::runtime_error(error);
+  if (error) {
+    if (failure == ItemFailure::kRethrowAsThrown) std::rethrow_exception(error);
+    RethrowNamingTheItem(failed_item, error);
+  }
   if (done < n && cancelled()) throw Cancelled();
 }
 

@@ -16,12 +16,26 @@ class Cancelled : public std::runtime_error {
   Cancelled() : std::runtime_error("cancelled") {}
 };
 
+/// How ParallelFor passes on a body's exception.
+enum class ItemFailure {
+  /// As std::runtime_error("item i: " + what()): for loops over many runs, where the index is
+  /// what tells the caller which run failed.
+  kNameTheItem,
+  /// The exception itself, type and message as thrown: for a few parts of one computation, whose
+  /// caller catches what the part throws.
+  kRethrowAsThrown,
+};
+
 /// Runs body(i) for i = 0 .. n-1 on max(1, threads) threads. `on_done(count)` (optional) is
-/// called after each item, serialized. The first exception a body throws stops further items and
-/// is rethrown (as std::runtime_error naming the item) once every thread has stopped; Cancelled
-/// is thrown when `cancel` became true first.
+/// called after each item, serialized; its exception counts as the item's. The first exception a
+/// body throws stops the taking of
+/// further items; once every thread has stopped, the exception of the lowest failed index is
+/// passed on as `failure` says. That is the lowest failing index of all n, whatever the thread
+/// count and timing, since items are taken in index order and every item taken runs to its end.
+/// Cancelled is thrown when `cancel` became true first.
 void ParallelFor(std::size_t n, int threads, const std::atomic<bool>* cancel,
                  const std::function<void(std::size_t)>& on_done,
-                 const std::function<void(std::size_t)>& body);
+                 const std::function<void(std::size_t)>& body,
+                 ItemFailure failure = ItemFailure::kNameTheItem);
 
 }  // namespace subfdc::experiment

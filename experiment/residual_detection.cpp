@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -221,20 +220,17 @@ Eigen::MatrixXd CorrectRunEffects(std::shared_ptr<const detect::RunEffectPosteri
   return out;
 }
 
-/// body(r) for each residual source on up to `threads` threads; the exception of the first
-/// source whose body threw, if any, is rethrown as it was thrown.
-void ForEachSource(int threads, const std::function<void(int)>& body) {
-  std::array<std::exception_ptr, kResidualSourceCount> failed;
-  ParallelFor(kResidualSourceCount, threads, nullptr, nullptr, [&](std::size_t r) {
-    try {
-      body(static_cast<int>(r));
-    } catch (...) {
-      failed[r] = std::current_exception();
-    }
-  });
-  for (const auto& f : failed) {
-    if (f) std::rethrow_exception(f);
-  }
+/// body(r) for each residual source on up to `threads` threads; the exception of the lowest
+/// source whose body threw passes on as thrown.
+void ForEachSource(int threads, const std::function<void(std::size_t)>& body) {
+  ParallelFor(kResidualSourceCount, threads, nullptr, nullptr, body, ItemFailure::kRethrowAsThrown);
+}
+
+/// The posterior of one source's run-effect model, null when the source has none.
+std::shared_ptr<const detect::RunEffectPosterior> MakeRunEffectPosterior(
+    const std::optional<detect::RunEffectModel>& model) {
+  if (!model) return nullptr;
+  return std::make_shared<const detect::RunEffectPosterior>(*model);
 }
 
 bool IsKept(const std::array<Eigen::MatrixXd, kResidualSourceCount>& residuals) {
@@ -339,15 +335,15 @@ void CalibrationPasses::RunShare(
     const std::size_t sources = (corrects_[0] ? 1 : 0) + (corrects_[1] ? 1 : 0);
     const std::size_t run_bytes =
         basis_.t_s.size() * settings.channels.size() * sizeof(double) * sources;
+    // Every kept run holds run_bytes: the residual of each corrected source.
+    const std::size_t kept_bytes = KeptRuns() * run_bytes;
     const std::size_t room =
-        options.max_kept_residual_bytes - std::min(options.max_kept_residual_bytes, kept_bytes_);
+        options.max_kept_residual_bytes - std::min(options.max_kept_residual_bytes, kept_bytes);
     keep = run_bytes == 0 ? runs.size() : std::min(runs.size(), room / run_bytes);
-    kept_bytes_ += keep * run_bytes;
   }
   // Whatever a corrected share did not read is no longer needed.
   if (pass == CalibrationPass::kThreshold) {
     for (auto& kept : kept_residuals_) kept = {};
-    kept_bytes_ = 0;
   }
   // Runs finish in any order; they are handed on in index order.
   std::vector<std::optional<CalibrationRunData>> waiting(runs.size());
@@ -465,16 +461,16 @@ void CalibrationPasses::Finish(CalibrationPass pass, int threads) {
     // residuals the model pass kept and simulates the other seeds again (a run is deterministic
     // from its seed). With thousands of runs the fit's Gram matrix and eigen decomposition take
     // seconds, so the sources are fitted side by side.
-    ForEachSource(threads, [&](int r) {
+    ForEachSource(threads, [&](std::size_t r) {
       out.whitening[r] = detect::ResidualWhitening(moments_[r]);
       if (!corrects_[r]) return;
       out.run_effects[r] = detect::FitRunEffects(segment_means_[r], settings.segment_samples,
                                                  settings.run_effect_modes);
       segment_means_[r].clear();
-      posteriors_[r] = std::make_shared<const detect::RunEffectPosterior>(*out.run_effects[r]);
+      posteriors_[r] = MakeRunEffectPosterior(out.run_effects[r]);
     });
   } else if (pass == CalibrationPass::kCorrectedModel) {
-    ForEachSource(threads, [&](int r) {
+    ForEachSource(threads, [&](std::size_t r) {
       if (corrects_[r])
         out.corrected_whitening[r] = detect::ResidualWhitening(corrected_moments_[r]);
     });
@@ -510,9 +506,7 @@ Calibration Calibrate(const sim::Scenario& scenario, const CalibrationSettings& 
 RunEffectPosteriors MakeRunEffectPosteriors(const Calibration& calibration) {
   RunEffectPosteriors out;
   for (int r = 0; r < kResidualSourceCount; ++r) {
-    if (calibration.run_effects[r]) {
-      out[r] = std::make_shared<const detect::RunEffectPosterior>(*calibration.run_effects[r]);
-    }
+    out[r] = MakeRunEffectPosterior(calibration.run_effects[r]);
   }
   return out;
 }

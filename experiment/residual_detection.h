@@ -271,7 +271,6 @@ class CalibrationPasses {
   std::array<std::vector<Eigen::MatrixXd>, kResidualSourceCount> segment_means_;
   /// Per model run: the residual of each source whose run effects are removed, when kept.
   std::vector<std::array<Eigen::MatrixXd, kResidualSourceCount>> kept_residuals_;
-  std::size_t kept_bytes_ = 0;      ///< Budgeted by the model shares so far.
   RunEffectPosteriors posteriors_;  ///< Of calibration_.run_effects, once they are fitted.
   std::array<double, sim::kSurfaceCount> jitter_sum_sq_{};
   double jitter_count_ = 0.0;
