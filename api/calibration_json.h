@@ -94,9 +94,10 @@ nlohmann::json EvaluationRunsToJson(const experiment::Evaluation& evaluation);
 std::string EvaluationRunsToCsv(const experiment::Evaluation& evaluation);
 const std::vector<std::string>& EvaluationRunColumns();
 
-/// Per method of a JudgeRun: {method, alarm_time_s, detection_time_s, detected_class, outcome,
-/// jam_time_s, jam_angle_deg, decided_by_margin, log_likelihood_margins: {<class>: l_best - l}}
-/// (estimates null without a diagnosis); `names` are the calibration's methods then "paper".
+/// Per method of a CalibrationJudge::JudgeRun: {method, alarm_time_s, detection_time_s,
+/// detected_class, outcome, jam_time_s, jam_angle_deg, decided_by_margin, log_likelihood_margins:
+/// {<class>: l_best - l}} (estimates null without a diagnosis); `names` are the calibration's
+/// methods then "paper".
 nlohmann::json VerdictsToJson(const std::vector<std::string>& names,
                               const std::vector<experiment::MethodVerdict>& verdicts);
 

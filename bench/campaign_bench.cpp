@@ -1,6 +1,7 @@
 // Cost of the paper's experiment piece by piece (docs/performance.md): the vehicle's
 // right-hand side, one 0.125 s sample of the vehicle under each integrator, one full 1000 s run
-// with both vehicles and detection, and fault-time sweeps by the naive and the branching path.
+// with both vehicles and detection, fault-time sweeps by the naive and the branching path, and a
+// run judged by a calibration's residual methods.
 //   build/bin/campaign_bench --benchmark_filter=. --benchmark_repetitions=5
 // The whole B.1 + B.2 figure with speed-up ratios is bench/sweeps_bench.cpp (subfdc-bench-sweeps).
 
@@ -8,6 +9,7 @@
 
 #include "experiment/branching_sweep.h"
 #include "experiment/campaign.h"
+#include "experiment/robust_evaluation.h"
 #include "sim/twin_simulation.h"
 #include "sim/vehicle_definition.h"
 
@@ -198,6 +200,39 @@ void BM_ShortRun(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(experiment::RunExperiment(request, options));
 }
 BENCHMARK(BM_ShortRun)->ArgName("samples")->Arg(17)->Arg(481)->Unit(benchmark::kMillisecond);
+
+// A calibration of the realistic preset, small (20 + 10 runs) since only its shape matters here.
+const experiment::Calibration& SmallRealisticCalibration() {
+  static const experiment::Calibration* calibration = [] {
+    experiment::CalibrationSettings settings;
+    settings.model_runs = 20;
+    settings.threshold_runs = 10;
+    return new experiment::Calibration(experiment::Calibrate(sim::RealisticScenario(), settings));
+  }();
+  return *calibration;
+}
+
+// What judging a run by the residual methods costs (docs/performance.md, "A campaign's runs judged
+// by one calibration"): building the judge (the calibrated scenario's basis run, the curve
+// thresholds, the run-effect posteriors), which a campaign does once ...
+void BM_CalibrationJudgeBuild(benchmark::State& state) {
+  const experiment::Calibration& calibration = SmallRealisticCalibration();
+  const experiment::DetectorSettings paper = experiment::PaperDetectorSettings();
+  for (auto _ : state) {
+    const experiment::CalibrationJudge judge(calibration, paper);
+    benchmark::DoNotOptimize(&judge);
+  }
+}
+BENCHMARK(BM_CalibrationJudgeBuild)->Unit(benchmark::kMillisecond);
+
+// ... and one 1000 s run judged with it (a rudder jam at 300 s), which each run does.
+void BM_CalibrationJudgeRun(benchmark::State& state) {
+  const experiment::Calibration& calibration = SmallRealisticCalibration();
+  const experiment::CalibrationJudge judge(calibration, experiment::PaperDetectorSettings());
+  const std::vector<sim::Fault> faults = {{sim::FaultKind::kRudderJam, 300.0, std::nullopt}};
+  for (auto _ : state) benchmark::DoNotOptimize(judge.JudgeRun(5000001, faults));
+}
+BENCHMARK(BM_CalibrationJudgeRun)->Unit(benchmark::kMillisecond);
 
 // A fault-time sweep of stern-plane jams, 50 s to 600 s; Arg 0 = step 0.25 s (B.1, 2,201 runs),
 // otherwise the step in seconds. Second arg: 0 naive, 1 branching. Two threads.

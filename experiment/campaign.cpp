@@ -96,10 +96,12 @@ void JudgeRuns(const Calibration& calibration, const DetectorSettings& paper,
     if (options.on_progress) options.on_progress(result.runs.size(), result.runs.size());
   };
   try {
+    // Every run shares the calibrated scenario's basis and posteriors.
+    const CalibrationJudge judge(calibration, paper);
     ParallelFor(succeeded.size(), options.threads, options.cancel, on_judged, [&](std::size_t i) {
       CampaignRun& run = result.runs[succeeded[i]];
       const JudgedRun& j = judged.at(run.index);
-      std::vector<MethodVerdict> verdicts = JudgeRun(calibration, paper, j.seed, j.faults);
+      std::vector<MethodVerdict> verdicts = judge.JudgeRun(j.seed, j.faults);
       verdicts.pop_back();  // the paper's verdict, which is the run's own record
       run.residual_verdicts = std::move(verdicts);
     });

@@ -66,8 +66,8 @@ struct CampaignRun {
   std::vector<std::optional<double>> deciding_margins;
   std::string error;  ///< Non-empty when this run failed (the campaign goes on).
   /// With CampaignOptions::calibration: each calibrated method's verdict on the same real
-  /// vehicle (JudgeRun with the run's noise seed and faults), in the calibration's method order.
-  /// Empty without a calibration and for a failed run.
+  /// vehicle (CalibrationJudge::JudgeRun with the run's noise seed and faults), in the
+  /// calibration's method order. Empty without a calibration and for a failed run.
   std::vector<MethodVerdict> residual_verdicts;
   /// With recovery enabled in the run's scenario: its recovery section (RunResult::recovery).
   std::optional<RecoveryOutcome> recovery;

@@ -71,7 +71,10 @@ std::size_t SampleInForce(const std::vector<double>& t_s, double time_s) {
   return k == 0 ? 0 : k - 1;
 }
 
-/// The thresholds of every curve point, computed once per evaluation.
+}  // namespace
+
+/// The thresholds of every curve point, computed once per evaluation. Not in the anonymous
+/// namespace: CalibrationJudge::Shared holds one.
 struct CurveThresholds {
   std::vector<std::array<double, kCurvePoints>> residual;  ///< Per calibrated method.
   /// The paper's block summary threshold (Eq. 6) per n_var (index) and alpha.
@@ -95,6 +98,32 @@ struct CurveThresholds {
     }
   }
 };
+
+/// What the runs judged by one calibration share: built once per CalibrationJudge, and once per
+/// Evaluate.
+struct CalibrationJudge::Shared {
+  Shared(const Calibration& c, const DetectorSettings& p)
+      : calibration(c),
+        paper(Validated(p)),
+        twin(c.scenario),
+        basis(SimulateBasis(twin)),
+        curves(c, paper),
+        posteriors(MakeRunEffectPosteriors(c)) {}
+
+  static const DetectorSettings& Validated(const DetectorSettings& p) {
+    p.Validate();
+    return p;
+  }
+
+  const Calibration& calibration;
+  const DetectorSettings paper;
+  const sim::TwinSimulation twin;
+  const BasisTrajectory basis;
+  const CurveThresholds curves;
+  const RunEffectPosteriors posteriors;
+};
+
+namespace {
 
 /// Every method's judgement of one run so far, fed sample by sample; copied at a fault sample to
 /// judge the faulted branch from there.
@@ -247,10 +276,12 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
   for (const auto& m : calibration.methods) out.method_names.push_back(m.method.name);
   out.method_names.push_back("paper");
 
-  const sim::TwinSimulation twin(calibration.scenario);
-  const BasisTrajectory basis = SimulateBasis(twin);
+  const CalibrationJudge::Shared shared(calibration, settings.paper);
+  const sim::TwinSimulation& twin = shared.twin;
+  const BasisTrajectory& basis = shared.basis;
+  const CurveThresholds& curves = shared.curves;
+  const RunEffectPosteriors& posteriors = shared.posteriors;
   const std::size_t per_seed = settings.kinds.size() + 1;
-  const CurveThresholds curves(calibration, settings.paper);
   out.paper_blocks.alpha = settings.paper.alpha;
   for (const auto& g : settings.paper.groups) out.paper_blocks.groups.push_back(g.name);
   out.paper_blocks.exceeded.assign(settings.paper.groups.size(), 0);
@@ -272,7 +303,6 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
     }
     seeds = *options.only_seeds;
   }
-  const RunEffectPosteriors posteriors = MakeRunEffectPosteriors(calibration);
   ParallelFor(
       seeds.size(), options.threads, options.cancel,
       [&](std::size_t done) {
@@ -440,19 +470,23 @@ Evaluation MergeEvaluationShares(std::vector<Evaluation> shares) {
   return out;
 }
 
-std::vector<MethodVerdict> JudgeRun(const Calibration& calibration, const DetectorSettings& paper,
-                                    std::uint64_t seed, const std::vector<sim::Fault>& faults,
-                                    std::vector<std::vector<double>>* statistics) {
-  paper.Validate();
-  const sim::TwinSimulation twin(calibration.scenario);
-  const BasisTrajectory basis = SimulateBasis(twin);
+CalibrationJudge::CalibrationJudge(const Calibration& calibration, const DetectorSettings& paper)
+    : shared_(std::make_unique<const Shared>(calibration, paper)) {}
+
+CalibrationJudge::~CalibrationJudge() = default;
+
+std::vector<MethodVerdict> CalibrationJudge::JudgeRun(
+    std::uint64_t seed, const std::vector<sim::Fault>& faults,
+    std::vector<std::vector<double>>* statistics) const {
+  const Shared& s = *shared_;
+  const Calibration& calibration = s.calibration;
+  const BasisTrajectory& basis = s.basis;
   const std::size_t n = basis.t_s.size();
-  SignatureClassifier classifier(twin, basis.t_s, calibration);
-  CommandFollowingTwin follower(twin.vehicle(), calibration.scenario);
-  const CurveThresholds curves(calibration, paper);
-  RunJudge judge(calibration, MakeRunEffectPosteriors(calibration), paper, curves, n);
+  SignatureClassifier classifier(s.twin, basis.t_s, calibration);
+  CommandFollowingTwin follower(s.twin.vehicle(), calibration.scenario);
+  RunJudge judge(calibration, s.posteriors, s.paper, s.curves, n);
   if (statistics) statistics->assign(calibration.methods.size(), std::vector<double>(n, 0.0));
-  SimulateReal(twin, calibration.scenario, seed, basis, 0, nullptr, faults, false, n,
+  SimulateReal(s.twin, calibration.scenario, seed, basis, 0, nullptr, faults, false, n,
                [&](std::size_t k, const sim::VehicleSample& y) {
                  judge.Push(k, basis, y, follower);
                  if (statistics) {
@@ -474,24 +508,22 @@ std::vector<MethodVerdict> JudgeRun(const Calibration& calibration, const Detect
   return Verdicts(calibration, basis, judge, classifier, fault_time_s, expected);
 }
 
-std::vector<MethodVerdict> JudgeMeasurements(const Calibration& calibration,
-                                             const DetectorSettings& paper,
-                                             const std::vector<sim::Measurement>& measured,
-                                             const std::vector<sim::SurfaceAngles>& commanded_rad) {
-  paper.Validate();
-  const sim::TwinSimulation twin(calibration.scenario);
-  const BasisTrajectory basis = SimulateBasis(twin);
+std::vector<MethodVerdict> CalibrationJudge::JudgeMeasurements(
+    const std::vector<sim::Measurement>& measured,
+    const std::vector<sim::SurfaceAngles>& commanded_rad) const {
+  const Shared& s = *shared_;
+  const Calibration& calibration = s.calibration;
+  const BasisTrajectory& basis = s.basis;
   const std::size_t n = basis.t_s.size();
   if (measured.size() != commanded_rad.size() || measured.empty() || measured.size() > n) {
-    throw std::invalid_argument("JudgeMeasurements: " + std::to_string(measured.size()) +
-                                " measurements and " + std::to_string(commanded_rad.size()) +
-                                " commands: must be as many, from 1 to the scenario's " +
-                                std::to_string(n) + " samples");
+    throw std::invalid_argument(
+        "CalibrationJudge::JudgeMeasurements: " + std::to_string(measured.size()) +
+        " measurements and " + std::to_string(commanded_rad.size()) +
+        " commands: must be as many, from 1 to the scenario's " + std::to_string(n) + " samples");
   }
-  SignatureClassifier classifier(twin, basis.t_s, calibration);
-  CommandFollowingTwin follower(twin.vehicle(), calibration.scenario);
-  const CurveThresholds curves(calibration, paper);
-  RunJudge judge(calibration, MakeRunEffectPosteriors(calibration), paper, curves, n);
+  SignatureClassifier classifier(s.twin, basis.t_s, calibration);
+  CommandFollowingTwin follower(s.twin.vehicle(), calibration.scenario);
+  RunJudge judge(calibration, s.posteriors, s.paper, s.curves, n);
   sim::VehicleSample y;
   for (std::size_t k = 0; k < measured.size(); ++k) {
     y.measured = measured[k];

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <iterator>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -155,26 +156,44 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
 /// or a share's block groups differ from the first's.
 Evaluation MergeEvaluationShares(std::vector<Evaluation> shares);
 
-/// One run judged by every method without branching: the real vehicle of the calibrated
-/// scenario with noise seed `seed` and `faults`, from t = 0. `statistics` (optional) receives
-/// each residual method's statistic at every sample (methods x samples). The verdicts are those
-/// Evaluate gives the same seed and faults (tests/experiment checks it).
-std::vector<MethodVerdict> JudgeRun(const Calibration& calibration, const DetectorSettings& paper,
-                                    std::uint64_t seed, const std::vector<sim::Fault>& faults,
-                                    std::vector<std::vector<double>>* statistics = nullptr);
+/// Judges runs of one calibration by every method. What every run shares is built once, at
+/// construction: the calibrated scenario's vehicles and no-fault basis (a 1000 s simulation), the
+/// curve thresholds and the run-effect posteriors (a factorization per segment). A campaign judges
+/// all its runs with one, and Evaluate builds the same parts. Immutable after construction, so
+/// one serves many threads; it keeps a reference to `calibration`, which must outlive it. Throws
+/// FieldError as DetectorSettings::Validate does.
+class CalibrationJudge {
+ public:
+  CalibrationJudge(const Calibration& calibration, const DetectorSettings& paper);
+  ~CalibrationJudge();
+  CalibrationJudge(const CalibrationJudge&) = delete;
+  CalibrationJudge& operator=(const CalibrationJudge&) = delete;
 
-/// Every method's verdict on measurements a client brings instead of a simulated run: rows
-/// k = 0 .. n-1 of the real vehicle of the calibrated scenario at its sample times (t_k = k x the
-/// sample period), `measured` on all sim::MeasuredVariable (SI, as the sensors report them) and
-/// `commanded_rad` the autopilot's saturated commands; n <= the scenario's sample count. Nothing
-/// is known of faults, so each record is judged as a no-fault run (a detection is a
-/// "false_alarm"; the class and times are what counts). A record shorter than the scenario is
-/// judged on what it has: a diagnosis still waiting at its end names its best class then.
-/// Throws std::invalid_argument for sizes that differ or exceed the scenario's.
-std::vector<MethodVerdict> JudgeMeasurements(const Calibration& calibration,
-                                             const DetectorSettings& paper,
-                                             const std::vector<sim::Measurement>& measured,
-                                             const std::vector<sim::SurfaceAngles>& commanded_rad);
+  /// One run judged without branching: the real vehicle of the calibrated scenario with noise
+  /// seed `seed` and `faults`, from t = 0. `statistics` (optional) receives each residual
+  /// method's statistic at every sample (methods x samples). The verdicts are those Evaluate
+  /// gives the same seed and faults (tests/experiment checks it).
+  std::vector<MethodVerdict> JudgeRun(std::uint64_t seed, const std::vector<sim::Fault>& faults,
+                                      std::vector<std::vector<double>>* statistics = nullptr) const;
+
+  /// Every method's verdict on measurements a client brings instead of a simulated run: rows
+  /// k = 0 .. n-1 of the real vehicle of the calibrated scenario at its sample times (t_k = k x
+  /// the sample period), `measured` on all sim::MeasuredVariable (SI, as the sensors report them)
+  /// and `commanded_rad` the autopilot's saturated commands; n <= the scenario's sample count.
+  /// Nothing is known of faults, so each record is judged as a no-fault run (a detection is a
+  /// "false_alarm"; the class and times are what counts). A record shorter than the scenario is
+  /// judged on what it has: a diagnosis still waiting at its end names its best class then.
+  /// Throws std::invalid_argument for sizes that differ or exceed the scenario's.
+  std::vector<MethodVerdict> JudgeMeasurements(
+      const std::vector<sim::Measurement>& measured,
+      const std::vector<sim::SurfaceAngles>& commanded_rad) const;
+
+  /// The parts every run shares (defined in robust_evaluation.cpp).
+  struct Shared;
+
+ private:
+  std::unique_ptr<const Shared> shared_;
+};
 
 /// The summaries of `runs` (exposed for tests).
 std::vector<MethodSummary> SummarizeEvaluation(const std::vector<std::string>& method_names,

@@ -89,8 +89,8 @@ void ExecuteRun(RunJob& job, double max_wall_s, experiment::BasisCache& basis_ca
       const auto& c = *job.calibration;
       verdicts = api::VerdictsToJson(
           api::VerdictMethodNames(c),
-          experiment::JudgeRun(c, job.request.detector, job.request.scenario.noise_seed,
-                               job.request.scenario.faults));
+          experiment::CalibrationJudge(c, job.request.detector)
+              .JudgeRun(job.request.scenario.noise_seed, job.request.scenario.faults));
     }
     {
       std::lock_guard<std::mutex> lock(job.mutex);

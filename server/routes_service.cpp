@@ -78,8 +78,8 @@ void MonitorCalibrated(const nlohmann::json& body, const httplib::Request& req,
   }
   AnswerFromPool(req, res, app, [request, calibration] {
     const auto verdicts =
-        experiment::JudgeMeasurements(*calibration, experiment::PaperDetectorSettings(),
-                                      request->measured, request->commanded_rad);
+        experiment::CalibrationJudge(*calibration, experiment::PaperDetectorSettings())
+            .JudgeMeasurements(request->measured, request->commanded_rad);
     return api::CalibratedMonitorResultToJson(*request, api::VerdictMethodNames(*calibration),
                                               verdicts);
   });

@@ -70,16 +70,16 @@ TEST(CalibrationJson, ReloadedCalibrationJudgesRunsAsTheOriginal) {
   for (const auto& faults :
        {std::vector<sim::Fault>{},
         std::vector<sim::Fault>{{sim::FaultKind::kRudderJam, 100.0, std::nullopt}}}) {
-    const auto a = experiment::JudgeRun(SmallCalibration(), paper, 5001, faults);
-    const auto b = experiment::JudgeRun(reloaded, paper, 5001, faults);
+    const auto a = experiment::CalibrationJudge(SmallCalibration(), paper).JudgeRun(5001, faults);
+    const auto b = experiment::CalibrationJudge(reloaded, paper).JudgeRun(5001, faults);
     const auto names = VerdictMethodNames(reloaded);
     EXPECT_EQ(VerdictsToJson(names, a).dump(), VerdictsToJson(names, b).dump());
   }
   // The jam is found by the first method, with its estimates in the document.
   const auto jam =
       VerdictsToJson(VerdictMethodNames(reloaded),
-                     experiment::JudgeRun(reloaded, paper, 5001,
-                                          {{sim::FaultKind::kRudderJam, 100.0, std::nullopt}}));
+                     experiment::CalibrationJudge(reloaded, paper)
+                         .JudgeRun(5001, {{sim::FaultKind::kRudderJam, 100.0, std::nullopt}}));
   EXPECT_EQ(jam[0]["detected_class"], "rudder_jam");
   EXPECT_TRUE(jam[0]["jam_angle_deg"].is_number());
   EXPECT_EQ(jam[0]["log_likelihood_margins"]["rudder_jam"], 0.0);

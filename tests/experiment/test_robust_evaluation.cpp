@@ -114,7 +114,8 @@ TEST(RobustEvaluation, BranchedRunsEqualRunsFromTheStart) {
   for (const auto& run : ev.runs) {
     std::vector<sim::Fault> faults;
     if (run.kind) faults.push_back({*run.kind, *run.fault_time_s, std::nullopt});
-    const std::vector<MethodVerdict> direct = JudgeRun(cal, e.paper, run.seed, faults);
+    const std::vector<MethodVerdict> direct =
+        CalibrationJudge(cal, e.paper).JudgeRun(run.seed, faults);
     ASSERT_EQ(direct.size(), run.verdicts.size());
     for (std::size_t j = 0; j < direct.size(); ++j) {
       EXPECT_EQ(direct[j].record.detection_time_s, run.verdicts[j].record.detection_time_s)
@@ -177,8 +178,8 @@ TEST(RobustEvaluation, SignatureToNoiseRatioIsTheWhitenedDifferenceOfTheTwoRuns)
   EXPECT_EQ(faulted, 3);
 }
 
-// A noise study judged by a calibration: every run carries the verdicts JudgeRun gives its seed
-// and jam, and the summary counts them.
+// A noise study judged by a calibration: every run carries the verdicts CalibrationJudge::JudgeRun
+// gives its seed and jam, and the summary counts them.
 TEST(RobustEvaluation, CampaignRunsAreJudgedByTheCalibration) {
   const Calibration cal = Calibrate(ShortNoisyScenario(), SmallCalibration());
   RunRequest base = PaperRunRequest();
@@ -198,7 +199,8 @@ TEST(RobustEvaluation, CampaignRunsAreJudgedByTheCalibration) {
   for (const auto& run : result.runs) {
     std::vector<sim::Fault> faults;
     if (run.fault_kind) faults.push_back({*run.fault_kind, *run.fault_time_s, std::nullopt});
-    const std::vector<MethodVerdict> direct = JudgeRun(cal, base.detector, *run.noise_seed, faults);
+    const std::vector<MethodVerdict> direct =
+        CalibrationJudge(cal, base.detector).JudgeRun(*run.noise_seed, faults);
     ASSERT_EQ(run.residual_verdicts.size() + 1, direct.size());  // without the paper's verdict
     for (std::size_t j = 0; j < run.residual_verdicts.size(); ++j) {
       const auto& rec = run.residual_verdicts[j].record;
@@ -235,9 +237,10 @@ TEST(RobustEvaluation, MeasurementsAreJudgedAsTheRunThatMadeThem) {
   const std::uint64_t seed = 50001;
   const RealTrajectory real =
       SimulateReal(twin, cal.scenario, seed, basis, 0, nullptr, faults, false, basis.t_s.size());
-  const DetectorSettings paper = PaperDetectorSettings();
-  const auto brought = JudgeMeasurements(cal, paper, real.measured, real.commanded_rad);
-  const auto direct = JudgeRun(cal, paper, seed, faults);
+  // One judge serves every call: a call leaves nothing behind for the next.
+  const CalibrationJudge judge(cal, PaperDetectorSettings());
+  const auto brought = judge.JudgeMeasurements(real.measured, real.commanded_rad);
+  const auto direct = judge.JudgeRun(seed, faults);
   ASSERT_EQ(brought.size(), direct.size());
   for (std::size_t j = 0; j < direct.size(); ++j) {
     EXPECT_EQ(brought[j].record.detection_time_s, direct[j].record.detection_time_s);
@@ -251,7 +254,7 @@ TEST(RobustEvaluation, MeasurementsAreJudgedAsTheRunThatMadeThem) {
   const std::vector<sim::Measurement> early(real.measured.begin(), real.measured.begin() + cut);
   const std::vector<sim::SurfaceAngles> early_cmd(real.commanded_rad.begin(),
                                                   real.commanded_rad.begin() + cut);
-  const auto cut_short = JudgeMeasurements(cal, paper, early, early_cmd);
+  const auto cut_short = judge.JudgeMeasurements(early, early_cmd);
   int alarms_by_then = 0;
   for (std::size_t j = 0; j + 1 < direct.size(); ++j) {
     const auto& whole = brought[j].alarm_time_s;
@@ -263,7 +266,7 @@ TEST(RobustEvaluation, MeasurementsAreJudgedAsTheRunThatMadeThem) {
     }
   }
   EXPECT_GT(alarms_by_then, 0);
-  EXPECT_THROW(JudgeMeasurements(cal, paper, early, real.commanded_rad), std::invalid_argument);
+  EXPECT_THROW(judge.JudgeMeasurements(early, real.commanded_rad), std::invalid_argument);
 }
 
 // The real vehicle of one seed, simulated alone, is the one TwinSimulation flies for that seed:
