@@ -141,11 +141,18 @@ void ResidualWhitening::Whiten(WhiteningForm form, long k, const Eigen::VectorXd
   auto j = static_cast<std::size_t>(k / segment_samples_);
   if (j >= segments_.size()) j = segments_.size() - 1;
   const Segment& s = segments_[j];
+  // The triangular product's operand, in a vector of this thread's that keeps its size from
+  // call to call instead of a temporary per call: the whitening is shared by every run's monitor
+  // (the allocator was about 5 % of a judged run: docs/performance.md). These are the steps
+  // Eigen takes for the expression e - c - A e_prev in its temporary, so z is the same to the bit.
+  thread_local Eigen::VectorXd operand;
   if (form == WhiteningForm::kInnovation && k >= 1 && e_prev != nullptr) {
-    z.noalias() = s.innovation_whitener.triangularView<Eigen::Lower>() *
-                  (e - s.intercept - s.transition * *e_prev);
+    operand = e - s.intercept;
+    operand.noalias() -= s.transition * *e_prev;
+    z.noalias() = s.innovation_whitener.triangularView<Eigen::Lower>() * operand;
   } else {
-    z.noalias() = s.static_whitener.triangularView<Eigen::Lower>() * (e - s.mean);
+    operand = e - s.mean;
+    z.noalias() = s.static_whitener.triangularView<Eigen::Lower>() * operand;
   }
 }
 

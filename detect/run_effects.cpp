@@ -164,8 +164,10 @@ void RunEffectCorrection::CloseSegment() {
 void RunEffectCorrection::Correct(const Eigen::VectorXd& e, Eigen::VectorXd& corrected) {
   const Eigen::Index m = model().channels;
   const long j = std::min<long>(samples_ / model().segment_samples, model().segments() - 1);
-  corrected = e - model().scale.row(j).transpose().cwiseProduct(
-                      model().directions.middleRows(j * m, m) * estimate_);
+  // The product goes to a member that keeps its size, not to a temporary per sample; the
+  // operations are the same.
+  projected_.noalias() = model().directions.middleRows(j * m, m) * estimate_;
+  corrected = e - model().scale.row(j).transpose().cwiseProduct(projected_);
   segment_sum_ += e;
   ++segment_count_;
   ++samples_;

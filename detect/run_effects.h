@@ -108,8 +108,9 @@ class RunEffectCorrection {
   const RunEffectModel& model() const { return posterior_->model(); }
 
   std::shared_ptr<const RunEffectPosterior> posterior_;
-  Eigen::VectorXd weighted_;  ///< b.
-  Eigen::VectorXd estimate_;  ///< c_hat.
+  Eigen::VectorXd weighted_;   ///< b.
+  Eigen::VectorXd estimate_;   ///< c_hat.
+  Eigen::VectorXd projected_;  ///< Phi_j c_hat, Correct's workspace.
   Eigen::VectorXd segment_sum_;
   int segment_count_ = 0;  ///< Samples of the open segment so far.
   long samples_ = 0;
