@@ -96,15 +96,26 @@ void JudgeRuns(const Calibration& calibration, const DetectorSettings& paper,
     if (options.on_progress) options.on_progress(result.runs.size(), result.runs.size());
   };
   try {
-    // Every run shares the calibrated scenario's basis and posteriors.
-    const CalibrationJudge judge(calibration, paper);
-    ParallelFor(succeeded.size(), options.threads, options.cancel, on_judged, [&](std::size_t i) {
-      CampaignRun& run = result.runs[succeeded[i]];
-      const JudgedRun& j = judged.at(run.index);
-      std::vector<MethodVerdict> verdicts = judge.JudgeRun(j.seed, j.faults);
-      verdicts.pop_back();  // the paper's verdict, which is the run's own record
-      run.residual_verdicts = std::move(verdicts);
-    });
+    // Every run shares the calibrated scenario's basis and posteriors (none to build when every
+    // run failed).
+    const std::optional<CalibrationJudge> judge =
+        succeeded.empty() ? std::nullopt : std::make_optional<CalibrationJudge>(calibration, paper);
+    ParallelFor(
+        succeeded.size(), options.threads, options.cancel, on_judged,
+        [&](std::size_t i) {
+          CampaignRun& run = result.runs[succeeded[i]];
+          const JudgedRun& j = judged.at(run.index);
+          std::vector<MethodVerdict> verdicts;
+          try {
+            verdicts = judge->JudgeRun(j.seed, j.faults);
+          } catch (const std::exception& e) {
+            // Named by the campaign's run index, not the position among the succeeded runs.
+            throw std::runtime_error("run " + std::to_string(run.index) + ", judged: " + e.what());
+          }
+          verdicts.pop_back();  // the paper's verdict, which is the run's own record
+          run.residual_verdicts = std::move(verdicts);
+        },
+        ItemFailure::kRethrowAsThrown);
   } catch (const Cancelled&) {
     for (auto& run : result.runs) run.residual_verdicts.clear();
     result.cancelled = true;

@@ -27,12 +27,13 @@ enum class ItemFailure {
 };
 
 /// Runs body(i) for i = 0 .. n-1 on max(1, threads) threads. `on_done(count)` (optional) is
-/// called after each item, serialized; its exception counts as the item's. The first exception a
-/// body throws stops the taking of
-/// further items; once every thread has stopped, the exception of the lowest failed index is
-/// passed on as `failure` says. That is the lowest failing index of all n, whatever the thread
-/// count and timing, since items are taken in index order and every item taken runs to its end.
-/// Cancelled is thrown when `cancel` became true first.
+/// called after each item, serialized; its exception counts as that item's. The first exception
+/// stops the taking of further items, and once every thread has stopped, the exception of the
+/// lowest failed index is passed on as `failure` says; it wins over Cancelled. For a body whose
+/// failure depends on its index alone, that is the lowest failing index of all n, whatever the
+/// thread count and timing: items are taken in index order and every item taken runs to its
+/// end. (Which item's on_done throws depends on timing.) Cancelled is thrown when `cancel` became
+/// true before every item ran and no item failed.
 void ParallelFor(std::size_t n, int threads, const std::atomic<bool>* cancel,
                  const std::function<void(std::size_t)>& on_done,
                  const std::function<void(std::size_t)>& body,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <mutex>
 #include <numeric>
 #include <stdexcept>
@@ -44,20 +45,31 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
   const auto cancelled = [&] {
     return options.cancel && options.cancel->load(std::memory_order_relaxed);
   };
+  // What fails outside a run (a worker's construction, the progress callback) stops the
+  // campaign and is rethrown once every thread has stopped, instead of escaping its thread.
+  std::atomic<bool> failed{false};
+  std::exception_ptr failure;
   auto worker = [&] {
-    const CampaignWorker worker_fn = make_worker();
-    for (std::size_t i = next++; i < order.size() && !cancelled(); i = next++) {
-      const PlannedRun& planned = plan[order[i]];
-      CampaignRun run = planned.run;
-      try {
-        if (!worker_fn(planned, run)) break;
-      } catch (const std::exception& e) {
-        run.error = e.what();
+    try {
+      const CampaignWorker worker_fn = make_worker();
+      for (std::size_t i = next++; i < order.size() && !cancelled() && !failed; i = next++) {
+        const PlannedRun& planned = plan[order[i]];
+        CampaignRun run = planned.run;
+        try {
+          if (!worker_fn(planned, run)) break;
+        } catch (const std::exception& e) {
+          run.error = e.what();
+        } catch (...) {
+          run.error = "an exception not derived from std::exception";
+        }
+        finished[i] = std::move(run);
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        ++done;
+        if (options.on_progress) options.on_progress(done, order.size());
       }
-      finished[i] = std::move(run);
+    } catch (...) {
       std::lock_guard<std::mutex> lock(progress_mutex);
-      ++done;
-      if (options.on_progress) options.on_progress(done, order.size());
+      if (!failed.exchange(true)) failure = std::current_exception();
     }
   };
   const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(order.size())));
@@ -65,6 +77,7 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
 
   std::vector<CampaignRun> runs;
   for (auto& run : finished) {

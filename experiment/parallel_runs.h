@@ -17,13 +17,15 @@ namespace subfdc::experiment {
 /// becomes the run's error; the campaign goes on.
 using CampaignWorker = std::function<bool(const PlannedRun&, CampaignRun& run)>;
 
-/// Runs `plan` on options.threads workers, each with the CampaignWorker that `make_worker` gives it
-/// (its own workspace), and summarizes the finished runs.
 /// T^2_sum minus its threshold per group of a block (nullopt where the statistic is undefined):
 /// CampaignRun::deciding_margins of the block that decided.
 std::vector<std::optional<double>> DecidingMargins(
     const std::vector<detect::GroupBlockResult>& groups);
 
+/// Runs `plan` on options.threads workers, each with the CampaignWorker that `make_worker` gives it
+/// (its own workspace), and summarizes the finished runs. A run's exception, of any type, becomes
+/// its error; an exception of make_worker or options.on_progress stops the campaign and is
+/// rethrown once every worker has stopped.
 CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const CampaignOptions& options,
                              const std::function<CampaignWorker()>& make_worker);
 

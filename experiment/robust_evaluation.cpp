@@ -73,8 +73,8 @@ std::size_t SampleInForce(const std::vector<double>& t_s, double time_s) {
 
 }  // namespace
 
-/// The thresholds of every curve point, computed once per evaluation. Not in the anonymous
-/// namespace: CalibrationJudge::Shared holds one.
+/// The thresholds of every curve point, computed once per judge or evaluation. Not in the
+/// anonymous namespace: CalibrationJudge::Shared, declared in the header, holds one.
 struct CurveThresholds {
   std::vector<std::array<double, kCurvePoints>> residual;  ///< Per calibrated method.
   /// The paper's block summary threshold (Eq. 6) per n_var (index) and alpha.

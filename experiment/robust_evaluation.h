@@ -157,14 +157,17 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
 Evaluation MergeEvaluationShares(std::vector<Evaluation> shares);
 
 /// Judges runs of one calibration by every method. What every run shares is built once, at
-/// construction: the calibrated scenario's vehicles and no-fault basis (a 1000 s simulation), the
-/// curve thresholds and the run-effect posteriors (a factorization per segment). A campaign judges
-/// all its runs with one, and Evaluate builds the same parts. Immutable after construction, so
-/// one serves many threads; it keeps a reference to `calibration`, which must outlive it. Throws
-/// FieldError as DetectorSettings::Validate does.
+/// construction: the calibrated scenario's vehicles and no-fault basis (a simulation over the
+/// scenario's duration), the curve thresholds and the run-effect posteriors (a factorization per
+/// segment). A campaign judges all its runs with one, and Evaluate builds the same parts.
+/// Immutable after construction, so one serves many threads; it keeps a reference to
+/// `calibration`, which must outlive it. Throws FieldError as DetectorSettings::Validate does, and
+/// std::invalid_argument as sim::TwinSimulation does for a scenario it cannot fly.
 class CalibrationJudge {
  public:
   CalibrationJudge(const Calibration& calibration, const DetectorSettings& paper);
+  /// A temporary calibration would not outlive the judge.
+  CalibrationJudge(Calibration&&, const DetectorSettings&) = delete;
   ~CalibrationJudge();
   CalibrationJudge(const CalibrationJudge&) = delete;
   CalibrationJudge& operator=(const CalibrationJudge&) = delete;

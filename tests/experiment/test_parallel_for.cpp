@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "experiment/parallel_for.h"
@@ -35,12 +37,21 @@ TEST(ParallelFor, NoItemsRunsNothing) {
 }
 
 // Items 30 and 60 fail; on any thread count the error is item 30's, since an item below a failed
-// one was taken before it and runs to its end.
+// one was taken before it and runs to its end. With more than one thread, item 30 throws only
+// after item 60 has: the first failure in time is 60's.
 TEST(ParallelFor, ReportsTheLowestFailedItemNamingIt) {
   for (int threads : {1, 2, 4}) {
-    for (int trial = 0; trial < 20; ++trial) {
+    for (int trial = 0; trial < 5; ++trial) {
+      std::atomic<bool> sixty_failed{false};
       try {
-        ParallelFor(100, threads, nullptr, nullptr, [](std::size_t i) {
+        ParallelFor(100, threads, nullptr, nullptr, [&](std::size_t i) {
+          if (i == 30 && threads > 1) {
+            const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+            while (!sixty_failed && std::chrono::steady_clock::now() < deadline) {
+              std::this_thread::yield();
+            }
+          }
+          if (i == 60) sixty_failed = true;
           if (i == 30 || i == 60) throw std::domain_error("bad run " + std::to_string(i));
         });
         ADD_FAILURE() << "no exception";
@@ -73,13 +84,19 @@ TEST(ParallelFor, AnExceptionNotFromStdExceptionIsReportedNotFatal) {
 }
 
 TEST(ParallelFor, AProgressCallbackThatThrowsFailsItsItem) {
-  EXPECT_THROW(ParallelFor(
-                   5, 2, nullptr,
-                   [](std::size_t done) {
-                     if (done == 3) throw std::logic_error("progress");
-                   },
-                   [](std::size_t) {}),
-               std::runtime_error);
+  try {
+    ParallelFor(
+        5, 2, nullptr,
+        [](std::size_t done) {
+          if (done == 3) throw std::logic_error("progress");
+        },
+        [](std::size_t) {});
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("item ", 0), 0u) << what;
+    EXPECT_EQ(what.substr(what.size() - 10), ": progress") << what;
+  }
 }
 
 TEST(ParallelFor, CancelStopsTakingItems) {
