@@ -221,6 +221,19 @@ struct RunJudge {
   RunRecording recording;  ///< For the diagnosis.
 };
 
+/// What judging one run from t = 0 needs beside the shared parts: the signature classifier, the
+/// command-following twin and the methods' judge, all fresh.
+struct RunParts {
+  explicit RunParts(const CalibrationJudge::Shared& s)
+      : classifier(s.twin, s.basis.t_s, s.calibration),
+        follower(s.twin.vehicle(), s.calibration.scenario),
+        judge(s.calibration, s.posteriors, s.paper, s.curves, s.basis.t_s.size()) {}
+
+  SignatureClassifier classifier;
+  CommandFollowingTwin follower;
+  RunJudge judge;
+};
+
 /// The verdicts of every method on one run.
 std::vector<MethodVerdict> Verdicts(const Calibration& c, const BasisTrajectory& basis,
                                     const RunJudge& judge, SignatureClassifier& classifier,
@@ -279,8 +292,6 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
   const CalibrationJudge::Shared shared(calibration, settings.paper);
   const sim::TwinSimulation& twin = shared.twin;
   const BasisTrajectory& basis = shared.basis;
-  const CurveThresholds& curves = shared.curves;
-  const RunEffectPosteriors& posteriors = shared.posteriors;
   const std::size_t per_seed = settings.kinds.size() + 1;
   out.paper_blocks.alpha = settings.paper.alpha;
   for (const auto& g : settings.paper.groups) out.paper_blocks.groups.push_back(g.name);
@@ -312,7 +323,11 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
         const std::size_t i = seeds[t];
         const std::uint64_t seed = settings.first_seed + i;
         const std::size_t n = basis.t_s.size();
-        SignatureClassifier classifier(twin, basis.t_s, calibration);
+        // The no-fault run, kept whole: the faulted runs branch from it.
+        RunParts parts(shared);
+        SignatureClassifier& classifier = parts.classifier;
+        CommandFollowingTwin& follower = parts.follower;
+        RunJudge& judge = parts.judge;
         // Where each kind's fault falls: the judges and the twin are saved there.
         std::vector<double> fault_s(settings.kinds.size());
         std::vector<std::size_t> fault_k(settings.kinds.size());
@@ -327,10 +342,7 @@ Evaluation Evaluate(const Calibration& calibration, const EvaluationSettings& se
         std::vector<std::optional<RunJudge>> saved_judge(settings.kinds.size());
         std::vector<CommandFollowingTwin::State> saved_twin(settings.kinds.size());
 
-        // The no-fault run, kept whole: the faulted runs branch from it.
-        CommandFollowingTwin follower(twin.vehicle(), calibration.scenario);
-        RunJudge judge(calibration, posteriors, settings.paper, curves, n);
-        // Its residuals, for the faulted runs' signatures.
+        // The no-fault run's residuals, for the faulted runs' signatures.
         std::array<Eigen::MatrixXd, kResidualSourceCount> healthy_rows;
         if (kinds > 0) {
           for (auto& rows : healthy_rows) {
@@ -482,13 +494,12 @@ std::vector<MethodVerdict> CalibrationJudge::JudgeRun(
   const Calibration& calibration = s.calibration;
   const BasisTrajectory& basis = s.basis;
   const std::size_t n = basis.t_s.size();
-  SignatureClassifier classifier(s.twin, basis.t_s, calibration);
-  CommandFollowingTwin follower(s.twin.vehicle(), calibration.scenario);
-  RunJudge judge(calibration, s.posteriors, s.paper, s.curves, n);
+  RunParts parts(s);
+  RunJudge& judge = parts.judge;
   if (statistics) statistics->assign(calibration.methods.size(), std::vector<double>(n, 0.0));
   SimulateReal(s.twin, calibration.scenario, seed, basis, 0, nullptr, faults, false, n,
                [&](std::size_t k, const sim::VehicleSample& y) {
-                 judge.Push(k, basis, y, follower);
+                 judge.Push(k, basis, y, parts.follower);
                  if (statistics) {
                    for (std::size_t j = 0; j < judge.statistics.size(); ++j) {
                      (*statistics)[j][k] = judge.statistics[j];
@@ -505,7 +516,7 @@ std::vector<MethodVerdict> CalibrationJudge::JudgeRun(
     fault_time_s = first->time_s;
     expected = std::string(sim::FaultKindName(first->kind));
   }
-  return Verdicts(calibration, basis, judge, classifier, fault_time_s, expected);
+  return Verdicts(calibration, basis, judge, parts.classifier, fault_time_s, expected);
 }
 
 std::vector<MethodVerdict> CalibrationJudge::JudgeMeasurements(
@@ -521,16 +532,14 @@ std::vector<MethodVerdict> CalibrationJudge::JudgeMeasurements(
         " measurements and " + std::to_string(commanded_rad.size()) +
         " commands: must be as many, from 1 to the scenario's " + std::to_string(n) + " samples");
   }
-  SignatureClassifier classifier(s.twin, basis.t_s, calibration);
-  CommandFollowingTwin follower(s.twin.vehicle(), calibration.scenario);
-  RunJudge judge(calibration, s.posteriors, s.paper, s.curves, n);
+  RunParts parts(s);
   sim::VehicleSample y;
   for (std::size_t k = 0; k < measured.size(); ++k) {
     y.measured = measured[k];
     y.commanded_rad = commanded_rad[k];
-    judge.Push(k, basis, y, follower);
+    parts.judge.Push(k, basis, y, parts.follower);
   }
-  return Verdicts(calibration, basis, judge, classifier, std::nullopt, "");
+  return Verdicts(calibration, basis, parts.judge, parts.classifier, std::nullopt, "");
 }
 
 std::vector<MethodSummary> SummarizeEvaluation(const std::vector<std::string>& method_names,

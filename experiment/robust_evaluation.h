@@ -191,7 +191,8 @@ class CalibrationJudge {
       const std::vector<sim::Measurement>& measured,
       const std::vector<sim::SurfaceAngles>& commanded_rad) const;
 
-  /// The parts every run shares (defined in robust_evaluation.cpp).
+  /// The parts every run shares (defined in robust_evaluation.cpp). Public so that Evaluate,
+  /// which builds its own, and the per-run parts there can name it.
   struct Shared;
 
  private:
