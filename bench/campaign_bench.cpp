@@ -218,10 +218,14 @@ const experiment::Calibration& SmallRealisticCalibration() {
 void BM_CalibrationJudgeBuild(benchmark::State& state) {
   const experiment::Calibration& calibration = SmallRealisticCalibration();
   const experiment::DetectorSettings paper = experiment::PaperDetectorSettings();
+  std::size_t bytes = 0;
   for (auto _ : state) {
     const experiment::CalibrationJudge judge(calibration, paper);
     benchmark::DoNotOptimize(&judge);
+    bytes = judge.MemoryBytes();
   }
+  // What a server's calibration job keeps for its kept judge (server/judge_slot.h).
+  state.counters["judge_bytes"] = static_cast<double>(bytes);
 }
 BENCHMARK(BM_CalibrationJudgeBuild)->Unit(benchmark::kMillisecond);
 

@@ -113,6 +113,17 @@ RunEffectModel FitRunEffects(const std::vector<Eigen::MatrixXd>& segment_means, 
   return out;
 }
 
+std::size_t RunEffectPosterior::MemoryBytes() const {
+  const auto bytes_of = [](const auto& m) {
+    return static_cast<std::size_t>(m.size()) * sizeof(double);
+  };
+  std::size_t bytes = sizeof(*this) + bytes_of(model_.mean) + bytes_of(model_.scale) +
+                      bytes_of(model_.directions) + bytes_of(model_.variances) +
+                      bytes_of(model_.leftover);
+  for (const auto& factor : information_) bytes += sizeof(factor) + bytes_of(factor.matrixLLT());
+  return bytes;
+}
+
 RunEffectPosterior::RunEffectPosterior(const RunEffectModel& model) : model_(model) {
   model_.Validate();
   const Eigen::Index m = model_.channels;

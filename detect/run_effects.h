@@ -78,6 +78,8 @@ class RunEffectPosterior {
   const Eigen::LLT<Eigen::MatrixXd>& Information(int j) const {
     return information_[static_cast<std::size_t>(j)];
   }
+  /// The bytes it holds: its copy of the model (mu, s, V, lambda, d) and the J factors of r x r.
+  std::size_t MemoryBytes() const;
 
  private:
   RunEffectModel model_;

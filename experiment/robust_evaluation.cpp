@@ -487,6 +487,18 @@ CalibrationJudge::CalibrationJudge(const Calibration& calibration, const Detecto
 
 CalibrationJudge::~CalibrationJudge() = default;
 
+std::size_t CalibrationJudge::MemoryBytes() const {
+  const BasisTrajectory& b = shared_->basis;
+  std::size_t bytes = sizeof(Shared) + b.t_s.capacity() * sizeof(double) +
+                      (b.reference.capacity() + b.measured.capacity()) * sizeof(sim::Measurement) +
+                      b.commanded_rad.capacity() * sizeof(sim::SurfaceAngles) +
+                      b.state.capacity() * sizeof(sim::VehicleLoopState);
+  for (const auto& posterior : shared_->posteriors) {
+    if (posterior) bytes += posterior->MemoryBytes();
+  }
+  return bytes;
+}
+
 std::vector<MethodVerdict> CalibrationJudge::JudgeRun(
     std::uint64_t seed, const std::vector<sim::Fault>& faults,
     std::vector<std::vector<double>>* statistics) const {

@@ -191,6 +191,12 @@ class CalibrationJudge {
       const std::vector<sim::Measurement>& measured,
       const std::vector<sim::SurfaceAngles>& commanded_rad) const;
 
+  /// The bytes the judge holds beside the calibration: its recorded basis (each sample's time,
+  /// reference, measurements, commands and loop state) and its run-effect posteriors (a copy of
+  /// each run-effect model and its factors); the curve thresholds and the twin's vehicle, a few
+  /// kilobytes, only by their structs' sizes.
+  std::size_t MemoryBytes() const;
+
   /// The parts every run shares (defined in robust_evaluation.cpp). Public so that Evaluate,
   /// which builds its own, and the per-run parts there can name it.
   struct Shared;

@@ -27,17 +27,18 @@ std::shared_ptr<T> FindJob(App& app, const httplib::Request& req, httplib::Respo
 /// The calibration of the succeeded calibration job `id` that a request names at `pointer`
 /// (POST /v1/evaluations, detector.calibration_id of a run), or nullptr after answering 404 (no
 /// such calibration), 409 (not succeeded) or 500 (its stored model does not read back).
-std::shared_ptr<const experiment::Calibration> FindCalibration(App& app, const std::string& id,
-                                                               const std::string& pointer,
-                                                               const httplib::Request& req,
-                                                               httplib::Response& res);
+/// `judges` (optional) receives the calibration job's JudgeSlot.
+std::shared_ptr<const experiment::Calibration> FindCalibration(
+    App& app, const std::string& id, const std::string& pointer, const httplib::Request& req,
+    httplib::Response& res, std::shared_ptr<JudgeSlot>* judges = nullptr);
 
 /// FindCalibration for a request that runs `scenario` (at JSON pointer `scenario_pointer`) under
 /// the calibration: also answers 422 and returns nullptr when the scenario differs from the
 /// calibrated one apart from faults and noise seed (api::ScenarioHash).
 std::shared_ptr<const experiment::Calibration> FindCalibrationFor(
     App& app, const std::string& id, const std::string& pointer, const sim::Scenario& scenario,
-    const std::string& scenario_pointer, const httplib::Request& req, httplib::Response& res);
+    const std::string& scenario_pointer, const httplib::Request& req, httplib::Response& res,
+    std::shared_ptr<JudgeSlot>* judges = nullptr);
 
 /// Whether a job has reached a final state, read under its lock (a queued job that was cancelled).
 inline bool LockedIsFinal(const Job& job) {

@@ -39,7 +39,7 @@ std::size_t CalibrationJob::MemoryBytes() const {
   std::size_t bytes =
       sizeof(CalibrationJob) + request_body.size() + sealed_status.size() + model_json.size();
   if (calibration) bytes += model_json.size() / 2;
-  return bytes;
+  return bytes + judges->MemoryBytes();
 }
 
 std::size_t EvaluationJob::MemoryBytes() const {

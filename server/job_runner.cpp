@@ -86,11 +86,12 @@ void ExecuteRun(RunJob& job, double max_wall_s, experiment::BasisCache& basis_ca
     if (!cancelled && job.calibration) {
       // The calibrated methods judge the same real vehicle: the run's faults and noise seed on
       // the calibrated scenario (the route checked that the two agree by their hash).
-      const auto& c = *job.calibration;
+      // A new kept judge counts towards the retained memory.
+      const auto judge =
+          job.judges->Get(job.calibration, job.request.detector, [&store] { store.Enforce(); });
       verdicts = api::VerdictsToJson(
-          api::VerdictMethodNames(c),
-          experiment::CalibrationJudge(c, job.request.detector)
-              .JudgeRun(job.request.scenario.noise_seed, job.request.scenario.faults));
+          api::VerdictMethodNames(*job.calibration),
+          judge->JudgeRun(job.request.scenario.noise_seed, job.request.scenario.faults));
     }
     {
       std::lock_guard<std::mutex> lock(job.mutex);

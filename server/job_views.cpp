@@ -120,6 +120,7 @@ json RunJob::StreamEndJson() const {
 
 void RunJob::SealResults() {
   calibration.reset();
+  judges.reset();
   detection_json = api::DetectionToJson(detection, group_names);
   if (result) {
     summary_json = api::RunSummaryToJson(*result, request.detector);

@@ -25,6 +25,7 @@
 #include "experiment/campaign.h"
 #include "experiment/run_experiment.h"
 #include "server/job_database.h"
+#include "server/judge_slot.h"
 
 namespace subfdc::server {
 
@@ -95,6 +96,7 @@ struct RunJob : Job {
   /// kept while the run waits and runs, released when it is final.
   std::string calibration_id;
   std::shared_ptr<const experiment::Calibration> calibration;
+  std::shared_ptr<JudgeSlot> judges;  ///< The calibration job's, likewise.
   /// The calibrated methods' verdicts (api::VerdictsToJson) once succeeded; null without a
   /// calibration_id.
   nlohmann::json residual_detection_json;
@@ -147,6 +149,8 @@ struct CalibrationJob : Job {
   /// Once succeeded; for a restored job loaded from model_json on first need
   /// (server/restored_results.h).
   std::shared_ptr<const experiment::Calibration> calibration;
+  /// Its judge for the runs and monitor requests it judges, kept between them.
+  const std::shared_ptr<JudgeSlot> judges = std::make_shared<JudgeSlot>();
   /// Sealed documents (succeeded only): api::CalibrationSummaryToJson and the model, serialized.
   nlohmann::json summary_json;
   std::string model_json;

@@ -15,7 +15,8 @@ namespace subfdc::server {
 std::shared_ptr<const experiment::Calibration> FindCalibration(App& app, const std::string& id,
                                                                const std::string& pointer,
                                                                const httplib::Request& req,
-                                                               httplib::Response& res) {
+                                                               httplib::Response& res,
+                                                               std::shared_ptr<JudgeSlot>* judges) {
   auto job =
       IsSafePathToken(id) ? std::dynamic_pointer_cast<CalibrationJob>(app.store.Find(id)) : nullptr;
   if (!job) {
@@ -39,13 +40,15 @@ std::shared_ptr<const experiment::Calibration> FindCalibration(App& app, const s
     SendProblem(res, 409, "calibration '" + id + "' is " + state + ", not succeeded",
                 {{pointer, id, "must name a succeeded calibration"}}, 0, req.path);
   }
+  if (calibration && judges) *judges = job->judges;
   return calibration;
 }
 
 std::shared_ptr<const experiment::Calibration> FindCalibrationFor(
     App& app, const std::string& id, const std::string& pointer, const sim::Scenario& scenario,
-    const std::string& scenario_pointer, const httplib::Request& req, httplib::Response& res) {
-  auto calibration = FindCalibration(app, id, pointer, req, res);
+    const std::string& scenario_pointer, const httplib::Request& req, httplib::Response& res,
+    std::shared_ptr<JudgeSlot>* judges) {
+  auto calibration = FindCalibration(app, id, pointer, req, res, judges);
   if (!calibration) return nullptr;
   const std::string calibrated = api::ScenarioHash(calibration->scenario);
   const std::string requested = api::ScenarioHash(scenario);

@@ -41,9 +41,10 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
     return;
   }
   std::shared_ptr<const experiment::Calibration> calibration;
+  std::shared_ptr<JudgeSlot> judges;
   if (calibration_id) {
     calibration = FindCalibrationFor(app, *calibration_id, "/detector/calibration_id",
-                                     request.scenario, "/scenario", req, res);
+                                     request.scenario, "/scenario", req, res, &judges);
     if (!calibration) return;
   }
   std::shared_ptr<RunJob> job;
@@ -57,6 +58,7 @@ void CreateRun(const httplib::Request& req, httplib::Response& res, App& app) {
     std::lock_guard<std::mutex> lock(job->mutex);
     job->calibration_id = *calibration_id;
     job->calibration = std::move(calibration);
+    job->judges = std::move(judges);
     job->request_json["detector"]["calibration_id"] = *calibration_id;
   }
   QueueJob(

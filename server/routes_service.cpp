@@ -65,7 +65,9 @@ void MonitorCalibrated(const nlohmann::json& body, const httplib::Request& req,
     SendRequestError(res, e, req.path);
     return;
   }
-  auto calibration = FindCalibration(app, request->calibration_id, "/calibration_id", req, res);
+  std::shared_ptr<JudgeSlot> judges;
+  auto calibration =
+      FindCalibration(app, request->calibration_id, "/calibration_id", req, res, &judges);
   if (!calibration) return;
   const std::size_t samples = calibration->scenario.SampleCount();
   if (request->measured.size() > samples) {
@@ -76,10 +78,11 @@ void MonitorCalibrated(const nlohmann::json& body, const httplib::Request& req,
                 0, req.path);
     return;
   }
-  AnswerFromPool(req, res, app, [request, calibration] {
-    const auto verdicts =
-        experiment::CalibrationJudge(*calibration, experiment::PaperDetectorSettings())
-            .JudgeMeasurements(request->measured, request->commanded_rad);
+  AnswerFromPool(req, res, app, [request, calibration, judges, &app] {
+    // A new kept judge counts towards the retained memory.
+    const auto judge = judges->Get(calibration, experiment::PaperDetectorSettings(),
+                                   [&app] { app.store.Enforce(); });
+    const auto verdicts = judge->JudgeMeasurements(request->measured, request->commanded_rad);
     return api::CalibratedMonitorResultToJson(*request, api::VerdictMethodNames(*calibration),
                                               verdicts);
   });
