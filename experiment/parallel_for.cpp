@@ -9,8 +9,6 @@
 
 namespace subfdc::experiment {
 
-namespace {
-
 [[noreturn]] void RethrowNamingTheItem(std::size_t item, const std::exception_ptr& error) {
   try {
     std::rethrow_exception(error);
@@ -21,8 +19,6 @@ namespace {
                              ": an exception not derived from std::exception");
   }
 }
-
-}  // namespace
 
 void ParallelFor(std::size_t n, int threads, const std::atomic<bool>* cancel,
                  const std::function<void(std::size_t)>& on_done,

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <exception>
 #include <functional>
 #include <stdexcept>
 
@@ -25,6 +26,12 @@ enum class ItemFailure {
   /// caller catches what the part throws.
   kRethrowAsThrown,
 };
+
+/// Throws `error` as ItemFailure::kNameTheItem passes on item `item`'s: std::runtime_error("item
+/// " + item + ": " + what()), or "... an exception not derived from std::exception". For a
+/// caller whose items hand their results on, where a failure can belong to another item than
+/// the one whose body it escaped.
+[[noreturn]] void RethrowNamingTheItem(std::size_t item, const std::exception_ptr& error);
 
 /// Runs body(i) for i = 0 .. n-1 on max(1, threads) threads. `on_done(count)` (optional) is
 /// called after each item, serialized; its exception counts as that item's. The first exception

@@ -352,11 +352,23 @@ void CalibrationPasses::RunShare(
   auto progress = [&](std::size_t done) {
     if (options.on_progress) options.on_progress(done, runs.size());
   };
+  // The thread that finishes a run hands on every run up to the next still running, so on_run's
+  // exception may come from another run than the thread's own: it is kept as that run's failure,
+  // and nothing is handed on after it (a later hand_on would hand the same run again).
+  std::exception_ptr on_run_failure;
+  std::size_t on_run_failed = 0;  ///< The index into `runs` on_run failed at.
   auto hand_on = [&](std::size_t t, CalibrationRunData&& d) {
     const std::lock_guard lock(merge);
+    if (on_run_failure) return;
     waiting[t] = std::move(d);
     for (; next < runs.size() && waiting[next]; ++next) {
-      on_run(runs[next], *waiting[next]);
+      try {
+        on_run(runs[next], *waiting[next]);
+      } catch (...) {
+        on_run_failure = std::current_exception();
+        on_run_failed = next;
+        throw;  // Stops ParallelFor's taking of further runs.
+      }
       // on_run has read the model run's residuals: the corrected pass takes them from here.
       for (int r = 0; r < kResidualSourceCount && next < keep; ++r) {
         if (corrects_[r]) kept_residuals_[runs[next]][r] = std::move(waiting[next]->residual[r]);
@@ -364,7 +376,7 @@ void CalibrationPasses::RunShare(
       waiting[next].reset();
     }
   };
-  ParallelFor(runs.size(), options.threads, options.cancel, progress, [&](std::size_t t) {
+  const auto run = [&](std::size_t t) {
     const std::size_t i = runs[t];
     const std::uint64_t seed =
         settings.first_seed + (pass == CalibrationPass::kThreshold ? model_runs : 0) + i;
@@ -408,7 +420,14 @@ void CalibrationPasses::RunShare(
       }
     }
     hand_on(t, std::move(d));
-  });
+  };
+  try {
+    ParallelFor(runs.size(), options.threads, options.cancel, progress, run);
+  } catch (...) {
+    if (!on_run_failure) throw;
+    // Named as ParallelFor names a run's own failure, by its index in `runs`.
+    RethrowNamingTheItem(on_run_failed, on_run_failure);
+  }
 }
 
 void CalibrationPasses::Add(CalibrationPass pass, std::size_t index,

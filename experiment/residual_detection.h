@@ -245,7 +245,9 @@ class CalibrationPasses {
 
   /// Simulates the runs `runs` (ascending indices below Runs(pass)) on options.threads threads
   /// and hands each run's data to on_run(index, data) in index order, serialized;
-  /// options.on_progress(done, runs.size()) after each run. Throws as Calibrate does. The model
+  /// options.on_progress(done, runs.size()) after each run. Throws as Calibrate does; an
+  /// exception of on_run is thrown as the failure of the run it was handed (std::runtime_error
+  /// "item t: ...", t its place in `runs`), and no run is handed on after it. The model
   /// pass keeps residuals for the corrected pass within options.max_kept_residual_bytes, and
   /// the corrected pass reads the kept runs of its share instead of simulating them.
   void RunShare(CalibrationPass pass, const std::vector<std::size_t>& runs,

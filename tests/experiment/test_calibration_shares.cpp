@@ -188,6 +188,28 @@ TEST(CalibrationShares, RunsMustBeAddedInOrderAndEveryRunBeforeTheFit) {
   EXPECT_THROW(fit.RunShare(CalibrationPass::kThreshold, {12}, {}, {}), std::invalid_argument);
 }
 
+// The thread that finishes a run hands on the runs before it that wait, so on_run's exception
+// can escape another run's thread. It is the failure of the run on_run was handed, whichever
+// thread, and no run is handed on after it, that one again included.
+TEST(CalibrationShares, AFailingOnRunIsTheFailureOfTheRunItWasHandedAndEndsTheHandingOn) {
+  CalibrationPasses fit(ShortScenario(), SmallSettings());
+  std::vector<std::size_t> runs(fit.Runs(CalibrationPass::kModel));
+  std::iota(runs.begin(), runs.end(), std::size_t{0});
+  CalibrationOptions two;
+  two.threads = 2;
+  std::vector<std::size_t> handed;
+  try {
+    fit.RunShare(CalibrationPass::kModel, runs, two, [&](std::size_t i, const CalibrationRunData&) {
+      handed.push_back(i);
+      if (i == 5) throw std::runtime_error("refused");
+    });
+    ADD_FAILURE() << "RunShare did not throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "item 5: refused");
+  }
+  EXPECT_EQ(handed, (std::vector<std::size_t>{0, 1, 2, 3, 4, 5}));
+}
+
 TEST(EvaluationShares, MergedSharesEqualTheWholeEvaluation) {
   const Calibration cal = Calibrate(ShortScenario(), SmallSettings());
   EvaluationSettings e;
