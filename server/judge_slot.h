@@ -9,8 +9,6 @@
 #include <memory>
 #include <mutex>
 
-#include "experiment/detector_settings.h"
-#include "experiment/residual_detection.h"
 #include "experiment/robust_evaluation.h"
 
 namespace subfdc::server {

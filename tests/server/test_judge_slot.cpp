@@ -45,9 +45,11 @@ TEST(JudgeSlot, KeepsTheJudgeForTheSameCalibrationAndSettingsAndReplacesItOtherw
   EXPECT_EQ(builds, 1);
   EXPECT_EQ(slot.MemoryBytes(), first->MemoryBytes());
   // At least the basis (a time, two measurement vectors, the commands and the loop state at each
-  // of the 801 samples) and each run-effect model's directions and segment means and scales.
-  std::size_t lower = 801 * (sizeof(double) + 2 * sizeof(sim::Measurement) +
-                             sizeof(sim::SurfaceAngles) + sizeof(sim::VehicleLoopState));
+  // of the scenario's samples) and each run-effect model's directions and segment means and
+  // scales.
+  std::size_t lower = calibration->scenario.SampleCount() *
+                      (sizeof(double) + 2 * sizeof(sim::Measurement) + sizeof(sim::SurfaceAngles) +
+                       sizeof(sim::VehicleLoopState));
   int models = 0;
   for (const auto& model : calibration->run_effects) {
     if (!model) continue;
