@@ -3,13 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <map>
 #include <stdexcept>
 
 #include "experiment/basis_cache.h"
 #include "experiment/branching_sweep.h"
 #include "experiment/campaign_verdicts.h"
-#include "experiment/parallel_for.h"
 #include "experiment/parallel_runs.h"
 #include "experiment/sweep_shape.h"
 
@@ -53,12 +51,6 @@ void RequireFinite(const char* field, double value) {
   }
 }
 
-// What the calibrated methods need of a planned run once the plan has been consumed.
-struct JudgedRun {
-  std::uint64_t seed = 0;
-  std::vector<sim::Fault> faults;
-};
-
 // result.residual_methods and residual_summaries from the verdicts of result.runs' successful
 // runs; seed_of(index) is the noise seed that run flew.
 void SummarizeVerdicts(const Calibration& calibration,
@@ -82,47 +74,6 @@ void SummarizeVerdicts(const Calibration& calibration,
   }
   std::sort(kinds.begin(), kinds.end());
   result.residual_summaries = SummarizeEvaluation(result.residual_methods, kinds, runs);
-}
-
-void JudgeRuns(const Calibration& calibration, const DetectorSettings& paper,
-               const std::map<std::size_t, JudgedRun>& judged, const CampaignOptions& options,
-               CampaignResult& result) {
-  std::vector<std::size_t> succeeded;
-  for (std::size_t i = 0; i < result.runs.size(); ++i) {
-    if (result.runs[i].error.empty()) succeeded.push_back(i);
-  }
-  // Every run of the result has finished (with a share, all of the share's).
-  const auto on_judged = [&](std::size_t) {
-    if (options.on_progress) options.on_progress(result.runs.size(), result.runs.size());
-  };
-  try {
-    // Every run shares the calibrated scenario's basis and posteriors (none to build when every
-    // run failed).
-    const std::optional<CalibrationJudge> judge =
-        succeeded.empty() ? std::nullopt : std::make_optional<CalibrationJudge>(calibration, paper);
-    ParallelFor(
-        succeeded.size(), options.threads, options.cancel, on_judged,
-        [&](std::size_t i) {
-          CampaignRun& run = result.runs[succeeded[i]];
-          const JudgedRun& j = judged.at(run.index);
-          std::vector<MethodVerdict> verdicts;
-          try {
-            verdicts = judge->JudgeRun(j.seed, j.faults);
-          } catch (const std::exception& e) {
-            // Named by the campaign's run index, not the position among the succeeded runs.
-            throw std::runtime_error("run " + std::to_string(run.index) + ", judged: " + e.what());
-          }
-          verdicts.pop_back();  // the paper's verdict, which is the run's own record
-          run.residual_verdicts = std::move(verdicts);
-        },
-        ItemFailure::kRethrowAsThrown);
-  } catch (const Cancelled&) {
-    for (auto& run : result.runs) run.residual_verdicts.clear();
-    result.cancelled = true;
-    return;
-  }
-  SummarizeVerdicts(
-      calibration, [&](std::size_t index) { return judged.at(index).seed; }, result);
 }
 
 }  // namespace
@@ -209,20 +160,11 @@ CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& 
         "recovery.enabled = 1: a campaign judged by a calibration does not apply recovery (its "
         "methods judge the real vehicle without the switch)");
   }
-  std::map<std::size_t, JudgedRun> judged;  // by CampaignRun::index
-  std::optional<DetectorSettings> paper;
-  if (options.calibration && !plan.empty()) {
-    paper = plan.front().request.detector;
-    for (const auto& p : plan) {
-      judged[p.run.index] = {p.request.scenario.noise_seed, p.request.scenario.faults};
-    }
-  }
-  // Fault-time sweeps branch from one no-fault trajectory, up to their detections only.
-  CampaignResult result = !recovery && plan.size() <= kMaxCampaignRuns && IsFaultTimeSweep(plan)
-                              ? RunBranchingSweep(plan, options)
-                              : RunCampaignNaive(std::move(plan), options);
-  if (paper && !result.cancelled) JudgeRuns(*options.calibration, *paper, judged, options, result);
-  return result;
+  // Fault-time sweeps branch from one no-fault trajectory, up to their detections only. Either
+  // path judges each run as it finishes (RunInParallel).
+  return !recovery && plan.size() <= kMaxCampaignRuns && IsFaultTimeSweep(plan)
+             ? RunBranchingSweep(plan, options)
+             : RunCampaignNaive(std::move(plan), options);
 }
 
 CampaignResult MergeCampaignShares(std::vector<CampaignRun> runs, std::size_t planned_runs) {

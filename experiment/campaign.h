@@ -95,9 +95,9 @@ struct CampaignOptions {
   /// Called after each finished run with (finished, total), from worker threads, serialized.
   std::function<void(std::size_t, std::size_t)> on_progress;
   const std::atomic<bool>* cancel = nullptr;
-  /// When set, every run is also judged by this calibration's methods after the campaign's runs
-  /// (on_progress has reached the total by then and is called again with the same figures
-  /// after each judged run; the judging takes about as long again as naive runs). The
+  /// When set, every run is also judged by this calibration's methods, by the worker that flew
+  /// it and before on_progress counts it: the judgement flies the whole run with the twin and is
+  /// most of the campaign's time, since the paper detector's runs stop at their detection. The
   /// plan's scenarios must be the calibrated one apart from faults and noise seed: the caller
   /// checks that (api::ScenarioHash), since the verdicts fly the calibrated scenario.
   const Calibration* calibration = nullptr;

@@ -9,6 +9,9 @@
 #include <string>
 #include <thread>
 
+#include "experiment/campaign_verdicts.h"
+#include "experiment/robust_evaluation.h"
+
 namespace subfdc::experiment {
 
 std::vector<std::optional<double>> DecidingMargins(
@@ -21,6 +24,24 @@ std::vector<std::optional<double>> DecidingMargins(
   }
   return margins;
 }
+
+namespace {
+
+// The calibrated methods' verdicts on the real vehicle of `planned` (its noise seed and faults on
+// the calibrated scenario), without the paper's, which is the run's own record. Throws what the
+// judgement throws, naming the run.
+std::vector<MethodVerdict> Judge(const CalibrationJudge& judge, const PlannedRun& planned) {
+  std::vector<MethodVerdict> verdicts;
+  try {
+    verdicts = judge.JudgeRun(planned.request.scenario.noise_seed, planned.request.scenario.faults);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("run " + std::to_string(planned.run.index) + ", judged: " + e.what());
+  }
+  verdicts.pop_back();
+  return verdicts;
+}
+
+}  // namespace
 
 CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const CampaignOptions& options,
                              const std::function<CampaignWorker()>& make_worker) {
@@ -38,6 +59,13 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
     order.resize(plan.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
   }
+  // The calibrated methods judge each run in the worker that flew it, so that a run counts as done
+  // (on_progress) once judged: the judgement flies the whole run again with the twin and takes
+  // most of a judged campaign's time. Every run shares one judge (the basis and the posteriors).
+  std::optional<CalibrationJudge> judge;
+  if (options.calibration && !order.empty()) {
+    judge.emplace(*options.calibration, plan.front().request.detector);
+  }
   std::vector<std::optional<CampaignRun>> finished(order.size());
   std::atomic<std::size_t> next{0};
   std::size_t done = 0;
@@ -45,8 +73,8 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
   const auto cancelled = [&] {
     return options.cancel && options.cancel->load(std::memory_order_relaxed);
   };
-  // What fails outside a run (a worker's construction, the progress callback) stops the
-  // campaign and is rethrown once every thread has stopped, instead of escaping its thread.
+  // What fails outside a run (a worker's construction, a judgement, the progress callback) stops
+  // the campaign and is rethrown once every thread has stopped, instead of escaping its thread.
   std::atomic<bool> failed{false};
   std::exception_ptr failure;
   auto worker = [&] {
@@ -62,6 +90,7 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
         } catch (...) {
           run.error = "an exception not derived from std::exception";
         }
+        if (judge && run.error.empty()) run.residual_verdicts = Judge(*judge, planned);
         finished[i] = std::move(run);
         std::lock_guard<std::mutex> lock(progress_mutex);
         ++done;
@@ -86,6 +115,14 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
   const std::size_t reached = runs.size();
   CampaignResult result = MergeCampaignShares(std::move(runs), plan.size());
   result.cancelled = reached < order.size();
+  if (judge) {
+    // A cancelled campaign has no residual section, as it has no summary of the runs not reached.
+    if (result.cancelled) {
+      for (auto& run : result.runs) run.residual_verdicts.clear();
+    } else {
+      SummarizeResidualVerdicts(*options.calibration, plan, result);
+    }
+  }
   return result;
 }
 

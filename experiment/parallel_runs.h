@@ -23,9 +23,12 @@ std::vector<std::optional<double>> DecidingMargins(
     const std::vector<detect::GroupBlockResult>& groups);
 
 /// Runs `plan` on options.threads workers, each with the CampaignWorker that `make_worker` gives it
-/// (its own workspace), and summarizes the finished runs. A run's exception, of any type, becomes
-/// its error; an exception of make_worker or options.on_progress stops the campaign and is
-/// rethrown once every worker has stopped.
+/// (its own workspace), and summarizes the finished runs. With options.calibration, the worker
+/// that flew a run judges it (CampaignRun::residual_verdicts) before the run counts in
+/// options.on_progress, and the result's residual summaries cover the runs of an uncancelled
+/// campaign (a cancelled one keeps no verdicts). A run's exception, of any type, becomes its
+/// error; an exception of make_worker, of a judgement or of options.on_progress stops the
+/// campaign and is rethrown once every worker has stopped.
 CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const CampaignOptions& options,
                              const std::function<CampaignWorker()>& make_worker);
 

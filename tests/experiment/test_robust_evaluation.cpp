@@ -179,7 +179,7 @@ TEST(RobustEvaluation, SignatureToNoiseRatioIsTheWhitenedDifferenceOfTheTwoRuns)
 }
 
 // A noise study judged by a calibration: every run carries the verdicts CalibrationJudge::JudgeRun
-// gives its seed and jam, and the summary counts them.
+// gives its seed and jam, the summary counts them, and the progress counts each run once, judged.
 TEST(RobustEvaluation, CampaignRunsAreJudgedByTheCalibration) {
   const Calibration cal = Calibrate(ShortNoisyScenario(), SmallCalibration());
   RunRequest base = PaperRunRequest();
@@ -191,8 +191,14 @@ TEST(RobustEvaluation, CampaignRunsAreJudgedByTheCalibration) {
   study.cases = {sim::FaultKind::kSternPlaneJam, sim::FaultKind::kBowPlaneJam, std::nullopt};
   CampaignOptions options;
   options.calibration = &cal;
+  std::vector<std::size_t> progress;  // Serialized by the campaign.
+  options.on_progress = [&progress](std::size_t done, std::size_t total) {
+    EXPECT_EQ(total, 9u);
+    progress.push_back(done);
+  };
   const CampaignResult result = RunCampaign(PlanNoiseStudy(base, study), options);
   ASSERT_EQ(result.runs.size(), 9u);
+  EXPECT_EQ(progress, (std::vector<std::size_t>{1, 2, 3, 4, 5, 6, 7, 8, 9}));
   ASSERT_EQ(result.residual_methods.size(), cal.methods.size());
   ASSERT_EQ(result.residual_summaries.size(), cal.methods.size());
   std::vector<int> false_alarms(cal.methods.size(), 0), correct(cal.methods.size(), 0);
