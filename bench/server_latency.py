@@ -8,13 +8,17 @@ their scenario's basis run but not their results. --compare judge: runs judged b
 (one made first, on each server: the run's scenario with the paper's depth noise, 20 + 10 runs);
 "off" alternates the run's detector alpha between 0.05 and 0.04 so that the calibration's kept
 judge is rebuilt for every run, as it was for each before the judge was kept, "on" keeps alpha.
+--compare judge-monitor: calibrated POST /v1/monitor requests on one server, each repetition with
+a new calibration (as above) and the record of one judged run with a rudder jam: "off" is the
+calibration's first request, which builds its judge, "on" the second, which finds it kept.
 
 For each configuration a fresh server is started (its own data directory) and, per repetition,
 one run is posted and its block stream read: POST -> 201, POST -> first streamed block, POST ->
 end of the stream (the result). Medians over the repetitions, and the ratio on / off.
 
 usage: bench/server_latency.py [--server build/bin/subfdc-server] [--repetitions 21]
-                               [--duration-s 60] [--compare persist|basis-cache|judge]
+                               [--duration-s 60]
+                               [--compare persist|basis-cache|judge|judge-monitor]
 """
 import argparse
 import http.client
@@ -58,7 +62,7 @@ def one_run(port, body):
             break
     done = time.perf_counter() - start
     conn.close()
-    return created, first, done
+    return created, first, done, location
 
 
 def calibrate(port, scenario):
@@ -82,28 +86,85 @@ def calibrate(port, scenario):
     raise RuntimeError("the calibration did not finish")
 
 
-def measure(server, options, repetitions, bodies, calibrated=None):
+def start_server(server, options):
+    """A fresh server on a free port with its own data directory, once it accepts connections."""
     port = free_port()
     data_dir = tempfile.mkdtemp(prefix="subfdc-latency-")
     proc = subprocess.Popen([server, "--port", str(port), "--data-dir", data_dir,
                              "--max-retained-jobs", "1000", *options],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    for _ in range(200):
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=0.2).close()
+            break
+        except OSError:
+            time.sleep(0.05)
+    return port, proc, data_dir
+
+
+def stop_server(proc, data_dir):
+    proc.terminate()
+    proc.wait()
+    shutil.rmtree(data_dir, True)
+
+
+MONITOR_COLUMNS = ["depth_ft", "pitch_deg", "depth_rate_ft_s", "pitch_rate_deg_s", "roll_deg",
+                   "yaw_deg", "roll_rate_deg_s", "yaw_rate_deg_s", "rudder_command_deg",
+                   "stern_plane_command_deg", "bow_plane_command_deg"]
+
+
+def monitor_record(port, run_body):
+    """The monitor columns of a finished run's real vehicle, one row per sample."""
+    location = one_run(port, run_body)[3]
+    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
+    conn.request("GET", location + "/samples")
+    res = conn.getresponse()
+    samples = json.loads(res.read())
+    conn.close()
+    at = [samples["columns"].index("real_" + c) for c in MONITOR_COLUMNS]
+    return [[row[i] for i in at] for row in samples["rows"]]
+
+
+def one_monitor(port, body):
+    conn = http.client.HTTPConnection("127.0.0.1", port, timeout=60)
+    start = time.perf_counter()
+    conn.request("POST", "/v1/monitor", body=body, headers={"Content-Type": "application/json"})
+    res = conn.getresponse()
+    res.read()
+    done = time.perf_counter() - start
+    conn.close()
+    assert res.status == 200, res.status
+    return done
+
+
+def measure_monitor(server, repetitions, calibrated, run_body):
+    """Medians (ms) of each new calibration's first and second monitor request."""
+    port, proc, data_dir = start_server(server, [])
     try:
-        for _ in range(200):
-            try:
-                socket.create_connection(("127.0.0.1", port), timeout=0.2).close()
-                break
-            except OSError:
-                time.sleep(0.05)
+        record = monitor_record(port, run_body(0, calibrate(port, calibrated)))
+        first, second = [], []
+        for i in range(-1, repetitions):  # -1: warm-up
+            body = json.dumps({"calibration_id": calibrate(port, calibrated),
+                               "columns": MONITOR_COLUMNS, "new": record})
+            built, kept = one_monitor(port, body), one_monitor(port, body)
+            if i >= 0:
+                first.append(built)
+                second.append(kept)
+    finally:
+        stop_server(proc, data_dir)
+    return [statistics.median(first) * 1000], [statistics.median(second) * 1000]
+
+
+def measure(server, options, repetitions, bodies, calibrated=None):
+    port, proc, data_dir = start_server(server, options)
+    try:
         if calibrated is not None:
             calibration_id = calibrate(port, calibrated)
             bodies = (lambda b: lambda i: b(i, calibration_id))(bodies)
         one_run(port, bodies(-1))  # warm-up (first renderer-free run, caches)
         samples = [one_run(port, bodies(i)) for i in range(repetitions)]
     finally:
-        proc.terminate()
-        proc.wait()
-        shutil.rmtree(data_dir, True)
+        stop_server(proc, data_dir)
     return [statistics.median(s[i] for s in samples) * 1000 for i in range(3)]
 
 
@@ -112,7 +173,7 @@ def main():
     ap.add_argument("--server", default=os.path.join(ROOT, "build", "bin", "subfdc-server"))
     ap.add_argument("--repetitions", type=int, default=21)
     ap.add_argument("--duration-s", type=float, default=60)
-    ap.add_argument("--compare", choices=["persist", "basis-cache", "judge"], default="persist")
+    ap.add_argument("--compare", choices=["persist", "basis-cache", "judge", "judge-monitor"], default="persist")
     a = ap.parse_args()
 
     def body(fault_s):
@@ -127,7 +188,7 @@ def main():
     elif a.compare == "basis-cache":
         configurations = (["--basis-cache-bytes", "0"], [])
         bodies = (lambda i: body(a.duration_s / 4 + 0.5 * (i + 1)),) * 2
-    else:
+    else:  # judge, judge-monitor
         calibrated = {"maneuver": {"duration_s": a.duration_s},
                       "noise": {"variables": [{"variable": "depth", "distribution": "uniform",
                                                "amplitude_ft": 0.224}]}}
@@ -142,11 +203,16 @@ def main():
 
         configurations = ([], [])
         bodies = (judged(lambda i: 0.05 if i % 2 else 0.04), judged(lambda i: 0.05))
-    off = measure(a.server, configurations[0], a.repetitions, bodies[0], calibrated)
-    on = measure(a.server, configurations[1], a.repetitions, bodies[1], calibrated)
+    if a.compare == "judge-monitor":
+        off, on = measure_monitor(a.server, a.repetitions, calibrated, bodies[1])
+        rows = ["POST /v1/monitor -> 200"]
+    else:
+        off = measure(a.server, configurations[0], a.repetitions, bodies[0], calibrated)
+        on = measure(a.server, configurations[1], a.repetitions, bodies[1], calibrated)
+        rows = ["POST -> 201", "POST -> first block", "POST -> result"]
     print(f"{a.duration_s:g} s run, median of {a.repetitions} (ms)")
     print(f"{'':28} {a.compare + ' off':>18} {a.compare + ' on':>18} {'on/off':>8}")
-    for name, x, y in zip(["POST -> 201", "POST -> first block", "POST -> result"], off, on):
+    for name, x, y in zip(rows, off, on):
         print(f"{name:28} {x:18.2f} {y:18.2f} {y / x:8.2f}")
 
 
