@@ -12,9 +12,10 @@ judge is rebuilt for every run, as it was for each before the judge was kept, "o
 a new calibration (as above) and the record of one judged run with a rudder jam: "off" is the
 calibration's first request, which builds its judge, "on" the second, which finds it kept.
 
-For each configuration a fresh server is started (its own data directory) and, per repetition,
-one run is posted and its block stream read: POST -> 201, POST -> first streamed block, POST ->
-end of the stream (the result). Medians over the repetitions, and the ratio on / off.
+Except with judge-monitor, a fresh server is started for each configuration (its own data
+directory) and, per repetition, one run is posted and its block stream read: POST -> 201, POST ->
+first streamed block, POST -> end of the stream (the result). Medians over the repetitions, and
+the ratio on / off.
 
 usage: bench/server_latency.py [--server build/bin/subfdc-server] [--repetitions 21]
                                [--duration-s 60]
@@ -120,6 +121,7 @@ def monitor_record(port, run_body):
     conn.request("GET", location + "/samples")
     res = conn.getresponse()
     samples = json.loads(res.read())
+    assert res.status == 200, (res.status, samples)
     conn.close()
     at = [samples["columns"].index("real_" + c) for c in MONITOR_COLUMNS]
     return [[row[i] for i in at] for row in samples["rows"]]

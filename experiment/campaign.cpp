@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <stdexcept>
 
 #include "experiment/basis_cache.h"
@@ -49,31 +48,6 @@ void RequireFinite(const char* field, double value) {
     throw std::invalid_argument(std::string(field) + " = " + std::to_string(value) +
                                 ": must be a finite number");
   }
-}
-
-// result.residual_methods and residual_summaries from the verdicts of result.runs' successful
-// runs; seed_of(index) is the noise seed that run flew.
-void SummarizeVerdicts(const Calibration& calibration,
-                       const std::function<std::uint64_t(std::size_t)>& seed_of,
-                       CampaignResult& result) {
-  result.residual_methods.clear();
-  for (const auto& m : calibration.methods) result.residual_methods.push_back(m.method.name);
-  std::vector<sim::FaultKind> kinds;
-  std::vector<EvaluationRun> runs;
-  for (const CampaignRun& run : result.runs) {
-    if (!run.error.empty()) continue;
-    EvaluationRun e;
-    e.seed = seed_of(run.index);
-    e.kind = run.fault_kind;
-    e.fault_time_s = run.fault_time_s;
-    e.verdicts = run.residual_verdicts;
-    if (e.kind && std::find(kinds.begin(), kinds.end(), *e.kind) == kinds.end()) {
-      kinds.push_back(*e.kind);
-    }
-    runs.push_back(std::move(e));
-  }
-  std::sort(kinds.begin(), kinds.end());
-  result.residual_summaries = SummarizeEvaluation(result.residual_methods, kinds, runs);
 }
 
 }  // namespace
@@ -155,13 +129,7 @@ CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& 
   const bool recovery = std::any_of(plan.begin(), plan.end(), [](const PlannedRun& p) {
     return p.request.scenario.recovery.enabled;
   });
-  if (recovery && options.calibration) {
-    throw std::invalid_argument(
-        "recovery.enabled = 1: a campaign judged by a calibration does not apply recovery (its "
-        "methods judge the real vehicle without the switch)");
-  }
-  // Fault-time sweeps branch from one no-fault trajectory, up to their detections only. Either
-  // path judges each run as it finishes (RunInParallel).
+  // Fault-time sweeps branch from one no-fault trajectory, up to their detections only.
   return !recovery && plan.size() <= kMaxCampaignRuns && IsFaultTimeSweep(plan)
              ? RunBranchingSweep(plan, options)
              : RunCampaignNaive(std::move(plan), options);
@@ -193,17 +161,28 @@ CampaignResult MergeCampaignShares(std::vector<CampaignRun> runs, std::size_t pl
 
 void SummarizeResidualVerdicts(const Calibration& calibration, const std::vector<PlannedRun>& plan,
                                CampaignResult& result) {
-  SummarizeVerdicts(
-      calibration,
-      [&](std::size_t index) {
-        if (index >= plan.size()) {
-          throw std::invalid_argument("campaign run index " + std::to_string(index) +
-                                      ": not in the plan's " + std::to_string(plan.size()) +
-                                      " runs");
-        }
-        return plan[index].request.scenario.noise_seed;
-      },
-      result);
+  result.residual_methods.clear();
+  for (const auto& m : calibration.methods) result.residual_methods.push_back(m.method.name);
+  std::vector<sim::FaultKind> kinds;
+  std::vector<EvaluationRun> runs;
+  for (const CampaignRun& run : result.runs) {
+    if (!run.error.empty()) continue;
+    if (run.index >= plan.size()) {
+      throw std::invalid_argument("campaign run index " + std::to_string(run.index) +
+                                  ": not in the plan's " + std::to_string(plan.size()) + " runs");
+    }
+    EvaluationRun e;
+    e.seed = plan[run.index].request.scenario.noise_seed;
+    e.kind = run.fault_kind;
+    e.fault_time_s = run.fault_time_s;
+    e.verdicts = run.residual_verdicts;
+    if (e.kind && std::find(kinds.begin(), kinds.end(), *e.kind) == kinds.end()) {
+      kinds.push_back(*e.kind);
+    }
+    runs.push_back(std::move(e));
+  }
+  std::sort(kinds.begin(), kinds.end());
+  result.residual_summaries = SummarizeEvaluation(result.residual_methods, kinds, runs);
 }
 
 CampaignResult RunCampaignNaive(std::vector<PlannedRun> plan, const CampaignOptions& options) {

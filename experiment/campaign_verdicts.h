@@ -1,7 +1,8 @@
 #pragma once
-// The summary of the calibrated methods' verdicts over a campaign whose runs were judged in
-// shares (CampaignOptions::only_runs with a calibration, one share per process) and merged
-// (MergeCampaignShares, which keeps each run's verdicts but does not summarize them).
+// The summary of the calibrated methods' verdicts over a campaign's judged runs: made by every
+// campaign with CampaignOptions::calibration, and again over a campaign whose runs were judged in
+// shares (CampaignOptions::only_runs, one share per process) and merged (MergeCampaignShares,
+// which keeps each run's verdicts but does not summarize them).
 
 #include <vector>
 

@@ -28,8 +28,8 @@ std::vector<std::optional<double>> DecidingMargins(
 namespace {
 
 // The calibrated methods' verdicts on the real vehicle of `planned` (its noise seed and faults on
-// the calibrated scenario), without the paper's, which is the run's own record. Throws what the
-// judgement throws, naming the run.
+// the calibrated scenario), without the paper's, which is the run's own record. A
+// std::exception of the judgement is rethrown as std::runtime_error("run N, judged: ...").
 std::vector<MethodVerdict> Judge(const CalibrationJudge& judge, const PlannedRun& planned) {
   std::vector<MethodVerdict> verdicts;
   try {
@@ -39,6 +39,19 @@ std::vector<MethodVerdict> Judge(const CalibrationJudge& judge, const PlannedRun
   }
   verdicts.pop_back();
   return verdicts;
+}
+
+// A campaign whose recovery switches the real vehicle's controller cannot be judged: the
+// calibrated methods fly the real vehicle without the switch.
+void RefuseRecoveryWithCalibration(const std::vector<PlannedRun>& plan,
+                                   const CampaignOptions& options) {
+  if (options.calibration && std::any_of(plan.begin(), plan.end(), [](const PlannedRun& p) {
+        return p.request.scenario.recovery.enabled;
+      })) {
+    throw std::invalid_argument(
+        "recovery.enabled = 1: a campaign judged by a calibration does not apply recovery (its "
+        "methods judge the real vehicle without the switch)");
+  }
 }
 
 }  // namespace
@@ -59,9 +72,9 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
     order.resize(plan.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
   }
-  // The calibrated methods judge each run in the worker that flew it, so that a run counts as done
-  // (on_progress) once judged: the judgement flies the whole run again with the twin and takes
-  // most of a judged campaign's time. Every run shares one judge (the basis and the posteriors).
+  RefuseRecoveryWithCalibration(plan, options);
+  // Each run is judged by the worker that flew it, before it counts as done; every run shares one
+  // judge (the basis and the posteriors).
   std::optional<CalibrationJudge> judge;
   if (options.calibration && !order.empty()) {
     judge.emplace(*options.calibration, plan.front().request.detector);
@@ -75,8 +88,12 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
   };
   // What fails outside a run (a worker's construction, a judgement, the progress callback) stops
   // the campaign and is rethrown once every thread has stopped, instead of escaping its thread.
+  // Of failed judgements, the lowest run's is rethrown: runs are taken in order and each one taken
+  // is finished, so that is the lowest failing run of the plan whatever the threads and timing.
   std::atomic<bool> failed{false};
   std::exception_ptr failure;
+  std::exception_ptr judge_failure;
+  std::size_t judge_failure_at = order.size();
   auto worker = [&] {
     try {
       const CampaignWorker worker_fn = make_worker();
@@ -90,7 +107,19 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
         } catch (...) {
           run.error = "an exception not derived from std::exception";
         }
-        if (judge && run.error.empty()) run.residual_verdicts = Judge(*judge, planned);
+        if (judge && run.error.empty()) {
+          try {
+            run.residual_verdicts = Judge(*judge, planned);
+          } catch (...) {
+            std::lock_guard<std::mutex> lock(progress_mutex);
+            failed = true;
+            if (i < judge_failure_at) {
+              judge_failure_at = i;
+              judge_failure = std::current_exception();
+            }
+            break;
+          }
+        }
         finished[i] = std::move(run);
         std::lock_guard<std::mutex> lock(progress_mutex);
         ++done;
@@ -107,6 +136,7 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
   worker();
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  if (judge_failure) std::rethrow_exception(judge_failure);
 
   std::vector<CampaignRun> runs;
   for (auto& run : finished) {
@@ -115,7 +145,7 @@ CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const Campaign
   const std::size_t reached = runs.size();
   CampaignResult result = MergeCampaignShares(std::move(runs), plan.size());
   result.cancelled = reached < order.size();
-  if (judge) {
+  if (options.calibration) {
     // A cancelled campaign has no residual section, as it has no summary of the runs not reached.
     if (result.cancelled) {
       for (auto& run : result.runs) run.residual_verdicts.clear();

@@ -26,9 +26,11 @@ std::vector<std::optional<double>> DecidingMargins(
 /// (its own workspace), and summarizes the finished runs. With options.calibration, the worker
 /// that flew a run judges it (CampaignRun::residual_verdicts) before the run counts in
 /// options.on_progress, and the result's residual summaries cover the runs of an uncancelled
-/// campaign (a cancelled one keeps no verdicts). A run's exception, of any type, becomes its
-/// error; an exception of make_worker, of a judgement or of options.on_progress stops the
-/// campaign and is rethrown once every worker has stopped.
+/// campaign (a cancelled one keeps no verdicts); a plan with recovery is refused then
+/// (std::invalid_argument). A run's exception, of any type, becomes its error; an exception of
+/// make_worker or of options.on_progress stops the campaign and is rethrown once every worker
+/// has stopped, and so is a judgement's, as std::runtime_error("run N, judged: ...") of the
+/// lowest failing run.
 CampaignResult RunInParallel(const std::vector<PlannedRun>& plan, const CampaignOptions& options,
                              const std::function<CampaignWorker()>& make_worker);
 
