@@ -15,10 +15,11 @@ calibration's first request, which builds its judge, "on" the second, which find
 Except with judge-monitor, a fresh server is started for each configuration (its own data
 directory) and, per repetition, one run is posted and its block stream read: POST -> 201, POST ->
 first streamed block, POST -> end of the stream (the result). Medians over the repetitions, and
-the ratio on / off.
+the ratio on / off. --cpu adds the server's page faults and CPU time per run over the
+repetitions (`perf stat` attached to it; not with judge-monitor).
 
 usage: bench/server_latency.py [--server build/bin/subfdc-server] [--repetitions 21]
-                               [--duration-s 60]
+                               [--duration-s 60] [--cpu]
                                [--compare persist|basis-cache|judge|judge-monitor]
 """
 import argparse
@@ -26,6 +27,7 @@ import http.client
 import json
 import os
 import shutil
+import signal
 import socket
 import statistics
 import subprocess
@@ -157,17 +159,45 @@ def measure_monitor(server, repetitions, calibrated, run_body):
     return [statistics.median(first) * 1000], [statistics.median(second) * 1000]
 
 
-def measure(server, options, repetitions, bodies, calibrated=None):
+def perf_stat(pid):
+    """`perf stat` of the server's page faults and CPU time until stopped (SIGINT)."""
+    out = tempfile.NamedTemporaryFile(prefix="subfdc-perf-", suffix=".csv", delete=False)
+    out.close()
+    proc = subprocess.Popen(["perf", "stat", "-x", ",", "-e", "page-faults,task-clock",
+                             "-p", str(pid), "-o", out.name],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(0.3)  # perf attaches
+    return proc, out.name
+
+
+def perf_report(proc, path, repetitions):
+    """Page faults and CPU ms of the server per repetition, from perf_stat's file."""
+    proc.send_signal(signal.SIGINT)
+    proc.wait()
+    counts = {}
+    with open(path) as f:
+        for line in f:
+            fields = line.strip().split(",")
+            if len(fields) > 2 and fields[2] in ("page-faults", "task-clock"):
+                counts[fields[2]] = float(fields[0])
+    os.unlink(path)
+    return counts["page-faults"] / repetitions, counts["task-clock"] / repetitions
+
+
+def measure(server, options, repetitions, bodies, calibrated=None, cpu=False):
     port, proc, data_dir = start_server(server, options)
     try:
         if calibrated is not None:
             calibration_id = calibrate(port, calibrated)
             bodies = (lambda b: lambda i: b(i, calibration_id))(bodies)
         one_run(port, bodies(-1))  # warm-up (first renderer-free run, caches)
+        stat = perf_stat(proc.pid) if cpu else None
         samples = [one_run(port, bodies(i)) for i in range(repetitions)]
+        per_run = perf_report(*stat, repetitions) if stat else None
     finally:
         stop_server(proc, data_dir)
-    return [statistics.median(s[i] for s in samples) * 1000 for i in range(3)]
+    medians = [statistics.median(s[i] for s in samples) * 1000 for i in range(3)]
+    return medians + list(per_run) if per_run else medians
 
 
 def main():
@@ -176,6 +206,9 @@ def main():
     ap.add_argument("--repetitions", type=int, default=21)
     ap.add_argument("--duration-s", type=float, default=60)
     ap.add_argument("--compare", choices=["persist", "basis-cache", "judge", "judge-monitor"], default="persist")
+    ap.add_argument("--cpu", action="store_true",
+                    help="also the server's page faults and CPU ms per run (perf stat)")
+
     a = ap.parse_args()
 
     def body(fault_s):
@@ -209,9 +242,11 @@ def main():
         off, on = measure_monitor(a.server, a.repetitions, calibrated, bodies[1])
         rows = ["POST /v1/monitor -> 200"]
     else:
-        off = measure(a.server, configurations[0], a.repetitions, bodies[0], calibrated)
-        on = measure(a.server, configurations[1], a.repetitions, bodies[1], calibrated)
+        off = measure(a.server, configurations[0], a.repetitions, bodies[0], calibrated, a.cpu)
+        on = measure(a.server, configurations[1], a.repetitions, bodies[1], calibrated, a.cpu)
         rows = ["POST -> 201", "POST -> first block", "POST -> result"]
+        if a.cpu:
+            rows += ["server page faults per run", "server CPU ms per run"]
     print(f"{a.duration_s:g} s run, median of {a.repetitions} (ms)")
     print(f"{'':28} {a.compare + ' off':>18} {a.compare + ' on':>18} {'on/off':>8}")
     for name, x, y in zip(rows, off, on):

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "experiment/huge_pages.h"
 #include "validation/field_error.h"
 
 namespace subfdc::experiment {
@@ -33,7 +34,10 @@ RunResult RunExperiment(const RunRequest& request, const RunOptions& options) {
                                                        : nullptr);
   detect::BlockDetector detector(request.detector.ToDetectorConfig(), sim::kMeasuredVariableCount);
   RunResult result;
-  if (options.keep_samples) result.samples.reserve(simulation.sample_count());
+  if (options.keep_samples) {
+    result.samples.reserve(simulation.sample_count());
+    AdviseHugePages(result.samples.data(), result.samples.capacity() * sizeof(sim::Sample));
+  }
   double last_t_s = 0.0;
   const bool recovery = request.scenario.recovery.enabled;
   const auto first_fault = FirstFault(request.scenario);
