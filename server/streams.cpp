@@ -4,6 +4,7 @@
 // stream holds an HTTP thread: docs/design-notes.md#cpp-httplib).
 
 #include <chrono>
+#include <thread>
 
 #include "server/app.h"
 #include "server/http_util.h"
@@ -14,11 +15,17 @@ namespace subfdc::server {
 namespace {
 
 constexpr auto kWait = std::chrono::milliseconds(500);
+// A run adds its blocks tens of microseconds apart; after its first send, a stream lets them
+// gather this long before each next one, so a 1000 s run's 471 blocks go out in a few sends
+// instead of one each. The wait is off the job's lock, so the worker's notifications find no
+// waiter to wake.
+constexpr auto kGather = std::chrono::milliseconds(1);
 constexpr auto kKeepAlive = std::chrono::seconds(15);
 
 struct StreamState {
   std::shared_ptr<RunJob> job;
   std::size_t next = 0;  ///< Index of the next block to send.
+  bool sent = false;     ///< Something was written: later sends gather blocks first.
   bool sse = false;
   std::chrono::steady_clock::time_point last_write = std::chrono::steady_clock::now();
 };
@@ -67,6 +74,12 @@ void ServeBlockStream(const httplib::Request& req, httplib::Response& res,
           if (state->next >= job.block_lines.size() && !IsFinal(job.state) && !app.stopping) {
             job.changed.wait_for(lock, kWait);
           }
+          if (state->sent && state->next < job.block_lines.size() && !IsFinal(job.state) &&
+              !app.stopping) {
+            lock.unlock();
+            std::this_thread::sleep_for(kGather);
+            lock.lock();
+          }
           for (; state->next < job.block_lines.size(); ++state->next) {
             out += BlockItem(*state, job.block_lines[state->next], state->next);
           }
@@ -82,6 +95,7 @@ void ServeBlockStream(const httplib::Request& req, httplib::Response& res,
         if (!out.empty()) {
           if (!sink.write(out.data(), out.size())) return false;
           state->last_write = now;
+          state->sent = true;
         }
         if (end || (app.stopping && !app.pool.running() && !app.pool.queued())) sink.done();
         return true;
