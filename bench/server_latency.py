@@ -16,10 +16,11 @@ Except with judge-monitor, a fresh server is started for each configuration (its
 directory) and, per repetition, one run is posted and its block stream read: POST -> 201, POST ->
 first streamed block, POST -> end of the stream (the result). Medians over the repetitions, and
 the ratio on / off. --cpu adds the server's page faults and CPU time per run over the
-repetitions (`perf stat` attached to it; not with judge-monitor).
+repetitions (`perf stat` attached to it; not with judge-monitor); --pause-s idles after each
+run, so that the next POST does not meet the server still finishing the last job.
 
 usage: bench/server_latency.py [--server build/bin/subfdc-server] [--repetitions 21]
-                               [--duration-s 60] [--cpu]
+                               [--duration-s 60] [--cpu] [--pause-s 0]
                                [--compare persist|basis-cache|judge|judge-monitor]
 """
 import argparse
@@ -159,15 +160,17 @@ def measure_monitor(server, repetitions, calibrated, run_body):
     return [statistics.median(first) * 1000], [statistics.median(second) * 1000]
 
 
-def perf_stat(pid):
-    """`perf stat` of the server's page faults and CPU time until stopped (SIGINT)."""
-    out = tempfile.NamedTemporaryFile(prefix="subfdc-perf-", suffix=".csv", delete=False)
-    out.close()
+def perf_stat(pid, path):
+    """`perf stat` of the server's page faults and CPU time into `path`, until SIGINT."""
+    if shutil.which("perf") is None:
+        raise SystemExit("--cpu needs perf (Debian: linux-perf)")
     proc = subprocess.Popen(["perf", "stat", "-x", ",", "-e", "page-faults,task-clock",
-                             "-p", str(pid), "-o", out.name],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                             "-p", str(pid), "-o", path],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     time.sleep(0.3)  # perf attaches
-    return proc, out.name
+    if proc.poll() is not None:
+        raise SystemExit("perf stat failed: " + proc.stderr.read().strip())
+    return proc
 
 
 def perf_report(proc, path, repetitions):
@@ -178,22 +181,29 @@ def perf_report(proc, path, repetitions):
     with open(path) as f:
         for line in f:
             fields = line.strip().split(",")
-            if len(fields) > 2 and fields[2] in ("page-faults", "task-clock"):
-                counts[fields[2]] = float(fields[0])
-    os.unlink(path)
+            # value, unit, event (":u" appended when perf may count user space only)
+            if len(fields) > 2 and not line.startswith("#"):
+                event = fields[2].split(":")[0]
+                if event in ("page-faults", "task-clock") and fields[0][:1].isdigit():
+                    counts[event] = float(fields[0])
+    if len(counts) < 2:
+        raise SystemExit("perf stat counted nothing: " + open(path).read().strip())
     return counts["page-faults"] / repetitions, counts["task-clock"] / repetitions
 
 
-def measure(server, options, repetitions, bodies, calibrated=None, cpu=False):
+def measure(server, options, repetitions, bodies, calibrated=None, cpu=False, pause_s=0.0):
     port, proc, data_dir = start_server(server, options)
     try:
         if calibrated is not None:
             calibration_id = calibrate(port, calibrated)
             bodies = (lambda b: lambda i: b(i, calibration_id))(bodies)
         one_run(port, bodies(-1))  # warm-up (first renderer-free run, caches)
-        stat = perf_stat(proc.pid) if cpu else None
-        samples = [one_run(port, bodies(i)) for i in range(repetitions)]
-        per_run = perf_report(*stat, repetitions) if stat else None
+        stat = perf_stat(proc.pid, os.path.join(data_dir, "perf.csv")) if cpu else None
+        samples = []
+        for i in range(repetitions):
+            samples.append(one_run(port, bodies(i)))
+            time.sleep(pause_s)
+        per_run = perf_report(stat, os.path.join(data_dir, "perf.csv"), repetitions) if stat else None
     finally:
         stop_server(proc, data_dir)
     medians = [statistics.median(s[i] for s in samples) * 1000 for i in range(3)]
@@ -208,6 +218,8 @@ def main():
     ap.add_argument("--compare", choices=["persist", "basis-cache", "judge", "judge-monitor"], default="persist")
     ap.add_argument("--cpu", action="store_true",
                     help="also the server's page faults and CPU ms per run (perf stat)")
+    ap.add_argument("--pause-s", type=float, default=0.0,
+                    help="idle time after each run, so that a run does not meet the last one's end")
 
     a = ap.parse_args()
 
@@ -242,8 +254,10 @@ def main():
         off, on = measure_monitor(a.server, a.repetitions, calibrated, bodies[1])
         rows = ["POST /v1/monitor -> 200"]
     else:
-        off = measure(a.server, configurations[0], a.repetitions, bodies[0], calibrated, a.cpu)
-        on = measure(a.server, configurations[1], a.repetitions, bodies[1], calibrated, a.cpu)
+        off = measure(a.server, configurations[0], a.repetitions, bodies[0], calibrated, a.cpu,
+                      a.pause_s)
+        on = measure(a.server, configurations[1], a.repetitions, bodies[1], calibrated, a.cpu,
+                     a.pause_s)
         rows = ["POST -> 201", "POST -> first block", "POST -> result"]
         if a.cpu:
             rows += ["server page faults per run", "server CPU ms per run"]

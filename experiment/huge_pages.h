@@ -12,8 +12,9 @@ namespace subfdc::experiment {
 
 /// Asks the kernel to back the whole 2 MiB-aligned pages inside [data, data + bytes) with huge
 /// pages (madvise MADV_HUGEPAGE) when they are first touched. Only a hint: it changes no byte,
-/// does nothing for a range that holds no whole huge page or where the kernel has no
-/// transparent huge pages, and never fails.
+/// does nothing for a null `data`, a range that holds no whole huge page or where the kernel has
+/// no transparent huge pages, and never fails. 2 MiB is the huge page of x86-64 and of arm64
+/// with 4 KiB pages; elsewhere the advice is harmless and has no effect.
 void AdviseHugePages(const void* data, std::size_t bytes);
 
 }  // namespace subfdc::experiment

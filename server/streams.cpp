@@ -25,7 +25,7 @@ constexpr auto kKeepAlive = std::chrono::seconds(15);
 struct StreamState {
   std::shared_ptr<RunJob> job;
   std::size_t next = 0;  ///< Index of the next block to send.
-  bool sent = false;     ///< Something was written: later sends gather blocks first.
+  bool sent = false;     ///< A block was written: later sends gather blocks first.
   bool sse = false;
   std::chrono::steady_clock::time_point last_write = std::chrono::steady_clock::now();
 };
@@ -69,6 +69,7 @@ void ServeBlockStream(const httplib::Request& req, httplib::Response& res,
         RunJob& job = *state->job;
         std::string out;
         bool end = false;
+        bool blocks = false;  // whether `out` holds blocks
         {
           std::unique_lock<std::mutex> lock(job.mutex);
           if (state->next >= job.block_lines.size() && !IsFinal(job.state) && !app.stopping) {
@@ -82,6 +83,7 @@ void ServeBlockStream(const httplib::Request& req, httplib::Response& res,
           }
           for (; state->next < job.block_lines.size(); ++state->next) {
             out += BlockItem(*state, job.block_lines[state->next], state->next);
+            blocks = true;
           }
           if (IsFinal(job.state)) {
             out += EndItem(*state, job.StreamEndJson());
@@ -95,7 +97,7 @@ void ServeBlockStream(const httplib::Request& req, httplib::Response& res,
         if (!out.empty()) {
           if (!sink.write(out.data(), out.size())) return false;
           state->last_write = now;
-          state->sent = true;
+          state->sent = state->sent || blocks;
         }
         if (end || (app.stopping && !app.pool.running() && !app.pool.queued())) sink.done();
         return true;

@@ -6,7 +6,6 @@
 #include <sys/mman.h>
 
 #include <cstdint>
-#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -48,16 +47,40 @@ std::vector<Mapping> MappingsOverlapping(std::uintptr_t begin, std::uintptr_t en
   return out;
 }
 
-TEST(HugePages, TheAdviceCoversTheWholeHugePagesInsideTheRangeOnly) {
-  if (!std::ifstream("/sys/kernel/mm/transparent_hugepage/enabled")) {
-    GTEST_SKIP() << "this kernel has no transparent huge pages";
+// An anonymous mapping, unmapped at the end of the scope.
+struct AnonymousMapping {
+  explicit AnonymousMapping(std::size_t n)
+      : length(n),
+        data(mmap(nullptr, n, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0)) {}
+  ~AnonymousMapping() {
+    if (data != MAP_FAILED) munmap(data, length);
   }
+  AnonymousMapping(const AnonymousMapping&) = delete;
+  AnonymousMapping& operator=(const AnonymousMapping&) = delete;
+  const std::size_t length;
+  void* const data;
+};
+
+// Whether this process may advise huge pages at all (a kernel without them, or a sandbox that
+// refuses madvise, says no) and reports mapping flags in /proc/self/smaps.
+bool CanAdviseHugePages() {
+  if (!std::ifstream("/proc/self/smaps")) return false;
+  const AnonymousMapping probe(2 * kHugePage);
+  if (probe.data == MAP_FAILED) return false;
+  const auto begin = reinterpret_cast<std::uintptr_t>(probe.data);
+  const std::uintptr_t first = (begin + kHugePage - 1) & ~(kHugePage - 1);
+  if (first + kHugePage > begin + probe.length) return true;  // Nothing whole to try: assume so.
+  return madvise(reinterpret_cast<void*>(first), kHugePage, MADV_HUGEPAGE) == 0;
+}
+
+TEST(HugePages, TheAdviceCoversTheWholeHugePagesInsideTheRangeOnly) {
+  if (!CanAdviseHugePages()) GTEST_SKIP() << "no transparent huge pages to advise here";
   // Three huge pages' worth, so that the range holds at least one whole huge page wherever the
   // mapping starts.
   const std::size_t length = 3 * kHugePage;
-  void* mapped = mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  ASSERT_NE(mapped, MAP_FAILED);
-  auto* bytes = static_cast<unsigned char*>(mapped);
+  const AnonymousMapping mapping(length);
+  ASSERT_NE(mapping.data, MAP_FAILED);
+  auto* bytes = static_cast<unsigned char*>(mapping.data);
   for (std::size_t i = 0; i < length; i += 4096) bytes[i] = static_cast<unsigned char>(i >> 12);
   const std::uintptr_t begin = reinterpret_cast<std::uintptr_t>(bytes) + 100;
   const std::uintptr_t end = reinterpret_cast<std::uintptr_t>(bytes) + length - 100;
@@ -80,10 +103,15 @@ TEST(HugePages, TheAdviceCoversTheWholeHugePagesInsideTheRangeOnly) {
   for (std::size_t i = 0; i < length; i += 4096) {
     ASSERT_EQ(bytes[i], static_cast<unsigned char>(i >> 12)) << i;
   }
-  // A range without a whole huge page, and an empty one, are left alone.
+  // A range without a whole huge page, and a null one, are left alone: the flags are as above.
   AdviseHugePages(bytes, 4096);
-  AdviseHugePages(nullptr, 0);
-  munmap(mapped, length);
+  AdviseHugePages(nullptr, length);
+  std::size_t advised = 0;
+  for (const Mapping& m : MappingsOverlapping(reinterpret_cast<std::uintptr_t>(bytes),
+                                              reinterpret_cast<std::uintptr_t>(bytes) + length)) {
+    if (m.huge_advised) advised += m.end - m.begin;
+  }
+  EXPECT_EQ(advised, last - first);
 }
 
 }  // namespace
