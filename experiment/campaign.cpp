@@ -126,11 +126,8 @@ std::vector<PlannedRun> PlanNoiseStudy(const RunRequest& base, const NoiseStudy&
 }
 
 CampaignResult RunCampaign(std::vector<PlannedRun> plan, const CampaignOptions& options) {
-  const bool recovery = std::any_of(plan.begin(), plan.end(), [](const PlannedRun& p) {
-    return p.request.scenario.recovery.enabled;
-  });
   // Fault-time sweeps branch from one no-fault trajectory, up to their detections only.
-  return !recovery && plan.size() <= kMaxCampaignRuns && IsFaultTimeSweep(plan)
+  return !PlanHasRecovery(plan) && plan.size() <= kMaxCampaignRuns && IsFaultTimeSweep(plan)
              ? RunBranchingSweep(plan, options)
              : RunCampaignNaive(std::move(plan), options);
 }

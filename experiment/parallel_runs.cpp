@@ -11,6 +11,7 @@
 
 #include "experiment/campaign_verdicts.h"
 #include "experiment/robust_evaluation.h"
+#include "experiment/sweep_shape.h"
 
 namespace subfdc::experiment {
 
@@ -45,9 +46,7 @@ std::vector<MethodVerdict> Judge(const CalibrationJudge& judge, const PlannedRun
 // calibrated methods fly the real vehicle without the switch.
 void RefuseRecoveryWithCalibration(const std::vector<PlannedRun>& plan,
                                    const CampaignOptions& options) {
-  if (options.calibration && std::any_of(plan.begin(), plan.end(), [](const PlannedRun& p) {
-        return p.request.scenario.recovery.enabled;
-      })) {
+  if (options.calibration && PlanHasRecovery(plan)) {
     throw std::invalid_argument(
         "recovery.enabled = 1: a campaign judged by a calibration does not apply recovery (its "
         "methods judge the real vehicle without the switch)");

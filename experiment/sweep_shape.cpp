@@ -1,5 +1,7 @@
 #include "experiment/sweep_shape.h"
 
+#include <algorithm>
+
 namespace subfdc::experiment {
 
 bool SameExceptFaultTimes(const RunRequest& a, const RunRequest& b) {
@@ -18,6 +20,11 @@ bool IsFaultTimeSweep(const std::vector<PlannedRun>& plan) {
     if (!SameExceptFaultTimes(plan.front().request, p.request)) return false;
   }
   return true;
+}
+
+bool PlanHasRecovery(const std::vector<PlannedRun>& plan) {
+  return std::any_of(plan.begin(), plan.end(),
+                     [](const PlannedRun& p) { return p.request.scenario.recovery.enabled; });
 }
 
 }  // namespace subfdc::experiment

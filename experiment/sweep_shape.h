@@ -1,7 +1,8 @@
 #pragma once
 // Whether a campaign plan is a fault-time sweep: every run is the same request with one
 // fault of the same kind (and angle), at its own time. Such a plan can branch from one shared
-// basis trajectory (experiment/branching_sweep.h) instead of re-simulating every run.
+// basis trajectory (experiment/branching_sweep.h) instead of re-simulating every run. And
+// whether a plan applies recovery, which keeps it from branching.
 
 #include <vector>
 
@@ -18,5 +19,9 @@ bool SameExceptFaultTimes(const RunRequest& a, const RunRequest& b);
 /// True for a plan of at least two runs, each with exactly one fault, all SameExceptFaultTimes
 /// as plan[0]. Fault times need not be ordered or evenly spaced.
 bool IsFaultTimeSweep(const std::vector<PlannedRun>& plan);
+
+/// True when some run of the plan has recovery enabled: such a plan cannot branch (its real
+/// vehicle's controller switches at its own detection), nor be judged by a calibration.
+bool PlanHasRecovery(const std::vector<PlannedRun>& plan);
 
 }  // namespace subfdc::experiment

@@ -1,4 +1,5 @@
-// Which plans are fault-time sweeps: requests equal in every field but their fault times.
+// Which plans are fault-time sweeps (requests equal in every field but their fault times), and
+// which apply recovery.
 
 #include <gtest/gtest.h>
 
@@ -58,6 +59,15 @@ TEST(SweepShape, APlanOfJamsAtSeveralTimesIsASweep) {
   plan[1].request.scenario.noise_seed = 7;
   EXPECT_FALSE(IsFaultTimeSweep(plan));
   EXPECT_FALSE(IsFaultTimeSweep({{JamAt(100.0), {}}}));
+}
+
+TEST(SweepShape, APlanHasRecoveryWhenAnyOfItsRunsHasIt) {
+  std::vector<PlannedRun> plan;
+  for (const double t : {100.0, 50.0, 75.0}) plan.push_back({JamAt(t), {}});
+  EXPECT_FALSE(PlanHasRecovery(plan));
+  plan[2].request.scenario.recovery.enabled = true;
+  EXPECT_TRUE(PlanHasRecovery(plan));
+  EXPECT_FALSE(PlanHasRecovery({}));
 }
 
 }  // namespace
