@@ -16,11 +16,14 @@ Except with judge-monitor, a fresh server is started for each configuration (its
 directory) and, per repetition, one run is posted and its block stream read: POST -> 201, POST ->
 first streamed block, POST -> end of the stream (the result). Medians over the repetitions, and
 the ratio on / off. --cpu adds the server's page faults and CPU time per run over the
-repetitions (`perf stat` attached to it; not with judge-monitor); --pause-s idles after each
-run, so that the next POST does not meet the server still finishing the last job.
+repetitions (`perf stat` attached to it; not with judge-monitor), --sends its system calls that
+send (sendto, sendmsg, write, writev: the POST's reply, the stream's header and every chunk of
+it) per run; --pause-s idles after each run, so that the next POST does not meet the server
+still finishing the last job; --max-retained-jobs (1000 unless given) is passed to the server.
 
 usage: bench/server_latency.py [--server build/bin/subfdc-server] [--repetitions 21]
-                               [--duration-s 60] [--cpu] [--pause-s 0]
+                               [--duration-s 60] [--cpu] [--sends] [--pause-s 0]
+                               [--max-retained-jobs 1000]
                                [--compare persist|basis-cache|judge|judge-monitor]
 """
 import argparse
@@ -90,12 +93,12 @@ def calibrate(port, scenario):
     raise RuntimeError("the calibration did not finish")
 
 
-def start_server(server, options):
+def start_server(server, options, retained_jobs=1000):
     """A fresh server on a free port with its own data directory, once it accepts connections."""
     port = free_port()
     data_dir = tempfile.mkdtemp(prefix="subfdc-latency-")
     proc = subprocess.Popen([server, "--port", str(port), "--data-dir", data_dir,
-                             "--max-retained-jobs", "1000", *options],
+                             "--max-retained-jobs", str(retained_jobs), *options],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     for _ in range(200):
         try:
@@ -160,11 +163,16 @@ def measure_monitor(server, repetitions, calibrated, run_body):
     return [statistics.median(first) * 1000], [statistics.median(second) * 1000]
 
 
-def perf_stat(pid, path):
-    """`perf stat` of the server's page faults and CPU time into `path`, until SIGINT."""
+CPU_EVENTS = ["page-faults", "task-clock"]
+# Every system call a reply or a stream's chunk can leave by (httplib writes with send).
+SEND_EVENTS = ["syscalls:sys_enter_" + call for call in ("sendto", "sendmsg", "write", "writev")]
+
+
+def perf_stat(pid, path, events):
+    """`perf stat` of the server's `events` into `path`, until SIGINT."""
     if shutil.which("perf") is None:
-        raise SystemExit("--cpu needs perf (Debian: linux-perf)")
-    proc = subprocess.Popen(["perf", "stat", "-x", ",", "-e", "page-faults,task-clock",
+        raise SystemExit("--cpu and --sends need perf (Debian: linux-perf)")
+    proc = subprocess.Popen(["perf", "stat", "-x", ",", "-e", ",".join(events),
                              "-p", str(pid), "-o", path],
                             stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     time.sleep(0.3)  # perf attaches
@@ -173,8 +181,8 @@ def perf_stat(pid, path):
     return proc
 
 
-def perf_report(proc, path, repetitions):
-    """Page faults and CPU ms of the server per repetition, from perf_stat's file."""
+def perf_report(proc, path, events, repetitions):
+    """Each of `events` counted by perf_stat, per repetition."""
     proc.send_signal(signal.SIGINT)
     proc.wait()
     counts = {}
@@ -182,32 +190,42 @@ def perf_report(proc, path, repetitions):
         for line in f:
             fields = line.strip().split(",")
             # value, unit, event (":u" appended when perf may count user space only)
-            if len(fields) > 2 and not line.startswith("#"):
-                event = fields[2].split(":")[0]
-                if event in ("page-faults", "task-clock") and fields[0][:1].isdigit():
-                    counts[event] = float(fields[0])
-    if len(counts) < 2:
-        raise SystemExit("perf stat counted nothing: " + open(path).read().strip())
-    return counts["page-faults"] / repetitions, counts["task-clock"] / repetitions
+            if len(fields) > 2 and not line.startswith("#") and fields[0][:1].isdigit():
+                for event in events:
+                    if fields[2] == event or fields[2].startswith(event + ":u"):
+                        counts[event] = float(fields[0])
+    if len(counts) < len(events):
+        raise SystemExit("perf stat did not count " + ", ".join(e for e in events if e not in counts)
+                         + ": " + open(path).read().strip())
+    return [counts[e] / repetitions for e in events]
 
 
-def measure(server, options, repetitions, bodies, calibrated=None, cpu=False, pause_s=0.0):
-    port, proc, data_dir = start_server(server, options)
+def measure(server, options, repetitions, bodies, calibrated=None, events=(), pause_s=0.0,
+            retained_jobs=1000):
+    """The three medians in ms, then each perf event group's count per run (CPU_EVENTS: faults
+    and CPU ms; SEND_EVENTS: summed to one count of send system calls)."""
+    port, proc, data_dir = start_server(server, options, retained_jobs)
     try:
         if calibrated is not None:
             calibration_id = calibrate(port, calibrated)
             bodies = (lambda b: lambda i: b(i, calibration_id))(bodies)
         one_run(port, bodies(-1))  # warm-up (first renderer-free run, caches)
-        stat = perf_stat(proc.pid, os.path.join(data_dir, "perf.csv")) if cpu else None
+        perf_path = os.path.join(data_dir, "perf.csv")
+        flat = [e for group in events for e in group]
+        stat = perf_stat(proc.pid, perf_path, flat) if flat else None
         samples = []
         for i in range(repetitions):
             samples.append(one_run(port, bodies(i)))
             time.sleep(pause_s)
-        per_run = perf_report(stat, os.path.join(data_dir, "perf.csv"), repetitions) if stat else None
+        per_run = perf_report(stat, perf_path, flat, repetitions) if stat else []
     finally:
         stop_server(proc, data_dir)
     medians = [statistics.median(s[i] for s in samples) * 1000 for i in range(3)]
-    return medians + list(per_run) if per_run else medians
+    counts = dict(zip(flat, per_run))
+    for group in events:
+        medians += [counts[e] for e in group] if group is CPU_EVENTS else [
+            sum(counts[e] for e in group)]
+    return medians
 
 
 def main():
@@ -218,6 +236,11 @@ def main():
     ap.add_argument("--compare", choices=["persist", "basis-cache", "judge", "judge-monitor"], default="persist")
     ap.add_argument("--cpu", action="store_true",
                     help="also the server's page faults and CPU ms per run (perf stat)")
+    ap.add_argument("--sends", action="store_true",
+                    help="also the server's send system calls per run (perf stat, tracepoints)")
+    ap.add_argument("--max-retained-jobs", type=int, default=1000,
+                    help="the server's --max-retained-jobs: below the repetitions, runs are "
+                         "evicted as new ones come (its default is 64)")
     ap.add_argument("--pause-s", type=float, default=0.0,
                     help="idle time after each run, so that a run does not meet the last one's end")
 
@@ -254,13 +277,16 @@ def main():
         off, on = measure_monitor(a.server, a.repetitions, calibrated, bodies[1])
         rows = ["POST /v1/monitor -> 200"]
     else:
-        off = measure(a.server, configurations[0], a.repetitions, bodies[0], calibrated, a.cpu,
-                      a.pause_s)
-        on = measure(a.server, configurations[1], a.repetitions, bodies[1], calibrated, a.cpu,
-                     a.pause_s)
+        events = ([CPU_EVENTS] if a.cpu else []) + ([SEND_EVENTS] if a.sends else [])
+        off = measure(a.server, configurations[0], a.repetitions, bodies[0], calibrated, events,
+                      a.pause_s, a.max_retained_jobs)
+        on = measure(a.server, configurations[1], a.repetitions, bodies[1], calibrated, events,
+                     a.pause_s, a.max_retained_jobs)
         rows = ["POST -> 201", "POST -> first block", "POST -> result"]
         if a.cpu:
             rows += ["server page faults per run", "server CPU ms per run"]
+        if a.sends:
+            rows += ["server send calls per run"]
     print(f"{a.duration_s:g} s run, median of {a.repetitions} (ms)")
     print(f"{'':28} {a.compare + ' off':>18} {a.compare + ' on':>18} {'on/off':>8}")
     for name, x, y in zip(rows, off, on):
