@@ -16,10 +16,11 @@ Except with judge-monitor, a fresh server is started for each configuration (its
 directory) and, per repetition, one run is posted and its block stream read: POST -> 201, POST ->
 first streamed block, POST -> end of the stream (the result). Medians over the repetitions, and
 the ratio on / off. --cpu adds the server's page faults and CPU time per run over the
-repetitions (`perf stat` attached to it; not with judge-monitor), --sends its system calls that
-send (sendto, sendmsg, write, writev: the POST's reply, the stream's header and every chunk of
-it) per run; --pause-s idles after each run, so that the next POST does not meet the server
-still finishing the last job; --max-retained-jobs (1000 unless given) is passed to the server.
+repetitions (`perf stat` attached to it; not with judge-monitor), --sends its sendto and sendmsg
+calls per run (the POST's reply, and the stream's chunks, its header going with the first);
+--pause-s idles after each run, so that the next POST does not meet the server still finishing
+the last job; --max-retained-jobs (1000 unless given, so that no run is evicted) is passed to
+every server started.
 
 usage: bench/server_latency.py [--server build/bin/subfdc-server] [--repetitions 21]
                                [--duration-s 60] [--cpu] [--sends] [--pause-s 0]
@@ -93,12 +94,12 @@ def calibrate(port, scenario):
     raise RuntimeError("the calibration did not finish")
 
 
-def start_server(server, options, retained_jobs=1000):
+def start_server(server, options, max_retained_jobs):
     """A fresh server on a free port with its own data directory, once it accepts connections."""
     port = free_port()
     data_dir = tempfile.mkdtemp(prefix="subfdc-latency-")
     proc = subprocess.Popen([server, "--port", str(port), "--data-dir", data_dir,
-                             "--max-retained-jobs", str(retained_jobs), *options],
+                             "--max-retained-jobs", str(max_retained_jobs), *options],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     for _ in range(200):
         try:
@@ -145,9 +146,9 @@ def one_monitor(port, body):
     return done
 
 
-def measure_monitor(server, repetitions, calibrated, run_body):
+def measure_monitor(server, repetitions, calibrated, run_body, max_retained_jobs):
     """Medians (ms) of each new calibration's first and second monitor request."""
-    port, proc, data_dir = start_server(server, [])
+    port, proc, data_dir = start_server(server, [], max_retained_jobs)
     try:
         record = monitor_record(port, run_body(0, calibrate(port, calibrated)))
         first, second = [], []
@@ -163,9 +164,21 @@ def measure_monitor(server, repetitions, calibrated, run_body):
     return [statistics.median(first) * 1000], [statistics.median(second) * 1000]
 
 
-CPU_EVENTS = ["page-faults", "task-clock"]
-# Every system call a reply or a stream's chunk can leave by (httplib writes with send).
-SEND_EVENTS = ["syscalls:sys_enter_" + call for call in ("sendto", "sendmsg", "write", "writev")]
+class Counts:
+    """A group of perf events and the rows made of their counts per run."""
+
+    def __init__(self, events, rows):
+        self.events = events
+        self.rows = rows  # [(name, function of the events' counts per run, in events' order)]
+
+
+CPU = Counts(["page-faults", "task-clock"],
+             [("server page faults per run", lambda c: c[0]),
+              ("server CPU ms per run", lambda c: c[1])])
+# The server's sockets are written by ConnectionStream::write (server/connection.cpp) with send
+# and sendmsg only; its write calls are log lines and an eventfd's wake-up.
+SENDS = Counts(["syscalls:sys_enter_sendto", "syscalls:sys_enter_sendmsg"],
+               [("server send calls per run", sum)])
 
 
 def perf_stat(pid, path, events):
@@ -200,18 +213,17 @@ def perf_report(proc, path, events, repetitions):
     return [counts[e] / repetitions for e in events]
 
 
-def measure(server, options, repetitions, bodies, calibrated=None, events=(), pause_s=0.0,
-            retained_jobs=1000):
-    """The three medians in ms, then each perf event group's count per run (CPU_EVENTS: faults
-    and CPU ms; SEND_EVENTS: summed to one count of send system calls)."""
-    port, proc, data_dir = start_server(server, options, retained_jobs)
+def measure(server, options, repetitions, bodies, max_retained_jobs, calibrated=None, counts=(),
+            pause_s=0.0):
+    """The three medians in ms, then the rows of each group of `counts` (means per run)."""
+    port, proc, data_dir = start_server(server, options, max_retained_jobs)
     try:
         if calibrated is not None:
             calibration_id = calibrate(port, calibrated)
             bodies = (lambda b: lambda i: b(i, calibration_id))(bodies)
         one_run(port, bodies(-1))  # warm-up (first renderer-free run, caches)
         perf_path = os.path.join(data_dir, "perf.csv")
-        flat = [e for group in events for e in group]
+        flat = [e for group in counts for e in group.events]
         stat = perf_stat(proc.pid, perf_path, flat) if flat else None
         samples = []
         for i in range(repetitions):
@@ -221,10 +233,10 @@ def measure(server, options, repetitions, bodies, calibrated=None, events=(), pa
     finally:
         stop_server(proc, data_dir)
     medians = [statistics.median(s[i] for s in samples) * 1000 for i in range(3)]
-    counts = dict(zip(flat, per_run))
-    for group in events:
-        medians += [counts[e] for e in group] if group is CPU_EVENTS else [
-            sum(counts[e] for e in group)]
+    counted = dict(zip(flat, per_run))
+    for group in counts:
+        values = [counted[e] for e in group.events]
+        medians += [row(values) for _, row in group.rows]
     return medians
 
 
@@ -274,20 +286,16 @@ def main():
         configurations = ([], [])
         bodies = (judged(lambda i: 0.05 if i % 2 else 0.04), judged(lambda i: 0.05))
     if a.compare == "judge-monitor":
-        off, on = measure_monitor(a.server, a.repetitions, calibrated, bodies[1])
+        off, on = measure_monitor(a.server, a.repetitions, calibrated, bodies[1],
+                                  a.max_retained_jobs)
         rows = ["POST /v1/monitor -> 200"]
     else:
-        events = ([CPU_EVENTS] if a.cpu else []) + ([SEND_EVENTS] if a.sends else [])
-        off = measure(a.server, configurations[0], a.repetitions, bodies[0], calibrated, events,
-                      a.pause_s, a.max_retained_jobs)
-        on = measure(a.server, configurations[1], a.repetitions, bodies[1], calibrated, events,
-                     a.pause_s, a.max_retained_jobs)
+        counts = ([CPU] if a.cpu else []) + ([SENDS] if a.sends else [])
+        off, on = (measure(a.server, configurations[i], a.repetitions, bodies[i],
+                           a.max_retained_jobs, calibrated, counts, a.pause_s) for i in (0, 1))
         rows = ["POST -> 201", "POST -> first block", "POST -> result"]
-        if a.cpu:
-            rows += ["server page faults per run", "server CPU ms per run"]
-        if a.sends:
-            rows += ["server send calls per run"]
-    print(f"{a.duration_s:g} s run, median of {a.repetitions} (ms)")
+        rows += [name for group in counts for name, _ in group.rows]
+    print(f"{a.duration_s:g} s run: ms, medians of {a.repetitions}; counts, means per run")
     print(f"{'':28} {a.compare + ' off':>18} {a.compare + ' on':>18} {'on/off':>8}")
     for name, x, y in zip(rows, off, on):
         print(f"{name:28} {x:18.2f} {y:18.2f} {y / x:8.2f}")

@@ -2,7 +2,8 @@
 // Whether a campaign plan is a fault-time sweep: every run is the same request with one
 // fault of the same kind (and angle), at its own time. Such a plan can branch from one shared
 // basis trajectory (experiment/branching_sweep.h) instead of re-simulating every run. And
-// whether a plan applies recovery, which keeps it from branching.
+// whether a plan applies recovery, which keeps it from branching and from being judged by a
+// calibration (experiment/parallel_runs.h).
 
 #include <vector>
 

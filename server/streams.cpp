@@ -16,9 +16,9 @@ namespace {
 
 constexpr auto kWait = std::chrono::milliseconds(500);
 // A run adds its blocks tens of microseconds apart; after its first send, a stream lets them
-// gather this long before each next one: a 1000 s run's reply and 471-block stream took about
-// 20 sends instead of about 300 (bench/server_latency.py --duration-s 1000 --sends). The wait is
-// off the job's lock, so the worker's notifications find no waiter to wake.
+// gather this long before each next one: a 1000 s run's reply and 471-block stream took 15-17
+// sends instead of 240-435 (bench/server_latency.py --duration-s 1000 --sends). The wait is off
+// the job's lock, so the worker's notifications find no waiter to wake.
 constexpr auto kGather = std::chrono::milliseconds(1);
 constexpr auto kKeepAlive = std::chrono::seconds(15);
 

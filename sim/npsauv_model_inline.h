@@ -125,10 +125,10 @@ inline Vector6 NpsAuvModel::CrossFlowDrag(const Vector6& nu) const {
   // As in the reference: the integrand is summed at strip_count + 1 stations, each weighted
   // L / strip_count, and the pitch moment takes the local heave velocity as w + x q.
   //
-  // A square root and a division per station bound this loop, so the stations go two at a time
-  // through Eigen's packet arithmetic (one sqrtpd and one divpd per pair with SSE2). Each
-  // station's operations are the scalar formula's, in its order, and the sums are taken station
-  // by station as before: the result is the scalar loop's, bit for bit.
+  // A square root and a division per station are this loop's costliest instructions, so the
+  // stations go two at a time through Eigen's packet arithmetic (one sqrtpd and one divpd per pair
+  // with SSE2). Each station's operations are the scalar formula's, in its order, and the sums are
+  // taken station by station as before: the result is the scalar loop's, bit for bit.
   const double v = nu(1), w = nu(2), q = nu(4), r = nu(5);
   const double c_y = cross_flow_y_coefficient_, c_z = cross_flow_z_coefficient_;
   double cy = 0.0, cz = 0.0, cm = 0.0, cn = 0.0;

@@ -65,7 +65,7 @@ TEST(SweepShape, APlanHasRecoveryWhenAnyOfItsRunsHasIt) {
   std::vector<PlannedRun> plan;
   for (const double t : {100.0, 50.0, 75.0}) plan.push_back({JamAt(t), {}});
   EXPECT_FALSE(PlanHasRecovery(plan));
-  plan[2].request.scenario.recovery.enabled = true;
+  plan[1].request.scenario.recovery.enabled = true;  // Neither the first run nor the last.
   EXPECT_TRUE(PlanHasRecovery(plan));
   EXPECT_FALSE(PlanHasRecovery({}));
 }
