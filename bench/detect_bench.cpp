@@ -1,11 +1,15 @@
 // Cost of the T² detector: one block evaluation (two groups of two columns, n_obsv = 17) and
-// DetectAll over 8000 samples (1000 s at 0.125 s), with fixed n_var and with parallel analysis.
+// DetectAll over 8000 samples (1000 s at 0.125 s), with fixed n_var and with parallel analysis;
+// the run-effect fit of a calibration's model runs.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "detect/block_detector.h"
 #include "detect/block_evaluator.h"
+#include "detect/run_effects.h"
 
 namespace {
 
@@ -50,6 +54,31 @@ BENCHMARK(BM_DetectAll8000)
     ->Arg(0)
     ->Arg(1)
     ->Unit(benchmark::kMicrosecond);
+
+/// Segment means the size of the realistic preset's (1001 segments of 8 samples, 8 channels),
+/// one per run: 24 persistent shapes with decaying spreads, drawn per run, under noise.
+std::vector<Eigen::MatrixXd> EffectRuns(int runs) {
+  const Eigen::Index segments = 1001, channels = 8, shapes = 24;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd basis(segments * channels, shapes);
+  for (Eigen::Index d = 0; d < basis.size(); ++d) basis.data()[d] = normal(rng);
+  std::vector<Eigen::MatrixXd> out;
+  for (int r = 0; r < runs; ++r) {
+    Eigen::VectorXd weights(shapes);
+    for (Eigen::Index i = 0; i < shapes; ++i) weights(i) = normal(rng) / (1.0 + i);
+    Eigen::VectorXd run = basis * weights;
+    for (Eigen::Index d = 0; d < run.size(); ++d) run(d) += 0.1 * normal(rng);
+    out.emplace_back(Eigen::Map<const Eigen::MatrixXd>(run.data(), channels, segments).transpose());
+  }
+  return out;
+}
+
+void BM_FitRunEffects(benchmark::State& state) {
+  const auto runs = EffectRuns(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(subfdc::detect::FitRunEffects(runs, 8, 16));
+}
+BENCHMARK(BM_FitRunEffects)->ArgName("runs")->Arg(300)->Arg(1500)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,5 +1,8 @@
 #include "detect/run_effects.h"
 
+#include <Spectra/MatOp/DenseSymMatProd.h>
+#include <Spectra/SymEigsSolver.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -13,6 +16,39 @@ namespace subfdc::detect {
 namespace {
 
 constexpr double kScaleFloor = 1e-8;
+
+/// The `count` largest eigenvalues of a symmetric matrix (descending) and their unit
+/// eigenvectors (columns).
+struct LeadingEigenpairs {
+  Eigen::VectorXd values;
+  Eigen::MatrixXd vectors;
+};
+
+/// Restarted Lanczos (Spectra's SymEigsSolver) on the lower triangle of `symmetric` (n x n),
+/// 0 < count < n: a few eigenpairs at about count * n^2 per restart instead of a whole
+/// decomposition's ~9 n^3. Spectra starts from a fixed pseudo-random vector, so the result is
+/// the same bits on every call. Converged when every residual is below 1e-12 of its eigenvalue
+/// (or of eps^(2/3) where the eigenvalue is smaller). Throws std::invalid_argument when it fails
+/// or does not converge.
+LeadingEigenpairs LeadingEigenpairsOf(const Eigen::MatrixXd& symmetric, Eigen::Index count) {
+  const Eigen::Index n = symmetric.rows();
+  Spectra::DenseSymMatProd<double, Eigen::Lower> product(symmetric);
+  Spectra::SymEigsSolver<Spectra::DenseSymMatProd<double, Eigen::Lower>> solver(
+      product, count, std::min(n, 2 * count + 1));
+  const auto failed = [n](const std::string& why) {
+    return std::invalid_argument("FitRunEffects: the eigen decomposition of the " +
+                                 std::to_string(n) + " x " + std::to_string(n) + " Gram matrix " +
+                                 why);
+  };
+  try {
+    solver.init();
+    solver.compute(Spectra::SortRule::LargestAlge, 1000, 1e-12, Spectra::SortRule::LargestAlge);
+  } catch (const std::runtime_error& e) {  // Spectra's own failures, e.g. of its inner QR.
+    throw failed(std::string("failed: ") + e.what());
+  }
+  if (solver.info() != Spectra::CompInfo::Successful) throw failed("did not converge");
+  return {solver.eigenvalues(), solver.eigenvectors()};
+}
 
 }  // namespace
 
@@ -84,25 +120,25 @@ RunEffectModel FitRunEffects(const std::vector<Eigen::MatrixXd>& segment_means, 
   out.mean = Eigen::Map<const Eigen::MatrixXd>(mean.data(), m, j).transpose();
   out.scale = Eigen::Map<const Eigen::MatrixXd>(scale.data(), m, j).transpose();
 
-  const Eigen::MatrixXd gram = x * x.transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
-  if (eigen.info() != Eigen::Success) {
-    throw std::invalid_argument("FitRunEffects: the eigen decomposition failed");
+  // Only the lower triangle: the eigen solver reads the Gram matrix as self-adjoint.
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(runs, runs);
+  gram.selfadjointView<Eigen::Lower>().rankUpdate(x);
+  // Identical runs leave x zero, and Lanczos has nothing to build a basis from.
+  if (!(gram.diagonal().array() > 0.0).any()) {
+    throw std::invalid_argument("FitRunEffects: the runs do not vary");
   }
-  const Eigen::VectorXd& values = eigen.eigenvalues();  // Ascending.
-  const double largest = values(runs - 1);
+  const Eigen::Index wanted = std::min<Eigen::Index>(modes, runs - 2);
+  const LeadingEigenpairs eigen = LeadingEigenpairsOf(gram, wanted);
+  const Eigen::VectorXd& values = eigen.values;  // Descending.
+  // At least one kept: the largest eigenvalue is >= the largest diagonal entry, which is > 0.
+  const double largest = values(0);
   int keep = 0;
-  while (keep < std::min<Eigen::Index>(modes, runs - 2) &&
-         values(runs - 1 - keep) > 1e-12 * largest) {
-    ++keep;
-  }
-  if (keep == 0) throw std::invalid_argument("FitRunEffects: the runs do not vary");
+  while (keep < wanted && values(keep) > 1e-12 * largest) ++keep;
   out.directions.resize(dims, keep);
   out.variances.resize(keep);
   for (int i = 0; i < keep; ++i) {
-    const double value = values(runs - 1 - i);
-    out.directions.col(i) =
-        x.transpose() * eigen.eigenvectors().col(runs - 1 - i) / std::sqrt(value);
+    const double value = values(i);
+    out.directions.col(i) = x.transpose() * eigen.vectors.col(i) / std::sqrt(value);
     out.variances(i) = value / static_cast<double>(runs - 1);
   }
   // Standardized, every component has variance 1; the kept directions explain sum_i lambda_i

@@ -13,7 +13,7 @@ RUN apt-get update \
  && apt-get install -y -q --no-install-recommends \
       build-essential cmake pkg-config git clang-format curl ca-certificates \
       libeigen3-dev libsundials-dev libslicot-dev \
-      libboost-dev \
+      libboost-dev libspectra-dev \
       libosmesa6-dev libfreetype-dev fonts-dejavu-core libpng-dev \
       libcpp-httplib-dev nlohmann-json3-dev prometheus-cpp-dev libsqlite3-dev \
       openmpi-bin libopenmpi-dev \

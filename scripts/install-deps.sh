@@ -21,8 +21,8 @@ packages=(
   build-essential cmake pkg-config git clang-format curl ca-certificates
   # sim/: linear algebra, ODE integration, Riccati equations
   libeigen3-dev libsundials-dev libslicot-dev
-  # detect/: F-distribution quantiles
-  libboost-dev
+  # detect/: F-distribution quantiles; the leading eigenpairs of the run-effect fit
+  libboost-dev libspectra-dev
   # render/: offscreen OpenGL, text, PNG
   libosmesa6-dev libfreetype-dev fonts-dejavu-core libpng-dev
   # api/ and server/: HTTP, JSON, metrics, durable jobs

@@ -147,7 +147,10 @@ def main():
         effect_runs[r] = np.tensordot(c, shapes, axes=1) + 0.3 * rng.standard_normal((n, m))
     emit_matrix("effect_runs", effect_runs.reshape(n_runs * n, m))
     emit_scalar("effect_segment", segment)
-    for modes in (2, 3):
+    # 2 and 3 modes make the leading-eigenpair solver restart (its subspace is 5 and 7 of 30
+    # dimensions); 16, the calibration's default, fills its subspace, and most of those modes are
+    # the noise's, with eigenvalues close together.
+    for modes in (2, 3, 16):
         lam, leftover, projection, corrected = run_effects(effect_runs[:-1], effect_runs[-1],
                                                            segment, modes)
         emit_matrix("effect_variances_%d" % modes, lam)

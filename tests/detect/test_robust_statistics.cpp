@@ -161,7 +161,7 @@ TEST(RunEffects, ModelAndCausalCorrectionMatchNumpy) {
   const int segment = data.segment;
   const Eigen::Index n = data.n;
   const Eigen::MatrixXd new_run = data.stacked.bottomRows(n);
-  for (int modes : {2, 3}) {
+  for (int modes : {2, 3, 16}) {
     const std::string tag = "_" + std::to_string(modes);
     const RunEffectModel model = FitRunEffects(means, segment, modes);
     ASSERT_EQ(model.modes(), modes);
