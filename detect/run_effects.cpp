@@ -25,13 +25,17 @@ struct LeadingEigenpairs {
 };
 
 /// Restarted Lanczos (Spectra's SymEigsSolver) on the lower triangle of `symmetric` (n x n),
-/// 0 < count < n: a few eigenpairs at about count * n^2 per restart instead of a whole
-/// decomposition's ~9 n^3. Spectra starts from a fixed pseudo-random vector, so the result is
-/// the same bits on every call. Converged when every residual is below 1e-12 of its eigenvalue
-/// (or of eps^(2/3) where the eigenvalue is smaller). Throws std::invalid_argument when it fails
-/// or does not converge.
+/// 0 < count < n: a few eigenpairs at about count n^2 + n ncv^2 per restart (ncv = min(n,
+/// 2 count + 1)) instead of a whole decomposition's ~9 n^3. Spectra starts from a fixed
+/// pseudo-random vector, so the result is the same bits on every call. Converged when each of
+/// the count Ritz pairs' residual estimates is below 1e-12 times max(|its Ritz value|,
+/// eps^(2/3)). Where the matrix's rank is below count, the Ritz values past it are rounding
+/// noise that the caller's cut drops (tests/detect/test_robust_statistics.cpp,
+/// RunEffects.RunsOfNearlyLowerRankThanTheModesAskedForKeepTheirRankAsNumpy). Throws
+/// std::invalid_argument when Spectra throws or does not converge.
 LeadingEigenpairs LeadingEigenpairsOf(const Eigen::MatrixXd& symmetric, Eigen::Index count) {
   const Eigen::Index n = symmetric.rows();
+  constexpr Eigen::Index kMaxRestarts = 1000;  // Spectra's default.
   Spectra::DenseSymMatProd<double, Eigen::Lower> product(symmetric);
   Spectra::SymEigsSolver<Spectra::DenseSymMatProd<double, Eigen::Lower>> solver(
       product, count, std::min(n, 2 * count + 1));
@@ -42,8 +46,9 @@ LeadingEigenpairs LeadingEigenpairsOf(const Eigen::MatrixXd& symmetric, Eigen::I
   };
   try {
     solver.init();
-    solver.compute(Spectra::SortRule::LargestAlge, 1000, 1e-12, Spectra::SortRule::LargestAlge);
-  } catch (const std::runtime_error& e) {  // Spectra's own failures, e.g. of its inner QR.
+    solver.compute(Spectra::SortRule::LargestAlge, kMaxRestarts, 1e-12,
+                   Spectra::SortRule::LargestAlge);
+  } catch (const std::exception& e) {  // Spectra's own failures: its inner QR, a breakdown.
     throw failed(std::string("failed: ") + e.what());
   }
   if (solver.info() != Spectra::CompInfo::Successful) throw failed("did not converge");
@@ -127,10 +132,12 @@ RunEffectModel FitRunEffects(const std::vector<Eigen::MatrixXd>& segment_means, 
   if (!(gram.diagonal().array() > 0.0).any()) {
     throw std::invalid_argument("FitRunEffects: the runs do not vary");
   }
-  const Eigen::Index wanted = std::min<Eigen::Index>(modes, runs - 2);
+  // The centred data's rank is at most min(N - 1, J m).
+  const Eigen::Index wanted = std::min<Eigen::Index>({modes, runs - 2, dims});
   const LeadingEigenpairs eigen = LeadingEigenpairsOf(gram, wanted);
   const Eigen::VectorXd& values = eigen.values;  // Descending.
-  // At least one kept: the largest eigenvalue is >= the largest diagonal entry, which is > 0.
+  // At least one kept: a nonzero positive semi-definite matrix's largest eigenvalue is > 0, and
+  // so is Lanczos's largest Ritz value (its Krylov space starts at A v0).
   const double largest = values(0);
   int keep = 0;
   while (keep < wanted && values(keep) > 1e-12 * largest) ++keep;

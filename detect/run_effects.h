@@ -60,9 +60,9 @@ Eigen::MatrixXd SegmentMeans(const Eigen::MatrixXd& residual, int segment_sample
 /// Fits the model from the segment means of N calibration runs (each J x m, as SegmentMeans
 /// gives) by the leading eigenpairs of the N x N Gram matrix of the standardized, centred means
 /// (the same directions as an SVD of the N x J*m data): the Gram matrix at N^2 J m / 2, its
-/// min(modes, N - 2) largest eigenpairs by restarted Lanczos (Spectra). Keeps those whose
+/// min(modes, N - 2, J m) largest eigenpairs by restarted Lanczos (Spectra). Keeps those whose
 /// eigenvalue is > 1e-12 times the largest. Throws std::invalid_argument when N < 3, modes < 1,
-/// the runs' sizes differ, they do not vary, or the eigenpairs do not converge.
+/// the runs' sizes differ, they do not vary, or the eigenpairs fail to converge.
 RunEffectModel FitRunEffects(const std::vector<Eigen::MatrixXd>& segment_means, int segment_samples,
                              int modes);
 

@@ -147,16 +147,29 @@ def main():
         effect_runs[r] = np.tensordot(c, shapes, axes=1) + 0.3 * rng.standard_normal((n, m))
     emit_matrix("effect_runs", effect_runs.reshape(n_runs * n, m))
     emit_scalar("effect_segment", segment)
-    # 2 and 3 modes make the leading-eigenpair solver restart (its subspace is 5 and 7 of 30
-    # dimensions); 16, the calibration's default, fills its subspace, and most of those modes are
-    # the noise's, with eigenvalues close together.
-    for modes in (2, 3, 16):
+    # The leading-eigenpair solver's subspace is 2 modes + 1 of the 30 runs' dimensions, so it
+    # restarts; with 12 modes most of those it must converge are the noise's, whose eigenvalues
+    # lie close together.
+    for modes in (2, 3, 12):
         lam, leftover, projection, corrected = run_effects(effect_runs[:-1], effect_runs[-1],
                                                            segment, modes)
         emit_matrix("effect_variances_%d" % modes, lam)
         emit_matrix("effect_leftover_%d" % modes, leftover)
         emit_matrix("effect_projection_%d" % modes, projection)
         emit_matrix("effect_corrected_%d" % modes, corrected)
+
+    # Runs of nearly lower rank than the modes asked for: five distinct runs, each six times,
+    # moved by 1e-9. Centred, they span 4 dimensions and 1e-18 of the variance outside them; a
+    # fit asked for more modes keeps those 4, as the SVD's 4 leading.
+    distinct = effect_runs[:5]
+    dup_runs = np.concatenate([distinct] * 6 + [effect_runs[-1:]])
+    dup_runs[:-1] += 1e-9 * np.random.default_rng(7).standard_normal(dup_runs[:-1].shape)
+    emit_matrix("dup_runs", dup_runs.reshape(dup_runs.shape[0] * n, m))
+    lam, leftover, projection, corrected = run_effects(dup_runs[:-1], dup_runs[-1], segment, 4)
+    emit_matrix("dup_variances", lam)
+    emit_matrix("dup_leftover", leftover)
+    emit_matrix("dup_projection", projection)
+    emit_matrix("dup_corrected", corrected)
 
     maxima = stats.gumbel_r.rvs(loc=30.0, scale=4.0, size=500, random_state=7)
     emit_matrix("maxima", maxima)

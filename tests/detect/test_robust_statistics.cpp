@@ -161,7 +161,7 @@ TEST(RunEffects, ModelAndCausalCorrectionMatchNumpy) {
   const int segment = data.segment;
   const Eigen::Index n = data.n;
   const Eigen::MatrixXd new_run = data.stacked.bottomRows(n);
-  for (int modes : {2, 3, 16}) {
+  for (int modes : {2, 3, 12}) {
     const std::string tag = "_" + std::to_string(modes);
     const RunEffectModel model = FitRunEffects(means, segment, modes);
     ASSERT_EQ(model.modes(), modes);
@@ -179,6 +179,36 @@ TEST(RunEffects, ModelAndCausalCorrectionMatchNumpy) {
       for (Eigen::Index c = 0; c < out.size(); ++c) {
         EXPECT_NEAR(out(c), corrected(k, c), 1e-10) << "sample " << k << " channel " << c;
       }
+    }
+  }
+}
+
+TEST(RunEffects, RunsOfNearlyLowerRankThanTheModesAskedForKeepTheirRankAsNumpy) {
+  // Five distinct runs, six times each, moved by 1e-9: all but 4 of the 8 modes asked for are
+  // rounding noise, which the leading-eigenpair solver must still converge (its subspace is 17
+  // of the 30 runs' dimensions) and the fit must drop; it keeps numpy's SVD's 4 leading.
+  const auto& ref = Reference();
+  const EffectRuns effect = LoadEffectRuns();
+  const Eigen::MatrixXd& stacked = ref.matrix("dup_runs");
+  const Eigen::Index n = effect.n, runs = stacked.rows() / n;
+  std::vector<Eigen::MatrixXd> means;
+  for (Eigen::Index r = 0; r + 1 < runs; ++r) {
+    means.push_back(SegmentMeans(stacked.middleRows(r * n, n), effect.segment));
+  }
+  const RunEffectModel model = FitRunEffects(means, effect.segment, 8);
+  ASSERT_EQ(model.modes(), 4);
+  ExpectClose(model.variances, ref.matrix("dup_variances").transpose(), 1e-10);
+  ExpectClose(model.leftover, ref.matrix("dup_leftover").transpose(), 1e-10);
+  const Eigen::MatrixXd projection = model.directions * model.directions.transpose();
+  EXPECT_LT((projection - ref.matrix("dup_projection")).cwiseAbs().maxCoeff(), 1e-10);
+  RunEffectCorrection correction(model);
+  const Eigen::MatrixXd& corrected = ref.matrix("dup_corrected");
+  const Eigen::MatrixXd new_run = stacked.bottomRows(n);
+  Eigen::VectorXd out;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    correction.Correct(new_run.row(k).transpose(), out);
+    for (Eigen::Index c = 0; c < out.size(); ++c) {
+      EXPECT_NEAR(out(c), corrected(k, c), 1e-10) << "sample " << k << " channel " << c;
     }
   }
 }
