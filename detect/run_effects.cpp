@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -30,7 +31,9 @@ struct LeadingEigenpairs {
 /// pseudo-random vector, so the result is the same bits on every call. Converged when each of
 /// the count Ritz pairs' residual estimates is below 1e-12 times max(|its Ritz value|,
 /// eps^(2/3)). Where the matrix's rank is below count, the Ritz values past it are rounding
-/// noise that the caller's cut drops (tests/detect/test_robust_statistics.cpp,
+/// noise, which the caller's cut drops. Their threshold is then absolute (about 4e-23), so their
+/// convergence is observed, not guaranteed: they converged in the test of such runs
+/// (tests/detect/test_robust_statistics.cpp,
 /// RunEffects.RunsOfNearlyLowerRankThanTheModesAskedForKeepTheirRankAsNumpy). Throws
 /// std::invalid_argument when Spectra throws or does not converge.
 LeadingEigenpairs LeadingEigenpairsOf(const Eigen::MatrixXd& symmetric, Eigen::Index count) {
@@ -48,7 +51,10 @@ LeadingEigenpairs LeadingEigenpairsOf(const Eigen::MatrixXd& symmetric, Eigen::I
     solver.init();
     solver.compute(Spectra::SortRule::LargestAlge, kMaxRestarts, 1e-12,
                    Spectra::SortRule::LargestAlge);
-  } catch (const std::exception& e) {  // Spectra's own failures: its inner QR, a breakdown.
+  } catch (const std::bad_alloc&) {
+    throw;  // Memory exhaustion is not the fit's bad input.
+  } catch (const std::exception& e) {
+    // What Spectra throws: std::invalid_argument, std::logic_error, std::runtime_error.
     throw failed(std::string("failed: ") + e.what());
   }
   if (solver.info() != Spectra::CompInfo::Successful) throw failed("did not converge");
@@ -132,7 +138,7 @@ RunEffectModel FitRunEffects(const std::vector<Eigen::MatrixXd>& segment_means, 
   if (!(gram.diagonal().array() > 0.0).any()) {
     throw std::invalid_argument("FitRunEffects: the runs do not vary");
   }
-  // The centred data's rank is at most min(N - 1, J m).
+  // J m bounds the centred data's rank, as N - 1 does; the fit has always kept at most N - 2.
   const Eigen::Index wanted = std::min<Eigen::Index>({modes, runs - 2, dims});
   const LeadingEigenpairs eigen = LeadingEigenpairsOf(gram, wanted);
   const Eigen::VectorXd& values = eigen.values;  // Descending.

@@ -159,17 +159,15 @@ def main():
         emit_matrix("effect_corrected_%d" % modes, corrected)
 
     # Runs of nearly lower rank than the modes asked for: five distinct runs, each six times,
-    # moved by 1e-9. Centred, they span 4 dimensions and 1e-18 of the variance outside them; a
-    # fit asked for more modes keeps those 4, as the SVD's 4 leading.
+    # moved by 1e-9, below the Gram matrix's rounding. Centred, they span 4 dimensions to that
+    # rounding; a fit asked for more modes keeps those 4, as the SVD's 4 leading.
     distinct = effect_runs[:5]
     dup_runs = np.concatenate([distinct] * 6 + [effect_runs[-1:]])
     dup_runs[:-1] += 1e-9 * np.random.default_rng(7).standard_normal(dup_runs[:-1].shape)
     emit_matrix("dup_runs", dup_runs.reshape(dup_runs.shape[0] * n, m))
-    lam, leftover, projection, corrected = run_effects(dup_runs[:-1], dup_runs[-1], segment, 4)
+    lam, _, projection, _ = run_effects(dup_runs[:-1], dup_runs[-1], segment, 4)
     emit_matrix("dup_variances", lam)
-    emit_matrix("dup_leftover", leftover)
     emit_matrix("dup_projection", projection)
-    emit_matrix("dup_corrected", corrected)
 
     maxima = stats.gumbel_r.rvs(loc=30.0, scale=4.0, size=500, random_state=7)
     emit_matrix("maxima", maxima)
