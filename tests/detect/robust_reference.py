@@ -147,9 +147,9 @@ def main():
         effect_runs[r] = np.tensordot(c, shapes, axes=1) + 0.3 * rng.standard_normal((n, m))
     emit_matrix("effect_runs", effect_runs.reshape(n_runs * n, m))
     emit_scalar("effect_segment", segment)
-    # The leading-eigenpair solver's subspace is 2 modes + 1 of the 30 runs' dimensions, so it
-    # restarts; with 12 modes most of those it must converge are the noise's, whose eigenvalues
-    # lie close together.
+    # The leading-eigenpair solver's subspace is 2 x modes + 1 (5, 7, 25) of the 30 runs'
+    # dimensions, so it restarts; with 12 modes most of those it must converge are the noise's,
+    # whose eigenvalues lie close together.
     for modes in (2, 3, 12):
         lam, leftover, projection, corrected = run_effects(effect_runs[:-1], effect_runs[-1],
                                                            segment, modes)
