@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/wrap_angle.h"
+
 namespace subfdc::experiment {
 
 namespace {
@@ -19,8 +21,8 @@ void RecoveryMonitor::Add(const sim::Sample& sample, const std::optional<double>
   const auto& ref = sample.reference;
   const double depth_error =
       y(Index(MeasuredVariable::kDepth)) - ref(Index(MeasuredVariable::kDepth));
-  const double heading_error = std::remainder(
-      ref(Index(MeasuredVariable::kYaw)) - y(Index(MeasuredVariable::kYaw)), 2.0 * sim::kPi);
+  const double heading_error =
+      sim::WrapAngle(ref(Index(MeasuredVariable::kYaw)) - y(Index(MeasuredVariable::kYaw)));
   auto& o = outcome_;
   o.peak_depth_error_m = std::max(o.peak_depth_error_m, std::abs(depth_error));
   o.peak_pitch_rad = std::max(o.peak_pitch_rad, std::abs(y(Index(MeasuredVariable::kPitch))));

@@ -6,17 +6,10 @@
 #include <string>
 
 #include "sim/linearization.h"
+#include "sim/wrap_angle.h"
 #include "validation/field_error.h"
 
 namespace subfdc::sim {
-
-namespace {
-
-double WrapAngle(double a) {
-  return std::remainder(a, 2.0 * kPi);
-}
-
-}  // namespace
 
 void AutopilotWeights::Validate() const {
   for (int i = 0; i < kMeasuredVariableCount; ++i) {
