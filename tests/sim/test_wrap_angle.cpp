@@ -45,7 +45,7 @@ TEST(WrapAngle, EqualsTheLibraryRemainderBitForBit) {
   }
 }
 
-TEST(WrapAngle, WrapsToTheNearestTurnAndLeavesNonFiniteAngles) {
+TEST(WrapAngle, WrapsToTheNearestTurnAndMakesNonFiniteAnglesNaN) {
   EXPECT_NEAR(WrapAngle(1.5 * kPi), -0.5 * kPi, 1e-15);
   EXPECT_NEAR(WrapAngle(-1.5 * kPi), 0.5 * kPi, 1e-15);
   EXPECT_NEAR(WrapAngle(7.0), 7.0 - 2.0 * kPi, 1e-15);
